@@ -1,0 +1,101 @@
+//! Simulation speed per backend on the paper's office world: one physics substep, one sensor sweep
+//! (7 landmark rays + 72 lidar rays), and one basic action (50 substeps of 5 ms + the sweep).
+//! Run: `cargo bench --bench sim`.
+//! The reference backend is the baseline in the same run.
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use qnav::sensors::{SensorConfig, Sensors};
+use qnav::sim::{ActionSpec, BackendKind, DynamicsProfile, Simulator, WheelCommand};
+use std::hint::black_box;
+
+const KINDS: [BackendKind; 2] = [BackendKind::Reference, BackendKind::Planar];
+
+fn setup() -> (qnav::world::World, qnav::robot::DiffDrive) {
+    let world = qnav::bundled::world("office").expect("bundled office world");
+    let robot = qnav::bundled::robot("diffbot").expect("bundled diffbot");
+    (world, robot)
+}
+
+fn physics_step(c: &mut Criterion) {
+    let (world, robot) = setup();
+    let mut g = c.benchmark_group("physics_step");
+    g.throughput(Throughput::Elements(1));
+    for kind in KINDS {
+        let mut backend = kind.build(&world, &robot);
+        backend.reset(world.starts[0]);
+        // Slow in-place turning keeps the robot clear of walls for as long as the bench runs.
+        let turn = WheelCommand {
+            left_radps: -1.0,
+            right_radps: 1.0,
+        };
+        g.bench_function(kind.name(), |b| {
+            b.iter(|| backend.step(black_box(&turn), 0.005))
+        });
+    }
+    g.finish();
+}
+
+fn sensor_sweep(c: &mut Criterion) {
+    let (world, robot) = setup();
+    let sensors = Sensors::new(
+        &SensorConfig::default(),
+        &robot,
+        &world,
+        DynamicsProfile::ideal().sensor,
+    );
+    let mut g = c.benchmark_group("sensor_sweep_7_plus_72_rays");
+    g.throughput(Throughput::Elements(1));
+    for kind in KINDS {
+        let mut backend = kind.build(&world, &robot);
+        backend.reset(world.starts[0]);
+        let mut rng = qnav::rng::stream(0, qnav::rng::Stream::Sensors);
+        g.bench_function(kind.name(), |b| {
+            b.iter(|| black_box(sensors.observe(backend.as_ref(), &mut rng)))
+        });
+    }
+    g.finish();
+}
+
+fn basic_action(c: &mut Criterion) {
+    let (world, robot) = setup();
+    let sensors = Sensors::new(
+        &SensorConfig::default(),
+        &robot,
+        &world,
+        DynamicsProfile::paper().sensor,
+    );
+    let mut g = c.benchmark_group("basic_action_with_sensing");
+    g.throughput(Throughput::Elements(1));
+    for kind in KINDS {
+        let mut sim = Simulator::new(
+            kind.build(&world, &robot),
+            robot.clone(),
+            ActionSpec::default(),
+            DynamicsProfile::paper(),
+        );
+        sim.reset(world.starts[0]);
+        let mut rng_s = qnav::rng::stream(0, qnav::rng::Stream::Sensors);
+        // An action's worth of substeps turning in place: the robot never reaches a wall, so
+        // every iteration costs a full action (contact would end it early).
+        let (l, r) = robot.wheel_speeds(0.0, 0.7);
+        let turn = WheelCommand {
+            left_radps: l,
+            right_radps: r,
+        };
+        let substeps = sim.actions().substeps();
+        g.bench_function(kind.name(), |b| {
+            b.iter(|| {
+                let out = sim.run(black_box(&turn), substeps);
+                black_box((out, sensors.observe(sim.backend(), &mut rng_s)))
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().without_plots();
+    targets = physics_step, sensor_sweep, basic_action
+}
+criterion_main!(benches);

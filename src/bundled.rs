@@ -1,0 +1,104 @@
+//! The worlds and robots that ship with qnav, compiled into the binary so that `--world office`
+//! and `--robot diffbot` work from any directory. A path to an existing file always wins over a
+//! bundled name.
+
+use crate::error::{Error, Result};
+use crate::robot::DiffDrive;
+use crate::world::World;
+use std::path::Path;
+
+/// Bundled worlds: (name, path in the repository, TOML text).
+pub const WORLDS: [(&str, &str, &str); 6] = [
+    (
+        "office",
+        "worlds/office.toml",
+        include_str!("../worlds/office.toml"),
+    ),
+    (
+        "office-transfer",
+        "worlds/office-transfer.toml",
+        include_str!("../worlds/office-transfer.toml"),
+    ),
+    (
+        "office-transfer-squeezed",
+        "worlds/office-transfer-squeezed.toml",
+        include_str!("../worlds/office-transfer-squeezed.toml"),
+    ),
+    (
+        "office-transfer-skewed",
+        "worlds/office-transfer-skewed.toml",
+        include_str!("../worlds/office-transfer-skewed.toml"),
+    ),
+    (
+        "corridors",
+        "worlds/corridors.toml",
+        include_str!("../worlds/corridors.toml"),
+    ),
+    (
+        "unknown",
+        "worlds/unknown.toml",
+        include_str!("../worlds/unknown.toml"),
+    ),
+];
+
+/// Bundled robots: (name, path in the repository, URDF text).
+pub const ROBOTS: [(&str, &str, &str); 2] = [
+    (
+        "diffbot",
+        "robots/diffbot.urdf",
+        include_str!("../robots/diffbot.urdf"),
+    ),
+    (
+        "widebot",
+        "robots/widebot.urdf",
+        include_str!("../robots/widebot.urdf"),
+    ),
+];
+
+/// Loads a world from a file path, or a bundled world by name (`office`, `worlds/office.toml`).
+pub fn world(name_or_path: &str) -> Result<World> {
+    let path = Path::new(name_or_path);
+    if path.is_file() {
+        return crate::world::file::load(path);
+    }
+    match WORLDS
+        .iter()
+        .find(|(name, p, _)| *name == name_or_path || *p == name_or_path)
+    {
+        Some((_, p, text)) => crate::world::file::parse(text, Path::new(p)),
+        None => Err(not_found(
+            "--world",
+            name_or_path,
+            WORLDS.map(|w| w.0).as_slice(),
+        )),
+    }
+}
+
+/// Loads a robot from a URDF path, or a bundled robot by name (`diffbot`, `robots/diffbot.urdf`).
+pub fn robot(name_or_path: &str) -> Result<DiffDrive> {
+    let path = Path::new(name_or_path);
+    if path.is_file() {
+        return crate::robot::urdf::load(path);
+    }
+    match ROBOTS
+        .iter()
+        .find(|(name, p, _)| *name == name_or_path || *p == name_or_path)
+    {
+        Some((_, p, text)) => crate::robot::urdf::parse(text, Path::new(p)),
+        None => Err(not_found(
+            "--robot",
+            name_or_path,
+            ROBOTS.map(|r| r.0).as_slice(),
+        )),
+    }
+}
+
+fn not_found(option: &str, given: &str, names: &[&str]) -> Error {
+    Error::usage(
+        option,
+        format!(
+            "{given:?} is neither a file nor a bundled name; expected a path or one of {}",
+            names.join(", ")
+        ),
+    )
+}

@@ -1,0 +1,65 @@
+//! The command line: clap definitions and dispatch. Each subcommand lives in its own file and turns
+//! validated arguments into library calls; no simulation logic lives here.
+
+mod robot;
+mod sim;
+mod world;
+
+use crate::error::{Error, Result};
+use crate::geom::Pose2;
+use clap::{Parser, Subcommand};
+
+/// qnav: a robot learns goal-directed navigation on a qualitative representation of space.
+#[derive(Debug, Parser)]
+#[command(name = "qnav", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Check, transform and draw worlds.
+    #[command(subcommand)]
+    World(world::WorldCommand),
+    /// Inspect robot descriptions.
+    #[command(subcommand)]
+    Robot(robot::RobotCommand),
+    /// Drive the robot open-loop and record pose, contact and landmark readings per action.
+    Sim(sim::SimArgs),
+}
+
+/// Runs a parsed command line.
+pub fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::World(c) => world::run(c),
+        Command::Robot(c) => robot::run(c),
+        Command::Sim(a) => sim::run(a),
+    }
+}
+
+/// Parses `x,y,heading_deg` into a pose.
+pub(crate) fn parse_pose(option: &str, s: &str) -> Result<Pose2> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    let nums: Option<Vec<f64>> = parts.iter().map(|p| p.parse::<f64>().ok()).collect();
+    match nums.as_deref() {
+        Some([x, y, deg]) if x.is_finite() && y.is_finite() && deg.is_finite() => Ok(Pose2::new(
+            *x,
+            *y,
+            crate::geom::wrap_angle(deg.to_radians()),
+        )),
+        _ => Err(Error::usage(
+            option,
+            format!("{s:?}; expected x_m,y_m,heading_deg like 1.5,0.6,90"),
+        )),
+    }
+}
+
+/// Writes an output file atomically and says so on stderr.
+pub(crate) fn write_output(path: &std::path::Path, content: &[u8]) -> Result<()> {
+    crate::error::write_atomic(path, content)?;
+    eprintln!("wrote {}", path.display());
+    Ok(())
+}

@@ -1,0 +1,206 @@
+//! `qnav sim`: drive the robot open-loop and record what happens.
+
+use super::{parse_pose, write_output};
+use crate::error::{Error, Result};
+use crate::experiment::drive::{DrivePolicy, OnContact, drive, summarize, to_csv};
+use crate::sensors::{SensorConfig, Sensors};
+use crate::sim::{ActionSpec, BackendKind, DynamicsProfile, Simulator};
+use crate::world::render::Shape;
+use clap::{Args, ValueEnum};
+use std::path::PathBuf;
+
+/// Backends selectable on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum BackendArg {
+    /// rapier2d rigid body among static wall colliders.
+    Planar,
+    /// Analytic unicycle with exact geometry (the test oracle).
+    Reference,
+}
+
+impl From<BackendArg> for BackendKind {
+    fn from(b: BackendArg) -> Self {
+        match b {
+            BackendArg::Planar => BackendKind::Planar,
+            BackendArg::Reference => BackendKind::Reference,
+        }
+    }
+}
+
+/// Arguments of `qnav sim`.
+///
+/// Example: qnav sim --world office --policy random --steps 400 --seed 1 --svg sim.svg --csv sim.csv
+#[derive(Debug, Args)]
+#[command(after_help = "Example: qnav sim --world office --steps 400 --seed 1 --svg sim.svg")]
+pub struct SimArgs {
+    /// World file or bundled name.
+    #[arg(long, default_value = "office")]
+    world: String,
+    /// Robot URDF or bundled name.
+    #[arg(long, default_value = "diffbot")]
+    robot: String,
+    /// Simulation backend.
+    #[arg(long, value_enum, default_value_t = BackendArg::Planar)]
+    backend: BackendArg,
+    /// Open-loop policy: random or forward.
+    #[arg(long, default_value = "random")]
+    policy: String,
+    /// Number of basic actions.
+    #[arg(long, default_value_t = 400)]
+    steps: usize,
+    /// Seed of the run: same seed, same output, byte for byte.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Index of the world's start pose to begin at.
+    #[arg(long, default_value_t = 0)]
+    start: usize,
+    /// Begin at x_m,y_m,heading_deg instead of a world start.
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "start")]
+    pose: Option<String>,
+    /// After an action ends in wall contact: restart (from the next world start, or the same
+    /// --pose), stop, or continue.
+    #[arg(long, default_value = "restart")]
+    on_contact: String,
+    /// Dynamics profile: ideal, paper, noisy, or a .toml file.
+    #[arg(long, default_value = "paper")]
+    dynamics: String,
+    /// Action spec file (TOML with forward_d, turn_deg, turn_forward_d, control_period_s,
+    /// physics_dt_s); defaults from the paper.
+    #[arg(long)]
+    actions: Option<PathBuf>,
+    /// Write one CSV row per action.
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// Draw the trajectory on the world as SVG.
+    #[arg(long)]
+    svg: Option<PathBuf>,
+}
+
+/// Reads an action spec file.
+pub(crate) fn load_actions(path: Option<&std::path::Path>) -> Result<ActionSpec> {
+    let Some(path) = path else {
+        return Ok(ActionSpec::default());
+    };
+    let text = crate::error::read_to_string(path)?;
+    let spec: ActionSpec = toml::from_str(&text)
+        .map_err(|e| Error::invalid(path, "-", e.message().trim().to_owned()))?;
+    spec.validate(&path.display().to_string())?;
+    Ok(spec)
+}
+
+/// Runs `qnav sim`.
+pub fn run(a: SimArgs) -> Result<()> {
+    let world = crate::bundled::world(&a.world)?;
+    let robot = crate::bundled::robot(&a.robot)?;
+    let policy: DrivePolicy = a.policy.parse()?;
+    let dynamics = DynamicsProfile::resolve(&a.dynamics)?;
+    let actions = load_actions(a.actions.as_deref())?;
+    let on_contact: OnContact = a.on_contact.parse()?;
+    let start = match &a.pose {
+        Some(p) => parse_pose("--pose", p)?,
+        None => *world.starts.get(a.start).ok_or_else(|| {
+            Error::usage(
+                "--start",
+                format!(
+                    "start {} does not exist; {} has starts 0..{}",
+                    a.start,
+                    world.name,
+                    world.starts.len() - 1
+                ),
+            )
+        })?,
+    };
+    if let Some((d, w)) = world.nearest_wall(&start.position())
+        && d < robot.radius_m()
+    {
+        return Err(Error::usage(
+            "--pose/--start",
+            format!(
+                "the start ({:.3}, {:.3}) is {d:.3} m from walls[{w}]; expected at least the robot's radius {:.3} m",
+                start.x_m,
+                start.y_m,
+                robot.radius_m()
+            ),
+        ));
+    }
+    let sensors = Sensors::new(
+        &SensorConfig::default(),
+        &robot,
+        &world,
+        dynamics.sensor.clone(),
+    );
+    let backend = BackendKind::from(a.backend).build(&world, &robot);
+    let mut sim = Simulator::new(backend, robot.clone(), actions, dynamics);
+    // Restarts go through the world's starts from the chosen one on; a --pose is its own cycle.
+    let starts: Vec<_> = match &a.pose {
+        Some(_) => vec![start],
+        None => (0..world.starts.len())
+            .map(|i| world.starts[(a.start + i) % world.starts.len()])
+            .collect(),
+    };
+    let records = drive(
+        &mut sim, &sensors, policy, &starts, on_contact, a.steps, a.seed,
+    )?;
+    let s = summarize(&records);
+    let last = records.last().map(|r| r.pose).unwrap_or(start);
+    println!(
+        "{} on {} ({}, {}, seed {}): {} actions in {} episodes, {:.1} s simulated, {:.2} m driven, {} contacts; final pose ({:.3}, {:.3}, {:.1} deg)",
+        robot.name,
+        world.name,
+        sim.backend().name(),
+        sim.dynamics().name,
+        a.seed,
+        s.steps,
+        s.episodes,
+        s.time_s,
+        s.distance_m,
+        s.contacts,
+        last.x_m,
+        last.y_m,
+        last.heading_rad.to_degrees()
+    );
+    if let Some(path) = &a.csv {
+        write_output(
+            path,
+            to_csv(&records, sensors.landmark_angles_rad().len()).as_bytes(),
+        )?;
+    }
+    if let Some(path) = &a.svg {
+        let mut shapes: Vec<Shape> = records
+            .chunk_by(|x, y| x.episode == y.episode)
+            .map(|ep| Shape::Polyline {
+                points: ep.iter().map(|r| r.pose.position()).collect(),
+                color: "#1f77b4".into(),
+                width_m: 0.03,
+                opacity: 0.8,
+            })
+            .collect();
+        shapes.extend(records.iter().filter(|r| r.contact).map(|r| Shape::Dot {
+            center: r.pose.position(),
+            radius_m: 0.06,
+            fill: "#d62728".into(),
+        }));
+        let mut rng = crate::rng::stream(a.seed, crate::rng::Stream::Sensors);
+        let obs = sensors.observe(sim.backend(), &mut rng);
+        shapes.extend(crate::sensors::overlay::robot_overlay(
+            &robot, &sensors, &obs, &world,
+        ));
+        let caption = format!(
+            "{} / {} / {} / {}: {} actions in {} episodes, {:.2} m, {} contacts (red), seed {}",
+            world.name,
+            robot.name,
+            sim.backend().name(),
+            sim.dynamics().name,
+            s.steps,
+            s.episodes,
+            s.distance_m,
+            s.contacts,
+            a.seed
+        );
+        write_output(
+            path,
+            crate::world::render::render_svg(&world, &shapes, &caption).as_bytes(),
+        )?;
+    }
+    Ok(())
+}

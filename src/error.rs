@@ -1,0 +1,103 @@
+//! The one error type of the library. Every message says where (file, item, field), what went
+//! wrong and what was expected, so that a user can fix the input without reading the code.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong in qnav, as a value the binary turns into a message and an exit code.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A file could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// What the operating system said.
+        source: std::io::Error,
+    },
+    /// A file was read but its content is not acceptable. `location` names the item and field
+    /// (`walls[3].b`), `message` says what is wrong and what was expected.
+    #[error("{}: {location}: {message}", path.display())]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// Item and field inside the file, like `walls[3].b`, or `-` for the file as a whole.
+        location: String,
+        /// What is wrong and what was expected.
+        message: String,
+    },
+    /// A command-line value is not acceptable.
+    #[error("{option}: {message}")]
+    Usage {
+        /// The option, like `--pose`.
+        option: String,
+        /// What is wrong and what was expected.
+        message: String,
+    },
+}
+
+impl Error {
+    /// Builds an [`Error::Invalid`].
+    pub fn invalid(
+        path: impl Into<PathBuf>,
+        location: impl Into<String>,
+        message: impl Into<String>,
+    ) -> Self {
+        Error::Invalid {
+            path: path.into(),
+            location: location.into(),
+            message: message.into(),
+        }
+    }
+
+    /// Builds an [`Error::Usage`].
+    pub fn usage(option: impl Into<String>, message: impl Into<String>) -> Self {
+        Error::Usage {
+            option: option.into(),
+            message: message.into(),
+        }
+    }
+
+    /// Builds an [`Error::Io`].
+    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        Error::Io {
+            path: path.into(),
+            source,
+        }
+    }
+}
+
+/// The library's result type.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// Reads a whole file as UTF-8, with the path in the error.
+pub fn read_to_string(path: &std::path::Path) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|e| Error::io(path, e))
+}
+
+/// Writes a file atomically: the content goes to a temporary file beside it, which is then renamed
+/// over the target, so a reader never sees a partial file and an interrupted run leaves none.
+pub fn write_atomic(path: &std::path::Path, content: &[u8]) -> Result<()> {
+    use std::io::Write;
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let file_name = path
+        .file_name()
+        .ok_or_else(|| Error::usage(path.display().to_string(), "expected a file path"))?;
+    let tmp = dir.join(format!(
+        ".{}.tmp{}",
+        file_name.to_string_lossy(),
+        std::process::id()
+    ));
+    let write = || -> std::io::Result<()> {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(content)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    };
+    write().map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        Error::io(path, e)
+    })
+}

@@ -1,0 +1,214 @@
+//! Open-loop drives: a fixed or random policy over basic actions, recorded per action. This is
+//! `qnav sim`: the way to look at a backend, a robot and a world before learning anything.
+
+use crate::error::{Error, Result};
+use crate::geom::Pose2;
+use crate::rng::{Stream, stream};
+use crate::sensors::Sensors;
+use crate::sim::{BasicAction, Simulator};
+use crate::world::LandmarkId;
+use rand::Rng;
+use std::fmt::Write as _;
+
+/// Which actions an open-loop drive takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DrivePolicy {
+    /// Uniformly random basic actions.
+    Random,
+    /// Always forward.
+    Forward,
+}
+
+impl std::str::FromStr for DrivePolicy {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "random" => Ok(DrivePolicy::Random),
+            "forward" => Ok(DrivePolicy::Forward),
+            _ => Err(Error::usage(
+                "--policy",
+                format!("{s:?}; expected random or forward"),
+            )),
+        }
+    }
+}
+
+/// What a drive does when an action ends in wall contact.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OnContact {
+    /// Keep going from where the robot stopped (it may stay pinned: turns include a forward move).
+    Continue,
+    /// End the drive.
+    Stop,
+    /// Start a new episode from the next start pose, as a learning episode would.
+    Restart,
+}
+
+impl std::str::FromStr for OnContact {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "continue" => Ok(OnContact::Continue),
+            "stop" => Ok(OnContact::Stop),
+            "restart" => Ok(OnContact::Restart),
+            _ => Err(Error::usage(
+                "--on-contact",
+                format!("{s:?}; expected continue, stop or restart"),
+            )),
+        }
+    }
+}
+
+/// One row of a drive: the state after an action (row 0: the start).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DriveRecord {
+    /// Actions taken so far.
+    pub step: usize,
+    /// Episode number: starts at 0 and counts restarts after contact.
+    pub episode: usize,
+    /// Simulated time, seconds.
+    pub time_s: f64,
+    /// The action that led here (`None` at the start).
+    pub action: Option<BasicAction>,
+    /// Pose after the action.
+    pub pose: Pose2,
+    /// Whether the action ended in wall contact.
+    pub contact: bool,
+    /// Landmark readings after the action.
+    pub landmarks: Vec<Option<LandmarkId>>,
+}
+
+/// Drives `steps` basic actions from `starts[0]`; after a contact, `on_contact` decides (a restart
+/// takes the next pose of `starts`, cycling). All randomness comes from `seed`: the policy, action
+/// noise and sensor noise each from their own stream.
+pub fn drive(
+    sim: &mut Simulator,
+    sensors: &Sensors,
+    policy: DrivePolicy,
+    starts: &[Pose2],
+    on_contact: OnContact,
+    steps: usize,
+    seed: u64,
+) -> Result<Vec<DriveRecord>> {
+    if starts.is_empty() {
+        return Err(Error::usage("--start", "no start pose to drive from"));
+    }
+    let mut rng_policy = stream(seed, Stream::Policy);
+    let mut rng_dyn = stream(seed, Stream::Dynamics);
+    let mut rng_sense = stream(seed, Stream::Sensors);
+    let mut out = Vec::with_capacity(steps + 1);
+    let mut time_s = 0.0;
+    let mut episode = 0;
+    let begin = |sim: &mut Simulator,
+                 rng: &mut crate::rng::Rng,
+                 out: &mut Vec<DriveRecord>,
+                 episode: usize,
+                 step: usize,
+                 time_s: f64| {
+        sim.reset(starts[episode % starts.len()]);
+        let (landmarks, _) = sensors.landmark_scan(sim.backend(), &sim.pose(), rng);
+        out.push(DriveRecord {
+            step,
+            episode,
+            time_s,
+            action: None,
+            pose: sim.pose(),
+            contact: false,
+            landmarks,
+        });
+    };
+    begin(sim, &mut rng_sense, &mut out, episode, 0, time_s);
+    for step in 1..=steps {
+        let action = match policy {
+            DrivePolicy::Forward => BasicAction::Forward,
+            DrivePolicy::Random => BasicAction::ALL[rng_policy.random_range(0..3)],
+        };
+        let outcome = sim.act(action, &mut rng_dyn);
+        time_s += outcome.duration_s;
+        let (landmarks, _) = sensors.landmark_scan(sim.backend(), &outcome.pose, &mut rng_sense);
+        out.push(DriveRecord {
+            step,
+            episode,
+            time_s,
+            action: Some(action),
+            pose: outcome.pose,
+            contact: outcome.contact,
+            landmarks,
+        });
+        if outcome.contact {
+            match on_contact {
+                OnContact::Continue => {}
+                OnContact::Stop => break,
+                OnContact::Restart if step < steps => {
+                    episode += 1;
+                    begin(sim, &mut rng_sense, &mut out, episode, step, time_s);
+                }
+                OnContact::Restart => {}
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// The drive as CSV: one row per action, landmark readings as ids or `-` for none.
+pub fn to_csv(records: &[DriveRecord], rays: usize) -> String {
+    let mut s = String::from("step,episode,time_s,action,x_m,y_m,heading_deg,contact");
+    for i in 0..rays {
+        let _ = write!(s, ",landmark_{i}");
+    }
+    s.push('\n');
+    for r in records {
+        let _ = write!(
+            s,
+            "{},{},{:.3},{},{:.6},{:.6},{:.4},{}",
+            r.step,
+            r.episode,
+            r.time_s,
+            r.action.map_or("-", BasicAction::name),
+            r.pose.x_m,
+            r.pose.y_m,
+            r.pose.heading_rad.to_degrees(),
+            u8::from(r.contact)
+        );
+        for l in &r.landmarks {
+            match l {
+                Some(id) => {
+                    let _ = write!(s, ",{id}");
+                }
+                None => s.push_str(",-"),
+            }
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// Summary figures of a drive.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DriveSummary {
+    /// Actions taken.
+    pub steps: usize,
+    /// Actions that ended in contact.
+    pub contacts: usize,
+    /// Path length, metres.
+    pub distance_m: f64,
+    /// Simulated time, seconds.
+    pub time_s: f64,
+    /// Episodes (1 + restarts).
+    pub episodes: usize,
+}
+
+/// Totals over a drive.
+pub fn summarize(records: &[DriveRecord]) -> DriveSummary {
+    DriveSummary {
+        steps: records.iter().filter(|r| r.action.is_some()).count(),
+        contacts: records.iter().filter(|r| r.contact).count(),
+        distance_m: records
+            .windows(2)
+            .filter(|w| w[1].action.is_some())
+            .map(|w| (w[1].pose.position() - w[0].pose.position()).norm())
+            .sum(),
+        episodes: records.last().map_or(0, |r| r.episode + 1),
+        time_s: records.last().map_or(0.0, |r| r.time_s),
+    }
+}

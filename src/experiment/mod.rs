@@ -1,0 +1,3 @@
+//! Protocols that run the simulator end to end and produce result files.
+
+pub mod drive;

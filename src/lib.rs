@@ -1,0 +1,16 @@
+//! qnav: qualitative spatial navigation with reinforcement learning.
+#![doc = include_str!("../README.md")]
+#![warn(missing_docs)]
+
+pub mod bundled;
+pub mod cli;
+pub mod error;
+pub mod experiment;
+pub mod geom;
+pub mod rng;
+pub mod robot;
+pub mod sensors;
+pub mod sim;
+pub mod world;
+
+pub use error::{Error, Result};

@@ -1,0 +1,14 @@
+//! The `qnav` command: parses the command line and hands over to `qnav::cli`.
+
+use clap::Parser;
+
+fn main() {
+    let args = qnav::cli::Cli::parse();
+    if let Err(e) = qnav::cli::run(args) {
+        eprintln!("qnav: error: {e}");
+        std::process::exit(match e {
+            qnav::Error::Usage { .. } => 2,
+            _ => 1,
+        });
+    }
+}

@@ -1,0 +1,37 @@
+//! Seeded randomness. A run has one seed; each consumer (simulation noise, sensor noise, the
+//! policy, start choice) draws from its own stream derived from it, so adding draws to one stream
+//! never shifts another and the same seed always gives the same run.
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+/// The RNG used everywhere: ChaCha8, reproducible across platforms and rand versions.
+pub type Rng = ChaCha8Rng;
+
+/// The independent random streams of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stream {
+    /// Action noise, wheel slip.
+    Dynamics = 1,
+    /// Sensor noise.
+    Sensors = 2,
+    /// The acting policy (random policy, epsilon-greedy exploration).
+    Policy = 3,
+    /// Choice of start poses.
+    Starts = 4,
+}
+
+/// The RNG of one stream of the run with seed `seed`.
+pub fn stream(seed: u64, stream: Stream) -> Rng {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(stream as u64);
+    rng
+}
+
+/// A draw from the standard normal distribution (Box-Muller), so that no extra crate is needed
+/// for the one Gaussian the sensors use.
+pub fn standard_normal<R: rand::Rng + ?Sized>(rng: &mut R) -> f64 {
+    let u1: f64 = rng.random_range(f64::MIN_POSITIVE..1.0);
+    let u2: f64 = rng.random_range(0.0..1.0);
+    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+}

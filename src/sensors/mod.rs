@@ -1,0 +1,280 @@
+//! The robot's sensors: a landmark scanner (the paper's 7 colour rays) and a lidar whose hits,
+//! grouped by wall, give the detected line segments that RLPR is computed from.
+
+pub mod lines;
+pub mod overlay;
+
+use crate::error::{Error, Result};
+use crate::geom::{P2, Pose2, V2};
+use crate::robot::DiffDrive;
+use crate::sim::{Backend, SensorNoise};
+use crate::world::{LandmarkId, WallIndex, World};
+use rand::Rng;
+use serde::{Deserialize, Serialize};
+
+pub use lines::{DetectedSegment, detect_segments};
+
+/// Sensor layout, in the paper's units (robot sizes d) where lengths are concerned.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SensorConfig {
+    /// Directions of the landmark rays relative to the heading, degrees, in ray order.
+    pub landmark_angles_deg: Vec<f64>,
+    /// Range of the landmark rays, robot sizes d (the paper: 20 d).
+    pub landmark_range_d: f64,
+    /// Number of lidar rays, evenly over 360 degrees starting straight ahead.
+    pub lidar_rays: usize,
+    /// Range of the lidar, robot sizes d.
+    pub lidar_range_d: f64,
+}
+
+impl Default for SensorConfig {
+    fn default() -> Self {
+        Self {
+            landmark_angles_deg: vec![-90.0, -60.0, -30.0, 0.0, 30.0, 60.0, 90.0],
+            landmark_range_d: 20.0,
+            lidar_rays: 72,
+            lidar_range_d: 20.0,
+        }
+    }
+}
+
+impl SensorConfig {
+    /// Checks the values; `source` names where they came from.
+    pub fn validate(&self, source: &str) -> Result<()> {
+        if self.landmark_angles_deg.is_empty()
+            || self.landmark_angles_deg.iter().any(|a| !a.is_finite())
+        {
+            return Err(Error::invalid(
+                source,
+                "landmark_angles_deg",
+                "expected at least one finite angle in degrees",
+            ));
+        }
+        if !(self.landmark_range_d.is_finite() && self.landmark_range_d > 0.0) {
+            return Err(Error::invalid(
+                source,
+                "landmark_range_d",
+                format!(
+                    "{} is not a positive range in robot sizes",
+                    self.landmark_range_d
+                ),
+            ));
+        }
+        if self.lidar_rays < 3 || self.lidar_rays > 100_000 {
+            return Err(Error::invalid(
+                source,
+                "lidar_rays",
+                format!("{} rays; expected 3 to 100000", self.lidar_rays),
+            ));
+        }
+        if !(self.lidar_range_d.is_finite() && self.lidar_range_d > 0.0) {
+            return Err(Error::invalid(
+                source,
+                "lidar_range_d",
+                format!(
+                    "{} is not a positive range in robot sizes",
+                    self.lidar_range_d
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// One lidar return.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LidarHit {
+    /// Range, metres.
+    pub distance_m: f64,
+    /// The wall hit.
+    pub wall: WallIndex,
+}
+
+/// A lidar scan: ray angles in the robot frame and what each ray hit.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LidarScan {
+    /// Ray directions relative to the robot's heading, radians, counter-clockwise from straight ahead.
+    pub angles_rad: Vec<f64>,
+    /// Each ray's first wall within range, or `None`.
+    pub hits: Vec<Option<LidarHit>>,
+    /// The sensor's position in the robot frame, metres (where the rays start).
+    pub origin_in_robot: [f64; 2],
+    /// Maximum range, metres.
+    pub range_m: f64,
+}
+
+impl LidarScan {
+    /// The hit point of ray `i` in the robot frame.
+    pub fn point_in_robot(&self, i: usize) -> Option<P2> {
+        let h = self.hits.get(i).copied().flatten()?;
+        let a = self.angles_rad[i];
+        Some(P2::new(
+            self.origin_in_robot[0] + h.distance_m * a.cos(),
+            self.origin_in_robot[1] + h.distance_m * a.sin(),
+        ))
+    }
+}
+
+/// What the robot senses at one instant.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Observation {
+    /// Ground-truth pose (for logging and the coordinate representation).
+    pub pose: Pose2,
+    /// The landmark each landmark ray sees first, or `None`, in ray order.
+    pub landmarks: Vec<Option<LandmarkId>>,
+    /// Distance along each landmark ray to the first wall, metres, or `None` beyond range.
+    pub landmark_distances_m: Vec<Option<f64>>,
+    /// The lidar scan.
+    pub scan: LidarScan,
+    /// Whether the chassis touches a wall.
+    pub contact: bool,
+}
+
+/// The sensors of one robot in one world, resolved to metres and radians.
+#[derive(Debug, Clone)]
+pub struct Sensors {
+    landmark_angles_rad: Vec<f64>,
+    landmark_range_m: f64,
+    lidar_angles_rad: Vec<f64>,
+    lidar_range_m: f64,
+    /// The sensor frame in the robot frame.
+    mount: Pose2,
+    /// Landmark of each wall, by wall index.
+    wall_landmarks: Vec<Option<LandmarkId>>,
+    /// The world's landmarks, for misreadings.
+    landmark_ids: Vec<LandmarkId>,
+    noise: SensorNoise,
+}
+
+impl Sensors {
+    /// Sensors for `robot` in `world`.
+    pub fn new(
+        config: &SensorConfig,
+        robot: &DiffDrive,
+        world: &World,
+        noise: SensorNoise,
+    ) -> Self {
+        let d = robot.size_m();
+        let n = config.lidar_rays;
+        Self {
+            landmark_angles_rad: config
+                .landmark_angles_deg
+                .iter()
+                .map(|a| a.to_radians())
+                .collect(),
+            landmark_range_m: config.landmark_range_d * d,
+            lidar_angles_rad: (0..n)
+                .map(|i| crate::geom::wrap_angle(2.0 * std::f64::consts::PI * i as f64 / n as f64))
+                .collect(),
+            lidar_range_m: config.lidar_range_d * d,
+            mount: Pose2::new(robot.sensor.x_m, robot.sensor.y_m, robot.sensor.yaw_rad),
+            wall_landmarks: world.walls.iter().map(|w| w.landmark).collect(),
+            landmark_ids: world.landmarks(),
+            noise,
+        }
+    }
+
+    /// Landmark ray directions relative to the heading, radians.
+    pub fn landmark_angles_rad(&self) -> &[f64] {
+        &self.landmark_angles_rad
+    }
+
+    /// Landmark ray range, metres.
+    pub fn landmark_range_m(&self) -> f64 {
+        self.landmark_range_m
+    }
+
+    /// Lidar range, metres.
+    pub fn lidar_range_m(&self) -> f64 {
+        self.lidar_range_m
+    }
+
+    /// Where the rays start, in the world, for a robot at `pose`.
+    pub fn origin_in_world(&self, pose: &Pose2) -> P2 {
+        pose.transform_point(&self.mount.position())
+    }
+
+    /// Casts the landmark rays: (landmark or none, distance or none) per ray.
+    pub fn landmark_scan<R: Rng + ?Sized>(
+        &self,
+        backend: &dyn Backend,
+        pose: &Pose2,
+        rng: &mut R,
+    ) -> (Vec<Option<LandmarkId>>, Vec<Option<f64>>) {
+        let origin = self.origin_in_world(pose);
+        let mut ids = Vec::with_capacity(self.landmark_angles_rad.len());
+        let mut dists = Vec::with_capacity(self.landmark_angles_rad.len());
+        for a in &self.landmark_angles_rad {
+            let th = pose.heading_rad + self.mount.heading_rad + a;
+            let hit =
+                backend.cast_ray(&origin, &V2::new(th.cos(), th.sin()), self.landmark_range_m);
+            let mut id = hit.and_then(|h| self.wall_landmarks.get(h.wall).copied().flatten());
+            if id.is_some()
+                && self.noise.misread_prob > 0.0
+                && rng.random_bool(self.noise.misread_prob)
+                && !self.landmark_ids.is_empty()
+            {
+                id = Some(self.landmark_ids[rng.random_range(0..self.landmark_ids.len())]);
+            }
+            ids.push(id);
+            dists.push(hit.map(|h| h.distance_m));
+        }
+        (ids, dists)
+    }
+
+    /// Casts the lidar rays.
+    pub fn lidar_scan<R: Rng + ?Sized>(
+        &self,
+        backend: &dyn Backend,
+        pose: &Pose2,
+        rng: &mut R,
+    ) -> LidarScan {
+        let origin = self.origin_in_world(pose);
+        let hits = self
+            .lidar_angles_rad
+            .iter()
+            .map(|a| {
+                let th = pose.heading_rad + self.mount.heading_rad + a;
+                let hit =
+                    backend.cast_ray(&origin, &V2::new(th.cos(), th.sin()), self.lidar_range_m)?;
+                if self.noise.dropout_prob > 0.0 && rng.random_bool(self.noise.dropout_prob) {
+                    return None;
+                }
+                let mut d = hit.distance_m;
+                if self.noise.range_sigma_m > 0.0 {
+                    d = (d + self.noise.range_sigma_m * crate::rng::standard_normal(rng))
+                        .clamp(0.0, self.lidar_range_m);
+                }
+                Some(LidarHit {
+                    distance_m: d,
+                    wall: hit.wall,
+                })
+            })
+            .collect();
+        LidarScan {
+            angles_rad: self
+                .lidar_angles_rad
+                .iter()
+                .map(|a| crate::geom::wrap_angle(a + self.mount.heading_rad))
+                .collect(),
+            hits,
+            origin_in_robot: [self.mount.x_m, self.mount.y_m],
+            range_m: self.lidar_range_m,
+        }
+    }
+
+    /// Everything the robot senses at its current pose.
+    pub fn observe<R: Rng + ?Sized>(&self, backend: &dyn Backend, rng: &mut R) -> Observation {
+        let pose = backend.pose();
+        let (landmarks, landmark_distances_m) = self.landmark_scan(backend, &pose, rng);
+        let scan = self.lidar_scan(backend, &pose, rng);
+        Observation {
+            pose,
+            landmarks,
+            landmark_distances_m,
+            scan,
+            contact: backend.in_contact(),
+        }
+    }
+}

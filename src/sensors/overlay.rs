@@ -1,0 +1,81 @@
+//! Pictures of what the robot senses: its footprint, the landmark rays in the colours they see,
+//! the lidar hits and the detected segments, as overlays for [`crate::world::render`].
+
+use super::{Observation, Sensors, detect_segments};
+use crate::geom::P2;
+use crate::robot::DiffDrive;
+use crate::world::render::Shape;
+use crate::world::{World, landmark_color};
+
+/// The robot at the observation's pose with its rays, hits and detected segments.
+pub fn robot_overlay(
+    robot: &DiffDrive,
+    sensors: &Sensors,
+    obs: &Observation,
+    world: &World,
+) -> Vec<Shape> {
+    let pose = obs.pose;
+    let mut shapes = Vec::new();
+    let origin = sensors.origin_in_world(&pose);
+    for (i, a) in sensors.landmark_angles_rad().iter().enumerate() {
+        let th = pose.heading_rad + a;
+        let len = obs.landmark_distances_m[i].unwrap_or(sensors.landmark_range_m());
+        let end = origin + crate::geom::V2::new(th.cos(), th.sin()) * len;
+        // As in the paper's Fig. 1, a ray that sees nothing is not drawn.
+        let Some(dist) = obs.landmark_distances_m[i] else {
+            continue;
+        };
+        let _ = dist;
+        let color = obs.landmarks[i].map_or_else(|| "#999999".to_owned(), landmark_color);
+        shapes.push(Shape::Polyline {
+            points: vec![origin, end],
+            color,
+            width_m: 0.02,
+            opacity: 0.9,
+        });
+    }
+    for i in 0..obs.scan.hits.len() {
+        if let Some(p) = obs.scan.point_in_robot(i) {
+            shapes.push(Shape::Dot {
+                center: pose.transform_point(&p),
+                radius_m: 0.025,
+                fill: "#d62728".into(),
+            });
+        }
+    }
+    for seg in detect_segments(&obs.scan) {
+        let (a, b) = seg.ends();
+        let color = world
+            .walls
+            .get(seg.wall)
+            .map_or_else(|| "#000000".to_owned(), |w| w.display_color());
+        shapes.push(Shape::Polyline {
+            points: vec![pose.transform_point(&a), pose.transform_point(&b)],
+            color,
+            width_m: 0.06,
+            opacity: 0.5,
+        });
+    }
+    shapes.extend(footprint_shape(robot, &pose, "#1f77b4"));
+    shapes
+}
+
+/// The robot's footprint and a heading mark at `pose`.
+pub fn footprint_shape(robot: &DiffDrive, pose: &crate::geom::Pose2, color: &str) -> Vec<Shape> {
+    let corners = robot.footprint.at(pose).corners();
+    let nose = pose.transform_point(&P2::new(robot.footprint.max_x_m, 0.0));
+    vec![
+        Shape::Polygon {
+            points: corners.to_vec(),
+            fill: color.to_owned(),
+            fill_opacity: 0.35,
+            stroke: color.to_owned(),
+        },
+        Shape::Polyline {
+            points: vec![pose.position(), nose],
+            color: color.to_owned(),
+            width_m: 0.02,
+            opacity: 1.0,
+        },
+    ]
+}

@@ -1,0 +1,207 @@
+//! Dynamics profiles: what makes one run noisier than another. The paper adds "a small amount of
+//! noise" to every action; studies of transfer to noisier dynamics turn these knobs.
+
+use crate::error::{Error, Result};
+use crate::sim::WheelCommand;
+use rand::Rng;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Noise on the sensors. Off in every built-in profile except `noisy`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct SensorNoise {
+    /// Standard deviation of Gaussian noise on lidar ranges, metres.
+    pub range_sigma_m: f64,
+    /// Probability that a lidar ray returns nothing.
+    pub dropout_prob: f64,
+    /// Probability that a landmark ray reports a wrong landmark (a random one of the world's).
+    pub misread_prob: f64,
+}
+
+/// Noise and imperfection of the robot's motion and sensing.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DynamicsProfile {
+    /// Name, for reports.
+    pub name: String,
+    /// Each action's translation is scaled by a factor drawn uniformly from 1 +- this.
+    pub translation_noise_frac: f64,
+    /// Each action's rotation is scaled by a factor drawn uniformly from 1 +- this.
+    pub rotation_noise_frac: f64,
+    /// Each action adds a rotation drawn uniformly from +- this, degrees (also to forward moves).
+    pub heading_jitter_deg: f64,
+    /// Each wheel's speed is scaled by its own factor drawn uniformly from 1 +- this per action:
+    /// wheel slip and uneven floors, which curve a straight drive.
+    pub wheel_slip_frac: f64,
+    /// Time constant of the motors' first-order response to a new speed target, seconds (0: the
+    /// wheels reach the target at once).
+    pub motor_time_constant_s: f64,
+    /// Sensor noise.
+    pub sensor: SensorNoise,
+}
+
+impl Default for DynamicsProfile {
+    fn default() -> Self {
+        Self::paper()
+    }
+}
+
+impl DynamicsProfile {
+    /// Names of the built-in profiles.
+    pub const BUILTIN: [&'static str; 3] = ["ideal", "paper", "noisy"];
+
+    /// No noise at all: the test profile.
+    pub fn ideal() -> Self {
+        Self {
+            name: "ideal".into(),
+            translation_noise_frac: 0.0,
+            rotation_noise_frac: 0.0,
+            heading_jitter_deg: 0.0,
+            wheel_slip_frac: 0.0,
+            motor_time_constant_s: 0.0,
+            sensor: SensorNoise::default(),
+        }
+    }
+
+    /// The paper's "small amount of noise on all actions": +-10 % on translation and rotation and
+    /// a heading jitter of +-1 degree per action.
+    pub fn paper() -> Self {
+        Self {
+            name: "paper".into(),
+            translation_noise_frac: 0.1,
+            rotation_noise_frac: 0.1,
+            heading_jitter_deg: 1.0,
+            ..Self::ideal()
+        }
+    }
+
+    /// Beyond the paper: three times the action noise, wheel slip, a lagging motor and noisy
+    /// sensors.
+    pub fn noisy() -> Self {
+        Self {
+            name: "noisy".into(),
+            translation_noise_frac: 0.3,
+            rotation_noise_frac: 0.3,
+            heading_jitter_deg: 3.0,
+            wheel_slip_frac: 0.1,
+            motor_time_constant_s: 0.05,
+            sensor: SensorNoise {
+                range_sigma_m: 0.01,
+                dropout_prob: 0.02,
+                misread_prob: 0.01,
+            },
+        }
+    }
+
+    /// A built-in profile by name, or a TOML file with the fields of this struct (missing fields
+    /// take the `paper` values).
+    pub fn resolve(name_or_path: &str) -> Result<Self> {
+        match name_or_path {
+            "ideal" => Ok(Self::ideal()),
+            "paper" => Ok(Self::paper()),
+            "noisy" => Ok(Self::noisy()),
+            other if other.ends_with(".toml") => Self::load(Path::new(other)),
+            other => Err(Error::usage(
+                "--dynamics",
+                format!(
+                    "unknown profile {other:?}; expected one of {} or a .toml file",
+                    Self::BUILTIN.join(", ")
+                ),
+            )),
+        }
+    }
+
+    /// Reads a profile from a TOML file.
+    pub fn load(path: &Path) -> Result<Self> {
+        let text = crate::error::read_to_string(path)?;
+        let mut p: Self = toml::from_str(&text)
+            .map_err(|e| Error::invalid(path, "-", e.message().trim().to_owned()))?;
+        if p.name.is_empty() || p.name == "paper" {
+            p.name = path
+                .file_stem()
+                .map_or_else(|| "custom".into(), |s| s.to_string_lossy().into_owned());
+        }
+        p.validate(&path.display().to_string())?;
+        Ok(p)
+    }
+
+    /// Checks every field's range; `source` names the file or option for the message.
+    pub fn validate(&self, source: &str) -> Result<()> {
+        let fields = [
+            ("translation_noise_frac", self.translation_noise_frac, 1.0),
+            ("rotation_noise_frac", self.rotation_noise_frac, 1.0),
+            ("heading_jitter_deg", self.heading_jitter_deg, 180.0),
+            ("wheel_slip_frac", self.wheel_slip_frac, 1.0),
+            ("motor_time_constant_s", self.motor_time_constant_s, 10.0),
+            ("sensor.range_sigma_m", self.sensor.range_sigma_m, 10.0),
+            ("sensor.dropout_prob", self.sensor.dropout_prob, 1.0),
+            ("sensor.misread_prob", self.sensor.misread_prob, 1.0),
+        ];
+        for (field, v, max) in fields {
+            if !(v.is_finite() && (0.0..=max).contains(&v)) {
+                return Err(Error::invalid(
+                    source,
+                    field,
+                    format!("{v} is out of range; expected a value in [0, {max}]"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Applies action noise to nominal body speeds over a control period of `period_s`.
+    pub fn perturb_body_speeds<R: Rng + ?Sized>(
+        &self,
+        v_mps: f64,
+        omega_radps: f64,
+        period_s: f64,
+        rng: &mut R,
+    ) -> (f64, f64) {
+        let v = v_mps * (1.0 + symmetric(rng, self.translation_noise_frac));
+        let w = omega_radps * (1.0 + symmetric(rng, self.rotation_noise_frac))
+            + symmetric(rng, self.heading_jitter_deg.to_radians()) / period_s;
+        (v, w)
+    }
+
+    /// Applies wheel slip to wheel speed targets.
+    pub fn perturb_wheels<R: Rng + ?Sized>(
+        &self,
+        left: f64,
+        right: f64,
+        rng: &mut R,
+    ) -> (f64, f64) {
+        (
+            left * (1.0 + symmetric(rng, self.wheel_slip_frac)),
+            right * (1.0 + symmetric(rng, self.wheel_slip_frac)),
+        )
+    }
+
+    /// The wheel speeds after one substep of `dt_s` of first-order motor response towards `target`.
+    pub fn motor_response(
+        &self,
+        now: &WheelCommand,
+        target: &WheelCommand,
+        dt_s: f64,
+    ) -> WheelCommand {
+        if self.motor_time_constant_s <= 0.0 {
+            return *target;
+        }
+        // Exact discretisation of dw/dt = (target - w) / tau over one substep.
+        let k = 1.0 - (-dt_s / self.motor_time_constant_s).exp();
+        WheelCommand {
+            left_radps: now.left_radps + k * (target.left_radps - now.left_radps),
+            right_radps: now.right_radps + k * (target.right_radps - now.right_radps),
+        }
+    }
+}
+
+/// A draw from U(-half_width, +half_width); no draw at all when the width is zero, so that the
+/// ideal profile consumes no randomness and its runs do not depend on the seed.
+pub fn symmetric<R: Rng + ?Sized>(rng: &mut R, half_width: f64) -> f64 {
+    if half_width > 0.0 {
+        rng.random_range(-half_width..=half_width)
+    } else {
+        0.0
+    }
+}

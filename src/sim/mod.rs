@@ -1,0 +1,317 @@
+//! Simulation backends behind one interface, and the driver that turns the paper's basic actions
+//! into wheel commands for one control period.
+//!
+//! A [`Backend`] owns mechanics only: it is reset to a pose, stepped with wheel speeds for one
+//! physics substep, reports the pose and wall contact, and answers ray casts. The [`Simulator`]
+//! owns what every backend shares: the [`ActionSpec`], the [`DynamicsProfile`] (noise, slip, motor
+//! lag) and the substep loop, so that backends differ in physics and nothing else.
+
+pub mod dynamics;
+pub mod planar;
+pub mod reference;
+
+pub use dynamics::{DynamicsProfile, SensorNoise};
+
+use crate::error::{Error, Result};
+use crate::geom::{P2, Pose2, V2};
+use crate::robot::DiffDrive;
+use crate::world::{RayHit, World};
+use rand::Rng;
+use serde::{Deserialize, Serialize};
+
+/// The paper's three basic actions. There is no built-in collision avoidance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BasicAction {
+    /// Drive forward.
+    Forward,
+    /// Turn counter-clockwise, with a small forward movement.
+    Left,
+    /// Turn clockwise, with a small forward movement.
+    Right,
+}
+
+impl BasicAction {
+    /// All actions in index order (the learner's action indices).
+    pub const ALL: [BasicAction; 3] = [BasicAction::Forward, BasicAction::Left, BasicAction::Right];
+
+    /// Lower-case name, as in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            BasicAction::Forward => "forward",
+            BasicAction::Left => "left",
+            BasicAction::Right => "right",
+        }
+    }
+}
+
+/// Wheel angular speed targets, rad/s (positive drives the robot forward).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct WheelCommand {
+    /// Left wheel, rad/s.
+    pub left_radps: f64,
+    /// Right wheel, rad/s.
+    pub right_radps: f64,
+}
+
+/// What the basic actions do, in the paper's units of robot size d. Defaults from the paper's
+/// description: a forward action moves 0.25 d, a turn rotates 10 degrees and moves 0.1 d forward,
+/// each within a control period of 0.25 s.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ActionSpec {
+    /// Forward distance of a forward action, in robot sizes d.
+    pub forward_d: f64,
+    /// Rotation of a turn, degrees.
+    pub turn_deg: f64,
+    /// Forward distance of a turn, in robot sizes d.
+    pub turn_forward_d: f64,
+    /// Duration of one basic action, seconds.
+    pub control_period_s: f64,
+    /// Physics substep, seconds.
+    pub physics_dt_s: f64,
+}
+
+impl Default for ActionSpec {
+    fn default() -> Self {
+        Self {
+            forward_d: 0.25,
+            turn_deg: 10.0,
+            turn_forward_d: 0.1,
+            control_period_s: 0.25,
+            physics_dt_s: 0.005,
+        }
+    }
+}
+
+impl ActionSpec {
+    /// Checks the values; `source` names where they came from for the message.
+    pub fn validate(&self, source: &str) -> Result<()> {
+        let check = |ok: bool, field: &str, v: f64, what: &str| {
+            if ok {
+                Ok(())
+            } else {
+                Err(Error::invalid(
+                    source,
+                    field,
+                    format!("{v} is out of range; expected {what}"),
+                ))
+            }
+        };
+        check(
+            self.forward_d.is_finite() && self.forward_d >= 0.0,
+            "forward_d",
+            self.forward_d,
+            "a distance >= 0 in robot sizes",
+        )?;
+        check(
+            self.turn_deg.is_finite() && self.turn_deg.abs() <= 180.0,
+            "turn_deg",
+            self.turn_deg,
+            "degrees in [-180, 180]",
+        )?;
+        check(
+            self.turn_forward_d.is_finite() && self.turn_forward_d >= 0.0,
+            "turn_forward_d",
+            self.turn_forward_d,
+            "a distance >= 0 in robot sizes",
+        )?;
+        check(
+            self.control_period_s.is_finite() && self.control_period_s > 0.0,
+            "control_period_s",
+            self.control_period_s,
+            "seconds > 0",
+        )?;
+        check(
+            self.physics_dt_s.is_finite()
+                && self.physics_dt_s > 0.0
+                && self.physics_dt_s <= self.control_period_s,
+            "physics_dt_s",
+            self.physics_dt_s,
+            "seconds > 0 and at most control_period_s",
+        )
+    }
+
+    /// Physics substeps per basic action.
+    pub fn substeps(&self) -> usize {
+        ((self.control_period_s / self.physics_dt_s).round() as usize).max(1)
+    }
+
+    /// Nominal body speeds (forward m/s, counter-clockwise rad/s) of an action for a robot of
+    /// size `size_m`.
+    pub fn body_speeds(&self, action: BasicAction, size_m: f64) -> (f64, f64) {
+        let t = self.control_period_s;
+        let turn = self.turn_deg.to_radians() / t;
+        match action {
+            BasicAction::Forward => (self.forward_d * size_m / t, 0.0),
+            BasicAction::Left => (self.turn_forward_d * size_m / t, turn),
+            BasicAction::Right => (self.turn_forward_d * size_m / t, -turn),
+        }
+    }
+}
+
+/// A physics engine (or an analytic model) that can move a differential-drive robot among walls.
+pub trait Backend {
+    /// Short name: `planar`, `reference`, ...
+    fn name(&self) -> &'static str;
+    /// Places the robot at rest at `pose` and forgets all contact.
+    fn reset(&mut self, pose: Pose2);
+    /// Advances time by one substep of `dt_s` with the wheels turning at `wheels`.
+    fn step(&mut self, wheels: &WheelCommand, dt_s: f64);
+    /// The robot's pose (the robot frame of [`DiffDrive`]).
+    fn pose(&self) -> Pose2;
+    /// Whether the robot's chassis touches a wall now.
+    fn in_contact(&self) -> bool;
+    /// The first wall on the ray from `origin` (world frame) along unit `dir` within `max_range_m`.
+    /// The robot itself is never hit.
+    fn cast_ray(&self, origin: &P2, dir: &V2, max_range_m: f64) -> Option<RayHit>;
+}
+
+/// Which backend to build.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BackendKind {
+    /// rapier2d: the robot as a rigid body among static wall colliders.
+    Planar,
+    /// Analytic unicycle and exact geometry: the test oracle.
+    Reference,
+}
+
+impl BackendKind {
+    /// Lower-case name.
+    pub fn name(self) -> &'static str {
+        match self {
+            BackendKind::Planar => "planar",
+            BackendKind::Reference => "reference",
+        }
+    }
+
+    /// Builds the backend for a world and robot, with the robot at the world's first start.
+    pub fn build(self, world: &World, robot: &DiffDrive) -> Box<dyn Backend> {
+        match self {
+            BackendKind::Planar => Box::new(planar::PlanarBackend::new(world, robot)),
+            BackendKind::Reference => Box::new(reference::ReferenceBackend::new(world, robot)),
+        }
+    }
+}
+
+/// What happened during one basic action.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ActionOutcome {
+    /// Pose at the end of the action.
+    pub pose: Pose2,
+    /// Whether the chassis touched a wall. The action then ended early, at the first substep in
+    /// contact: the bumper stops the motors, as on a real robot.
+    pub contact: bool,
+    /// Substeps that were run.
+    pub substeps: usize,
+    /// Simulated time of the action, seconds.
+    pub duration_s: f64,
+}
+
+/// A backend with the robot, the action spec and the dynamics profile: runs basic actions.
+pub struct Simulator {
+    backend: Box<dyn Backend>,
+    robot: DiffDrive,
+    actions: ActionSpec,
+    dynamics: DynamicsProfile,
+    /// Wheel speeds the motors actually deliver; they lag behind the command (motor response).
+    wheels_now: WheelCommand,
+    time_s: f64,
+}
+
+impl Simulator {
+    /// A simulator over a backend; the robot starts at rest wherever the backend put it.
+    pub fn new(
+        backend: Box<dyn Backend>,
+        robot: DiffDrive,
+        actions: ActionSpec,
+        dynamics: DynamicsProfile,
+    ) -> Self {
+        Self {
+            backend,
+            robot,
+            actions,
+            dynamics,
+            wheels_now: WheelCommand::default(),
+            time_s: 0.0,
+        }
+    }
+
+    /// The backend, for sensing.
+    pub fn backend(&self) -> &dyn Backend {
+        self.backend.as_ref()
+    }
+
+    /// The robot.
+    pub fn robot(&self) -> &DiffDrive {
+        &self.robot
+    }
+
+    /// The action spec.
+    pub fn actions(&self) -> &ActionSpec {
+        &self.actions
+    }
+
+    /// The dynamics profile.
+    pub fn dynamics(&self) -> &DynamicsProfile {
+        &self.dynamics
+    }
+
+    /// Simulated time since the last reset, seconds.
+    pub fn time_s(&self) -> f64 {
+        self.time_s
+    }
+
+    /// The robot's pose.
+    pub fn pose(&self) -> Pose2 {
+        self.backend.pose()
+    }
+
+    /// Puts the robot at rest at `pose`.
+    pub fn reset(&mut self, pose: Pose2) {
+        self.backend.reset(pose);
+        self.wheels_now = WheelCommand::default();
+        self.time_s = 0.0;
+    }
+
+    /// Runs one basic action for one control period. Noise is drawn from `rng` (the run's
+    /// simulation stream), so the same seed gives the same motion.
+    pub fn act<R: Rng + ?Sized>(&mut self, action: BasicAction, rng: &mut R) -> ActionOutcome {
+        let (v, w) = self.actions.body_speeds(action, self.robot.size_m());
+        let (v, w) = self
+            .dynamics
+            .perturb_body_speeds(v, w, self.actions.control_period_s, rng);
+        let (l, r) = self.robot.wheel_speeds(v, w);
+        let (l, r) = self.dynamics.perturb_wheels(l, r, rng);
+        let target = WheelCommand {
+            left_radps: l,
+            right_radps: r,
+        };
+        self.run(&target, self.actions.substeps())
+    }
+
+    /// Drives with wheel targets for `substeps` physics substeps, stopping at the first contact.
+    pub fn run(&mut self, target: &WheelCommand, substeps: usize) -> ActionOutcome {
+        let dt = self.actions.physics_dt_s;
+        let mut contact = false;
+        let mut done = 0;
+        for _ in 0..substeps {
+            self.wheels_now = self.dynamics.motor_response(&self.wheels_now, target, dt);
+            self.backend.step(&self.wheels_now, dt);
+            self.time_s += dt;
+            done += 1;
+            if self.backend.in_contact() {
+                contact = true;
+                self.wheels_now = WheelCommand::default();
+                break;
+            }
+        }
+        ActionOutcome {
+            pose: self.backend.pose(),
+            contact,
+            substeps: done,
+            duration_s: done as f64 * dt,
+        }
+    }
+}

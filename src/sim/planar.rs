@@ -1,0 +1,229 @@
+//! The planar backend: rapier2d seen from above. The robot is one dynamic rigid body with its
+//! footprint as collider; walls are static segment colliders. Wheel speeds become body velocities
+//! through the differential drive's forward kinematics, and rapier's solver keeps the robot out of
+//! the walls. Wall contact comes from rapier's collision events.
+//!
+//! This is the only file that imports rapier2d; rapier's glam types stop at its edge.
+
+use super::{Backend, WheelCommand};
+use crate::geom::{P2, Pose2, V2};
+use crate::robot::DiffDrive;
+use crate::world::{RayHit, World};
+use rapier2d::prelude::*;
+use std::sync::Mutex;
+
+/// Marks the robot's collider in `user_data`; walls carry their wall index.
+const ROBOT_TAG: u128 = u128::MAX;
+
+/// The chassis counts as touching a wall when a contact point is at most this far apart, metres.
+/// rapier reports contacts up to its prediction distance (2 cm) before the shapes touch; this is
+/// the gap a real bumper switch would close.
+pub const CONTACT_DISTANCE_M: f64 = 1e-3;
+
+/// Counts the robot's wall contacts from rapier's Started/Stopped events.
+struct ContactCounter {
+    robot: ColliderHandle,
+    /// Net number of wall colliders the robot touches (Started minus Stopped).
+    touching: Mutex<i64>,
+}
+
+impl EventHandler for ContactCounter {
+    fn handle_collision_event(
+        &self,
+        _bodies: &RigidBodySet,
+        _colliders: &ColliderSet,
+        event: CollisionEvent,
+        _contact_pair: Option<&ContactPair>,
+    ) {
+        let (h1, h2) = (event.collider1(), event.collider2());
+        if h1 != self.robot && h2 != self.robot {
+            return;
+        }
+        if let Ok(mut n) = self.touching.lock() {
+            *n += if event.started() { 1 } else { -1 };
+        }
+    }
+
+    fn handle_contact_force_event(
+        &self,
+        _dt: Real,
+        _bodies: &RigidBodySet,
+        _colliders: &ColliderSet,
+        _contact_pair: &ContactPair,
+        _total_force_magnitude: Real,
+    ) {
+    }
+
+    fn handle_soft_body_tear_event(&self, _soft_bodies: &SoftBodySet, _event: &SoftBodyTearEvent) {}
+}
+
+/// rapier2d backend.
+pub struct PlanarBackend {
+    world: PhysicsWorld,
+    robot_body: RigidBodyHandle,
+    contacts: ContactCounter,
+    robot: DiffDrive,
+}
+
+impl PlanarBackend {
+    /// Builds the rapier2d scene for a world and robot, with the robot at the world's first start.
+    pub fn new(world: &World, robot: &DiffDrive) -> Self {
+        let mut pw = PhysicsWorld::new();
+        // With contact recycling, manifold distances go stale while bodies touch; contact is
+        // judged by those distances, so they must be fresh every step.
+        pw.integration_parameters.contact_recycling = false;
+        // Seen from above: no gravity.
+        pw.gravity = Vector::ZERO;
+        for (i, w) in world.walls.iter().enumerate() {
+            let (a, b) = (w.segment.a, w.segment.b);
+            pw.colliders.insert(
+                ColliderBuilder::segment(
+                    Vector::new(a.x as Real, a.y as Real),
+                    Vector::new(b.x as Real, b.y as Real),
+                )
+                .user_data(i as u128),
+            );
+        }
+        let fp = robot.footprint;
+        let c = fp.center_in_robot();
+        // The centre of mass is put at the robot origin (the axle midpoint): rapier integrates the
+        // velocity of the centre of mass, and the differential drive's kinematics hold for the axle.
+        let (l, wd) = (fp.length_m(), fp.width_m());
+        let m = robot.mass_kg.max(1e-3);
+        let inertia = m * (l * l + wd * wd) / 12.0 + m * c.coords.norm_squared();
+        let body = RigidBodyBuilder::dynamic()
+            .can_sleep(false)
+            .additional_mass_properties(MassProperties::new(
+                Vector::ZERO,
+                m as Real,
+                inertia as Real,
+            ))
+            .build();
+        let robot_body = pw.bodies.insert(body);
+        let collider = ColliderBuilder::cuboid((0.5 * l) as Real, (0.5 * wd) as Real)
+            .translation(Vector::new(c.x as Real, c.y as Real))
+            .density(0.0)
+            .friction(0.0)
+            .user_data(ROBOT_TAG)
+            .active_events(ActiveEvents::COLLISION_EVENTS);
+        let robot_collider = pw
+            .colliders
+            .insert_with_parent(collider, robot_body, &mut pw.bodies);
+        let mut me = Self {
+            world: pw,
+            robot_body,
+            contacts: ContactCounter {
+                robot: robot_collider,
+                touching: Mutex::new(0),
+            },
+            robot: robot.clone(),
+        };
+        let start = world
+            .starts
+            .first()
+            .copied()
+            .unwrap_or(Pose2::new(0.0, 0.0, 0.0));
+        me.reset(start);
+        me
+    }
+}
+
+impl Backend for PlanarBackend {
+    fn name(&self) -> &'static str {
+        "planar"
+    }
+
+    fn reset(&mut self, pose: Pose2) {
+        if let Some(rb) = self.world.bodies.get_mut(self.robot_body) {
+            rb.set_position(
+                Pose::new(
+                    Vector::new(pose.x_m as Real, pose.y_m as Real),
+                    pose.heading_rad as Real,
+                ),
+                true,
+            );
+            rb.set_linvel(Vector::ZERO, true);
+            rb.set_angvel(0.0, true);
+        }
+        // A teleport must not look like a collision event: refresh contacts without the event
+        // handler (this also fills the broad phase that ray casts need before the first step),
+        // then count the wall contacts at the new pose from the contact graph.
+        self.world.detect_collisions(&(), &());
+        let touching = self
+            .world
+            .narrow_phase
+            .contact_pairs_with(self.contacts.robot)
+            .filter(|p| p.has_any_active_contact())
+            .count() as i64;
+        if let Ok(mut n) = self.contacts.touching.lock() {
+            *n = touching;
+        }
+    }
+
+    fn step(&mut self, wheels: &WheelCommand, dt_s: f64) {
+        let (v, w) = self
+            .robot
+            .body_speeds(wheels.left_radps, wheels.right_radps);
+        if let Some(rb) = self.world.bodies.get_mut(self.robot_body) {
+            let th = rb.rotation().angle() as f64;
+            // The heading at mid-step makes rapier's first-order position update follow the
+            // unicycle's arc to second order.
+            let mid = th + 0.5 * w * dt_s;
+            rb.set_linvel(
+                Vector::new((v * mid.cos()) as Real, (v * mid.sin()) as Real),
+                true,
+            );
+            rb.set_angvel(w as Real, true);
+        }
+        self.world.integration_parameters.dt = dt_s as Real;
+        self.world.step_with_events(&(), &self.contacts);
+    }
+
+    fn pose(&self) -> Pose2 {
+        match self.world.bodies.get(self.robot_body) {
+            Some(rb) => {
+                let t = rb.translation();
+                Pose2::new(t.x as f64, t.y as f64, rb.rotation().angle() as f64)
+            }
+            None => Pose2::new(f64::NAN, f64::NAN, f64::NAN),
+        }
+    }
+
+    /// The collision events say whether any wall is within rapier's prediction distance (cheap,
+    /// and nothing else is looked at when none is); the contact manifolds then say whether a point
+    /// is within [`CONTACT_DISTANCE_M`].
+    fn in_contact(&self) -> bool {
+        let near = self
+            .contacts
+            .touching
+            .lock()
+            .map(|n| *n > 0)
+            .unwrap_or(false);
+        near && self
+            .world
+            .narrow_phase
+            .contact_pairs_with(self.contacts.robot)
+            .flat_map(|p| p.manifolds())
+            .flat_map(|m| m.points.iter())
+            .any(|pt| f64::from(pt.dist) <= CONTACT_DISTANCE_M)
+    }
+
+    fn cast_ray(&self, origin: &P2, dir: &V2, max_range_m: f64) -> Option<RayHit> {
+        let qp = self.world.broad_phase.as_query_pipeline(
+            self.world.narrow_phase.query_dispatcher(),
+            &self.world.bodies,
+            &self.world.colliders,
+            QueryFilter::only_fixed(),
+        );
+        let ray = Ray::new(
+            Vector::new(origin.x as Real, origin.y as Real),
+            Vector::new(dir.x as Real, dir.y as Real),
+        );
+        let (h, toi) = qp.cast_ray(&ray, max_range_m as Real, true)?;
+        let wall = self.world.colliders.get(h)?.user_data;
+        (wall != ROBOT_TAG).then_some(RayHit {
+            distance_m: toi as f64,
+            wall: wall as usize,
+        })
+    }
+}

@@ -1,0 +1,95 @@
+//! The reference backend: an analytic unicycle with exact ray/segment geometry. No physics engine,
+//! no floating-point single precision: it is the oracle the physics backends are tested against.
+
+use super::{Backend, WheelCommand};
+use crate::geom::{OrientedBox, P2, Pose2, V2, wrap_angle};
+use crate::robot::{DiffDrive, Footprint};
+use crate::world::{RayHit, World};
+
+/// Analytic differential drive among exact wall segments.
+pub struct ReferenceBackend {
+    world: World,
+    robot: DiffDrive,
+    pose: Pose2,
+    contact: bool,
+}
+
+impl ReferenceBackend {
+    /// A backend with the robot at the world's first start.
+    pub fn new(world: &World, robot: &DiffDrive) -> Self {
+        let pose = world
+            .starts
+            .first()
+            .copied()
+            .unwrap_or(Pose2::new(0.0, 0.0, 0.0));
+        Self {
+            world: world.clone(),
+            robot: robot.clone(),
+            pose,
+            contact: false,
+        }
+    }
+
+    fn touches_wall(&self, footprint: &Footprint, pose: &Pose2) -> bool {
+        let b: OrientedBox = footprint.at(pose);
+        self.world
+            .walls
+            .iter()
+            .any(|w| b.intersects_segment(&w.segment))
+    }
+}
+
+/// Exact integration of a unicycle moving at `v_mps` and `omega_radps` for `dt_s`: along a circular
+/// arc, or a straight line when the rotation is negligible.
+pub fn integrate_unicycle(pose: &Pose2, v_mps: f64, omega_radps: f64, dt_s: f64) -> Pose2 {
+    let th = pose.heading_rad;
+    let dth = omega_radps * dt_s;
+    let (dx, dy) = if dth.abs() < 1e-12 {
+        (v_mps * dt_s * th.cos(), v_mps * dt_s * th.sin())
+    } else {
+        let r = v_mps / omega_radps;
+        (
+            r * ((th + dth).sin() - th.sin()),
+            -r * ((th + dth).cos() - th.cos()),
+        )
+    };
+    Pose2::new(pose.x_m + dx, pose.y_m + dy, wrap_angle(th + dth))
+}
+
+impl Backend for ReferenceBackend {
+    fn name(&self) -> &'static str {
+        "reference"
+    }
+
+    fn reset(&mut self, pose: Pose2) {
+        self.pose = pose;
+        self.contact = false;
+    }
+
+    /// A substep whose motion would make the chassis touch a wall is not taken: the robot stays at
+    /// its last free pose and reports contact. So the reference never penetrates a wall.
+    fn step(&mut self, wheels: &WheelCommand, dt_s: f64) {
+        let (v, w) = self
+            .robot
+            .body_speeds(wheels.left_radps, wheels.right_radps);
+        let next = integrate_unicycle(&self.pose, v, w, dt_s);
+        if self.touches_wall(&self.robot.footprint, &next) {
+            self.contact = true;
+        } else {
+            self.pose = next;
+            self.contact = false;
+        }
+    }
+
+    fn pose(&self) -> Pose2 {
+        self.pose
+    }
+
+    fn in_contact(&self) -> bool {
+        self.contact
+    }
+
+    fn cast_ray(&self, origin: &P2, dir: &V2, max_range_m: f64) -> Option<RayHit> {
+        self.world.cast_ray(origin, dir, max_range_m)
+    }
+}

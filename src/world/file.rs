@@ -1,0 +1,466 @@
+//! `worlds/*.toml`: the hand-written world format, its validation and its writer.
+//!
+//! ```toml
+//! name = "office"
+//! description = "The paper's Fig. 1"
+//! wall_height_m = 0.5        # for the 3D extrusion (default 0.5)
+//! wall_thickness_m = 0.05    # for the 3D extrusion (default 0.05)
+//! robot_radius_m = 0.1       # starts must be at least this far from every wall (default 0.1)
+//!
+//! [goal]                     # a disc ...
+//! center = [14.4, 4.0]
+//! radius_m = 0.4
+//! # polygon = [[0, 0], [1, 0], [1, 1]]   # ... or a polygon
+//!
+//! [[walls]]
+//! a = [0.0, 0.0]
+//! b = [12.0, 0.0]
+//! landmark = 0               # optional; each id is one unique colour
+//! color = "#e6194b"          # optional display colour
+//!
+//! [[starts]]
+//! x = 1.5
+//! y = 0.6
+//! heading_deg = 0.0
+//! ```
+
+use super::{Goal, LandmarkId, Wall, World};
+use crate::error::{Error, Result};
+use crate::geom::{P2, Pose2, Segment2, polygon_area};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// Default wall height for the 3D extrusion, metres.
+pub const DEFAULT_WALL_HEIGHT_M: f64 = 0.5;
+/// Default wall thickness for the 3D extrusion, metres.
+pub const DEFAULT_WALL_THICKNESS_M: f64 = 0.05;
+/// Default robot radius that start poses are checked against, metres.
+pub const DEFAULT_ROBOT_RADIUS_M: f64 = 0.1;
+/// Walls shorter than this are rejected as zero-length, metres.
+pub const MIN_WALL_LENGTH_M: f64 = 1e-6;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct WorldFile {
+    name: String,
+    #[serde(default)]
+    description: String,
+    #[serde(default = "default_wall_height")]
+    wall_height_m: f64,
+    #[serde(default = "default_wall_thickness")]
+    wall_thickness_m: f64,
+    #[serde(default = "default_robot_radius")]
+    robot_radius_m: f64,
+    goal: Option<GoalFile>,
+    #[serde(default)]
+    walls: Vec<WallFile>,
+    #[serde(default)]
+    starts: Vec<StartFile>,
+}
+
+fn default_wall_height() -> f64 {
+    DEFAULT_WALL_HEIGHT_M
+}
+fn default_wall_thickness() -> f64 {
+    DEFAULT_WALL_THICKNESS_M
+}
+fn default_robot_radius() -> f64 {
+    DEFAULT_ROBOT_RADIUS_M
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct WallFile {
+    a: [f64; 2],
+    b: [f64; 2],
+    landmark: Option<LandmarkId>,
+    color: Option<String>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StartFile {
+    x: f64,
+    y: f64,
+    heading_deg: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct GoalFile {
+    center: Option<[f64; 2]>,
+    radius_m: Option<f64>,
+    polygon: Option<Vec<[f64; 2]>>,
+}
+
+/// Reads and validates a world file.
+pub fn load(path: &Path) -> Result<World> {
+    let text = crate::error::read_to_string(path)?;
+    parse(&text, path)
+}
+
+/// Parses and validates a world from TOML text; `path` is used in messages only.
+pub fn parse(text: &str, path: &Path) -> Result<World> {
+    let file: WorldFile = toml::from_str(text).map_err(|e| {
+        let (location, hint) = match e.span() {
+            Some(span) => locate(text, span.start),
+            None => ("-".to_owned(), String::new()),
+        };
+        Error::invalid(path, location, format!("{}{hint}", e.message().trim()))
+    })?;
+    validate(file, path)
+}
+
+/// Names the item (`walls[3]`, `goal`, ...) and the line and column of a byte offset, for TOML
+/// errors that only come with a span.
+fn locate(text: &str, offset: usize) -> (String, String) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+    let mut counts: BTreeMap<String, usize> = BTreeMap::new();
+    let mut item = String::from("top level");
+    // The offset's own line counts: for a missing field the span is the table's header itself.
+    let line_end = text[before.len()..]
+        .find('\n')
+        .map_or(text.len(), |i| before.len() + i);
+    for l in text[..line_end].lines() {
+        // Headers may carry a comment: `[[walls]]  # the north wall`.
+        let t = l.split('#').next().unwrap_or("").trim();
+        if let Some(name) = t.strip_prefix("[[").and_then(|r| r.strip_suffix("]]")) {
+            let n = counts.entry(name.trim().to_owned()).or_insert(0);
+            item = format!("{}[{}]", name.trim(), *n);
+            *n += 1;
+        } else if let Some(name) = t.strip_prefix('[').and_then(|r| r.strip_suffix(']')) {
+            item = name.trim().to_owned();
+        }
+    }
+    (item, format!(" (line {line}, column {column})"))
+}
+
+fn finite2(v: [f64; 2], path: &Path, location: &str) -> Result<P2> {
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(P2::new(v[0], v[1]))
+    } else {
+        Err(Error::invalid(
+            path,
+            location,
+            format!("{v:?} is not a finite point; expected [x, y] in metres"),
+        ))
+    }
+}
+
+fn finite(v: f64, path: &Path, location: &str, what: &str) -> Result<f64> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(Error::invalid(
+            path,
+            location,
+            format!("{v} is not finite; expected {what}"),
+        ))
+    }
+}
+
+fn positive(v: f64, path: &Path, location: &str, what: &str) -> Result<f64> {
+    let v = finite(v, path, location, what)?;
+    if v > 0.0 {
+        Ok(v)
+    } else {
+        Err(Error::invalid(
+            path,
+            location,
+            format!("{v} is not positive; expected {what}"),
+        ))
+    }
+}
+
+fn validate(file: WorldFile, path: &Path) -> Result<World> {
+    let wall_height_m = positive(
+        file.wall_height_m,
+        path,
+        "wall_height_m",
+        "a height in metres",
+    )?;
+    let wall_thickness_m = positive(
+        file.wall_thickness_m,
+        path,
+        "wall_thickness_m",
+        "a thickness in metres",
+    )?;
+    let robot_radius_m = positive(
+        file.robot_radius_m,
+        path,
+        "robot_radius_m",
+        "a radius in metres",
+    )?;
+    if file.name.trim().is_empty() {
+        return Err(Error::invalid(path, "name", "empty; expected a name"));
+    }
+
+    if file.walls.is_empty() {
+        return Err(Error::invalid(
+            path,
+            "walls",
+            "no walls; expected at least one [[walls]] with a and b",
+        ));
+    }
+    let mut walls = Vec::with_capacity(file.walls.len());
+    let mut landmark_owner: BTreeMap<LandmarkId, usize> = BTreeMap::new();
+    for (i, w) in file.walls.iter().enumerate() {
+        let a = finite2(w.a, path, &format!("walls[{i}].a"))?;
+        let b = finite2(w.b, path, &format!("walls[{i}].b"))?;
+        if (b - a).norm() < MIN_WALL_LENGTH_M {
+            return Err(Error::invalid(
+                path,
+                format!("walls[{i}].b"),
+                format!(
+                    "wall has zero length (a == b == {:?}); expected two distinct ends",
+                    w.a
+                ),
+            ));
+        }
+        if let Some(id) = w.landmark
+            && let Some(first) = landmark_owner.insert(id, i)
+        {
+            return Err(Error::invalid(
+                path,
+                format!("walls[{i}].landmark"),
+                format!(
+                    "landmark {id} is already used by walls[{first}]; expected each landmark id on one wall only"
+                ),
+            ));
+        }
+        if let Some(c) = &w.color
+            && !is_hex_color(c)
+        {
+            return Err(Error::invalid(
+                path,
+                format!("walls[{i}].color"),
+                format!("{c:?} is not a colour; expected \"#rrggbb\""),
+            ));
+        }
+        walls.push(Wall {
+            segment: Segment2::new(a, b),
+            landmark: w.landmark,
+            color: w.color.clone(),
+        });
+    }
+
+    let goal = match file.goal {
+        None => {
+            return Err(Error::invalid(
+                path,
+                "goal",
+                "missing; expected a [goal] table with center and radius_m, or with polygon",
+            ));
+        }
+        Some(g) => validate_goal(g, path)?,
+    };
+
+    let mut starts = Vec::with_capacity(file.starts.len());
+    for (i, s) in file.starts.iter().enumerate() {
+        let x = finite(s.x, path, &format!("starts[{i}].x"), "metres")?;
+        let y = finite(s.y, path, &format!("starts[{i}].y"), "metres")?;
+        let h = finite(
+            s.heading_deg,
+            path,
+            &format!("starts[{i}].heading_deg"),
+            "degrees",
+        )?;
+        starts.push(Pose2::new(x, y, crate::geom::wrap_angle(h.to_radians())));
+    }
+    if starts.is_empty() {
+        return Err(Error::invalid(
+            path,
+            "starts",
+            "no start poses; expected at least one [[starts]] with x, y and heading_deg",
+        ));
+    }
+
+    let world = World {
+        name: file.name,
+        description: file.description,
+        wall_height_m,
+        wall_thickness_m,
+        robot_radius_m,
+        walls,
+        starts,
+        goal,
+    };
+    check_clearance(&world, robot_radius_m, path, "robot_radius_m")?;
+    check_goal_reachable(&world, path)?;
+    Ok(world)
+}
+
+fn validate_goal(g: GoalFile, path: &Path) -> Result<Goal> {
+    match (g.center, g.radius_m, g.polygon) {
+        (Some(c), Some(r), None) => {
+            let center = finite2(c, path, "goal.center")?;
+            let radius_m = positive(r, path, "goal.radius_m", "a radius in metres")?;
+            Ok(Goal::Circle { center, radius_m })
+        }
+        (None, None, Some(poly)) => {
+            let mut points = Vec::with_capacity(poly.len());
+            for (i, p) in poly.iter().enumerate() {
+                points.push(finite2(*p, path, &format!("goal.polygon[{i}]"))?);
+            }
+            if points.len() < 3 || polygon_area(&points).abs() < 1e-9 {
+                return Err(Error::invalid(
+                    path,
+                    "goal.polygon",
+                    format!(
+                        "the polygon is empty ({} points, area {:.3e} m^2); expected at least 3 points enclosing an area",
+                        points.len(),
+                        polygon_area(&points).abs()
+                    ),
+                ));
+            }
+            Ok(Goal::Polygon { points })
+        }
+        (Some(_), None, None) => Err(Error::invalid(
+            path,
+            "goal.radius_m",
+            "missing; a goal with a center needs radius_m",
+        )),
+        (None, Some(_), None) => Err(Error::invalid(
+            path,
+            "goal.center",
+            "missing; a goal with radius_m needs a center",
+        )),
+        (None, None, None) => Err(Error::invalid(
+            path,
+            "goal",
+            "empty; expected center and radius_m, or polygon",
+        )),
+        _ => Err(Error::invalid(
+            path,
+            "goal",
+            "both a disc and a polygon; expected either center and radius_m, or polygon",
+        )),
+    }
+}
+
+/// Checks that every start pose is at least `radius_m` from every wall. `what` names where the
+/// radius came from, for the message (the world's `robot_radius_m`, or a robot file).
+pub fn check_clearance(world: &World, radius_m: f64, path: &Path, what: &str) -> Result<()> {
+    for (i, s) in world.starts.iter().enumerate() {
+        if let Some((d, w)) = world.nearest_wall(&s.position())
+            && d < radius_m
+        {
+            return Err(Error::invalid(
+                path,
+                format!("starts[{i}]"),
+                format!(
+                    "start ({}, {}) is {d:.3} m from walls[{w}]; expected at least the robot radius {radius_m:.3} m ({what})",
+                    s.x_m, s.y_m
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// A goal whose centre is closer to a wall than the robot radius lies inside (or on) a wall: the
+/// robot could never reach it.
+fn check_goal_reachable(world: &World, path: &Path) -> Result<()> {
+    let c = world.goal.center();
+    if let Some((d, w)) = world.nearest_wall(&c)
+        && d < world.robot_radius_m.max(0.5 * world.wall_thickness_m)
+    {
+        return Err(Error::invalid(
+            path,
+            "goal",
+            format!(
+                "the goal's centre ({:.3}, {:.3}) is {d:.3} m from walls[{w}], inside the wall or closer than the robot radius {:.3} m; expected a goal in free space",
+                c.x, c.y, world.robot_radius_m
+            ),
+        ));
+    }
+    Ok(())
+}
+
+fn is_hex_color(c: &str) -> bool {
+    c.len() == 7 && c.starts_with('#') && c[1..].chars().all(|ch| ch.is_ascii_hexdigit())
+}
+
+/// Writes a world as TOML in the same hand-writable format it is read from.
+pub fn to_toml(world: &World) -> String {
+    let f = |v: f64| format!("{v:?}");
+    let mut s = String::new();
+    let _ = writeln!(s, "name = {}", toml_string(&world.name));
+    let _ = writeln!(s, "description = {}", toml_string(&world.description));
+    let _ = writeln!(s, "wall_height_m = {}", f(world.wall_height_m));
+    let _ = writeln!(s, "wall_thickness_m = {}", f(world.wall_thickness_m));
+    let _ = writeln!(s, "robot_radius_m = {}", f(world.robot_radius_m));
+    s.push_str("\n[goal]\n");
+    match &world.goal {
+        Goal::Circle { center, radius_m } => {
+            let _ = writeln!(s, "center = [{}, {}]", f(center.x), f(center.y));
+            let _ = writeln!(s, "radius_m = {}", f(*radius_m));
+        }
+        Goal::Polygon { points } => {
+            let pts: Vec<String> = points
+                .iter()
+                .map(|p| format!("[{}, {}]", f(p.x), f(p.y)))
+                .collect();
+            let _ = writeln!(s, "polygon = [{}]", pts.join(", "));
+        }
+    }
+    for w in &world.walls {
+        s.push_str("\n[[walls]]\n");
+        let (a, b) = (w.segment.a, w.segment.b);
+        let _ = writeln!(s, "a = [{}, {}]", f(a.x), f(a.y));
+        let _ = writeln!(s, "b = [{}, {}]", f(b.x), f(b.y));
+        if let Some(id) = w.landmark {
+            let _ = writeln!(s, "landmark = {id}");
+        }
+        if let Some(c) = &w.color {
+            let _ = writeln!(s, "color = {}", toml_string(c));
+        }
+    }
+    for p in &world.starts {
+        s.push_str("\n[[starts]]\n");
+        let _ = writeln!(s, "x = {}", f(p.x_m));
+        let _ = writeln!(s, "y = {}", f(p.y_m));
+        let _ = writeln!(
+            s,
+            "heading_deg = {}",
+            f(round_deg(p.heading_rad.to_degrees()))
+        );
+    }
+    s
+}
+
+/// Rounds away the last-bit noise of a radian round trip so that 90 degrees is written as 90.0.
+fn round_deg(deg: f64) -> f64 {
+    let r = (deg * 1e9).round() / 1e9;
+    if r == 0.0 { 0.0 } else { r }
+}
+
+fn toml_string(s: &str) -> String {
+    let mut out = String::from("\"");
+    for ch in s.chars() {
+        match ch {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            '\t' => out.push_str("\\t"),
+            c if c.is_control() => {
+                let _ = write!(out, "\\u{:04X}", c as u32);
+            }
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
+/// Writes a world atomically to `path` in the TOML format. The world is re-parsed first, so a
+/// file is only written if it would load again.
+pub fn save(world: &World, path: &Path) -> Result<()> {
+    let text = to_toml(world);
+    parse(&text, path)?;
+    crate::error::write_atomic(path, text.as_bytes())
+}

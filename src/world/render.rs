@@ -1,0 +1,241 @@
+//! Worlds as SVG pictures: walls in their landmark colours with their ids, starts, the goal, and
+//! overlays (robots, rays, trajectories, regions) that other modules compute.
+
+use super::{Goal, World};
+use crate::geom::P2;
+use std::fmt::Write as _;
+
+/// Pixels per metre at the default picture size: a 15 m world becomes about 1000 px wide.
+const TARGET_WIDTH_PX: f64 = 1000.0;
+/// Margin around the world, metres.
+const MARGIN_M: f64 = 0.6;
+
+/// Something drawn on top of the world, in world coordinates.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Shape {
+    /// An open polyline.
+    Polyline {
+        /// Vertices, metres.
+        points: Vec<P2>,
+        /// Stroke colour.
+        color: String,
+        /// Stroke width, metres.
+        width_m: f64,
+        /// Opacity in [0, 1].
+        opacity: f64,
+    },
+    /// A closed, filled polygon.
+    Polygon {
+        /// Vertices, metres.
+        points: Vec<P2>,
+        /// Fill colour.
+        fill: String,
+        /// Fill opacity in [0, 1].
+        fill_opacity: f64,
+        /// Outline colour.
+        stroke: String,
+    },
+    /// A filled dot.
+    Dot {
+        /// Centre, metres.
+        center: P2,
+        /// Radius, metres.
+        radius_m: f64,
+        /// Fill colour.
+        fill: String,
+    },
+    /// A label.
+    Label {
+        /// Anchor, metres.
+        at: P2,
+        /// Text.
+        text: String,
+        /// Colour.
+        color: String,
+    },
+}
+
+struct Canvas {
+    min: P2,
+    max: P2,
+    px_per_m: f64,
+}
+
+impl Canvas {
+    fn x(&self, x: f64) -> f64 {
+        (x - self.min.x + MARGIN_M) * self.px_per_m
+    }
+    fn y(&self, y: f64) -> f64 {
+        (self.max.y - y + MARGIN_M) * self.px_per_m
+    }
+    fn pt(&self, p: &P2) -> String {
+        format!("{:.1},{:.1}", self.x(p.x), self.y(p.y))
+    }
+    fn len(&self, m: f64) -> f64 {
+        m * self.px_per_m
+    }
+}
+
+/// Renders a world and overlays as a standalone SVG document.
+pub fn render_svg(world: &World, overlays: &[Shape], caption: &str) -> String {
+    let (min, max) = world.bounds();
+    let span = (max.x - min.x).max(max.y - min.y).max(1.0);
+    let c = Canvas {
+        min,
+        max,
+        px_per_m: (TARGET_WIDTH_PX / span).clamp(20.0, 200.0),
+    };
+    let w_px = c.len(max.x - min.x + 2.0 * MARGIN_M);
+    let h_px = c.len(max.y - min.y + 2.0 * MARGIN_M) + 28.0;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w_px:.0}" height="{h_px:.0}" viewBox="0 0 {w_px:.0} {h_px:.0}" font-family="DejaVu Sans, Arial, sans-serif">"#
+    );
+    let _ = writeln!(
+        s,
+        r##"<rect x="0" y="0" width="{w_px:.0}" height="{h_px:.0}" fill="#ffffff"/>"##
+    );
+
+    // Goal first so that walls and robots are drawn over it.
+    let goal_style = r##"fill="#2ca02c" fill-opacity="0.25" stroke="#2ca02c" stroke-width="2""##;
+    match &world.goal {
+        Goal::Circle { center, radius_m } => {
+            let _ = writeln!(
+                s,
+                r#"<circle cx="{:.1}" cy="{:.1}" r="{:.1}" {goal_style}/>"#,
+                c.x(center.x),
+                c.y(center.y),
+                c.len(*radius_m)
+            );
+        }
+        Goal::Polygon { points } => {
+            let pts: Vec<String> = points.iter().map(|p| c.pt(p)).collect();
+            let _ = writeln!(s, r#"<polygon points="{}" {goal_style}/>"#, pts.join(" "));
+        }
+    }
+    let g = world.goal.center();
+    let _ = writeln!(
+        s,
+        r##"<text x="{:.1}" y="{:.1}" font-size="12" fill="#1b5e20" text-anchor="middle">goal</text>"##,
+        c.x(g.x),
+        c.y(g.y) + 4.0
+    );
+
+    let wall_px = c.len(world.wall_thickness_m).max(3.0);
+    for (i, w) in world.walls.iter().enumerate() {
+        let (a, b) = (w.segment.a, w.segment.b);
+        let _ = writeln!(
+            s,
+            r#"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{}" stroke-width="{wall_px:.1}" stroke-linecap="square"><title>walls[{i}]{}</title></line>"#,
+            c.x(a.x),
+            c.y(a.y),
+            c.x(b.x),
+            c.y(b.y),
+            w.display_color(),
+            w.landmark
+                .map(|l| format!(" landmark {l}"))
+                .unwrap_or_default()
+        );
+        if let Some(id) = w.landmark {
+            // Label just off the wall's midpoint, on its left side (a to b).
+            let m = w.segment.at(0.5);
+            let d = (b - a).normalize();
+            let n = crate::geom::V2::new(-d.y, d.x) * (14.0 / c.px_per_m);
+            let _ = writeln!(
+                s,
+                r#"<text x="{:.1}" y="{:.1}" font-size="11" fill="{}" text-anchor="middle" dominant-baseline="middle">{id}</text>"#,
+                c.x(m.x + n.x),
+                c.y(m.y + n.y),
+                w.display_color()
+            );
+        }
+    }
+
+    for (i, p) in world.starts.iter().enumerate() {
+        let tip = p.transform_point(&P2::new(0.25, 0.0));
+        let _ = writeln!(
+            s,
+            r##"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="#555555" stroke-width="1.5"/><circle cx="{:.1}" cy="{:.1}" r="3" fill="#555555"><title>starts[{i}]</title></circle>"##,
+            c.x(p.x_m),
+            c.y(p.y_m),
+            c.x(tip.x),
+            c.y(tip.y),
+            c.x(p.x_m),
+            c.y(p.y_m)
+        );
+    }
+
+    for shape in overlays {
+        draw_shape(&mut s, &c, shape);
+    }
+    let _ = writeln!(
+        s,
+        r##"<text x="8" y="{:.0}" font-size="14" fill="#222222">{}</text>"##,
+        h_px - 9.0,
+        xml_escape(caption)
+    );
+    s.push_str("</svg>\n");
+    s
+}
+
+fn draw_shape(s: &mut String, c: &Canvas, shape: &Shape) {
+    match shape {
+        Shape::Polyline {
+            points,
+            color,
+            width_m,
+            opacity,
+        } => {
+            let pts: Vec<String> = points.iter().map(|p| c.pt(p)).collect();
+            let _ = writeln!(
+                s,
+                r#"<polyline points="{}" fill="none" stroke="{color}" stroke-width="{:.2}" stroke-opacity="{opacity:.2}" stroke-linejoin="round"/>"#,
+                pts.join(" "),
+                c.len(*width_m).max(0.8)
+            );
+        }
+        Shape::Polygon {
+            points,
+            fill,
+            fill_opacity,
+            stroke,
+        } => {
+            let pts: Vec<String> = points.iter().map(|p| c.pt(p)).collect();
+            let _ = writeln!(
+                s,
+                r#"<polygon points="{}" fill="{fill}" fill-opacity="{fill_opacity:.2}" stroke="{stroke}" stroke-width="1"/>"#,
+                pts.join(" ")
+            );
+        }
+        Shape::Dot {
+            center,
+            radius_m,
+            fill,
+        } => {
+            let _ = writeln!(
+                s,
+                r#"<circle cx="{:.1}" cy="{:.1}" r="{:.1}" fill="{fill}"/>"#,
+                c.x(center.x),
+                c.y(center.y),
+                c.len(*radius_m).max(1.5)
+            );
+        }
+        Shape::Label { at, text, color } => {
+            let _ = writeln!(
+                s,
+                r#"<text x="{:.1}" y="{:.1}" font-size="11" fill="{color}">{}</text>"#,
+                c.x(at.x),
+                c.y(at.y),
+                xml_escape(text)
+            );
+        }
+    }
+}
+
+fn xml_escape(t: &str) -> String {
+    t.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}

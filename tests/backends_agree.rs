@@ -1,0 +1,209 @@
+//! Every backend answers the same interface and is held to the same invariants: a straight drive
+//! goes straight, an in-place turn stays in place, an arc follows the unicycle, walls stop the
+//! robot and are reported as contact, and runs are deterministic bit for bit.
+
+mod common;
+
+use qnav::geom::{Pose2, wrap_angle};
+use qnav::sim::reference::integrate_unicycle;
+use qnav::sim::{ActionSpec, BackendKind, BasicAction, DynamicsProfile, Simulator, WheelCommand};
+
+const BACKENDS: [BackendKind; 2] = [BackendKind::Planar, BackendKind::Reference];
+
+/// Planar runs in f32 (rapier's Real). Adding a 1 mm step to a coordinate of about 10 m rounds
+/// the same way every substep, so over 2 m of driving the pose drifts from the exact f64 arc by
+/// up to about 0.15 % of the distance: a few millimetres. The tolerance is 5 mm.
+const POSITION_TOL_M: f64 = 5e-3;
+/// The same rounding, seen as sideways drift on a straight line, metres.
+const LATERAL_TOL_M: f64 = 3e-3;
+const HEADING_TOL_RAD: f64 = 2e-3;
+
+fn simulator(kind: BackendKind, world: &qnav::world::World) -> Simulator {
+    let robot = common::robot();
+    Simulator::new(
+        kind.build(world, &robot),
+        robot,
+        ActionSpec::default(),
+        DynamicsProfile::ideal(),
+    )
+}
+
+/// Drives both wheels at (l, r) rad/s for `seconds` from `start`; returns the end pose.
+fn drive_wheels(kind: BackendKind, start: Pose2, l: f64, r: f64, seconds: f64) -> Pose2 {
+    let world = common::room(20.0, 20.0);
+    let mut sim = simulator(kind, &world);
+    sim.reset(start);
+    let substeps = (seconds / sim.actions().physics_dt_s).round() as usize;
+    let out = sim.run(
+        &WheelCommand {
+            left_radps: l,
+            right_radps: r,
+        },
+        substeps,
+    );
+    assert!(
+        !out.contact,
+        "{kind:?}: unexpected contact in an empty room"
+    );
+    out.pose
+}
+
+fn expected(start: Pose2, l: f64, r: f64, seconds: f64) -> Pose2 {
+    let robot = common::robot();
+    let (v, w) = robot.body_speeds(l, r);
+    integrate_unicycle(&start, v, w, seconds)
+}
+
+fn assert_close(kind: BackendKind, what: &str, got: Pose2, want: Pose2) {
+    let dp = (got.position() - want.position()).norm();
+    let dh = wrap_angle(got.heading_rad - want.heading_rad).abs();
+    assert!(
+        dp <= POSITION_TOL_M && dh <= HEADING_TOL_RAD,
+        "{kind:?} {what}: got {got:?}, expected {want:?} (position error {dp:.2e} m, heading error {dh:.2e} rad)"
+    );
+}
+
+#[test]
+fn straight_drive_goes_straight() {
+    let start = Pose2::new(5.0, 10.0, 0.3);
+    for kind in BACKENDS {
+        let got = drive_wheels(kind, start, 6.0, 6.0, 10.0);
+        let want = expected(start, 6.0, 6.0, 10.0);
+        assert_close(kind, "straight drive 1.98 m", got, want);
+        // Lateral deviation from the start's heading line.
+        let d = got.position() - start.position();
+        let lateral = d.x * (-start.heading_rad.sin()) + d.y * start.heading_rad.cos();
+        assert!(
+            lateral.abs() < LATERAL_TOL_M,
+            "{kind:?}: drifted sideways by {lateral:.2e} m"
+        );
+    }
+}
+
+#[test]
+fn in_place_turn_stays_in_place() {
+    let start = Pose2::new(10.0, 10.0, -1.0);
+    for kind in BACKENDS {
+        let got = drive_wheels(kind, start, -3.0, 3.0, 4.0);
+        let want = expected(start, -3.0, 3.0, 4.0);
+        assert_close(kind, "in-place turn", got, want);
+        assert!(
+            (got.position() - start.position()).norm() < 1e-4,
+            "{kind:?}: the turning point moved to {got:?}"
+        );
+    }
+}
+
+#[test]
+fn arc_follows_the_unicycle() {
+    let start = Pose2::new(10.0, 6.0, 0.0);
+    for kind in BACKENDS {
+        let got = drive_wheels(kind, start, 4.0, 6.0, 8.0);
+        let want = expected(start, 4.0, 6.0, 8.0);
+        assert_close(kind, "arc", got, want);
+    }
+}
+
+#[test]
+fn backends_agree_on_a_noisy_action_sequence() {
+    let world = common::room(20.0, 20.0);
+    let robot = common::robot();
+    let mut poses = Vec::new();
+    for kind in BACKENDS {
+        let mut sim = Simulator::new(
+            kind.build(&world, &robot),
+            robot.clone(),
+            ActionSpec::default(),
+            DynamicsProfile::paper(),
+        );
+        sim.reset(Pose2::new(10.0, 10.0, 0.0));
+        let mut rng = qnav::rng::stream(7, qnav::rng::Stream::Dynamics);
+        let seq = [
+            BasicAction::Forward,
+            BasicAction::Left,
+            BasicAction::Forward,
+            BasicAction::Right,
+        ];
+        for i in 0..80 {
+            sim.act(seq[i % 4], &mut rng);
+        }
+        poses.push(sim.pose());
+    }
+    assert_close(
+        BackendKind::Planar,
+        "80 noisy actions vs reference",
+        poses[0],
+        poses[1],
+    );
+}
+
+#[test]
+fn walls_stop_the_robot_and_count_as_contact() {
+    let world = common::room(4.0, 4.0);
+    let robot = common::robot();
+    for kind in BACKENDS {
+        let mut sim = simulator(kind, &world);
+        // Facing the right wall (x = 4) from 1 m away; the nose is 0.07 m ahead of the axle.
+        sim.reset(Pose2::new(3.0, 2.0, 0.0));
+        let mut rng = qnav::rng::stream(0, qnav::rng::Stream::Dynamics);
+        let mut actions = 0;
+        let mut contact = None;
+        for i in 0..200 {
+            let out = sim.act(BasicAction::Forward, &mut rng);
+            actions += 1;
+            if out.contact {
+                contact = Some((i, out.pose));
+                break;
+            }
+        }
+        let (i, pose) =
+            contact.unwrap_or_else(|| panic!("{kind:?}: no contact after {actions} actions"));
+        // 0.93 m of free travel at 0.05 m per action: contact in action 19 (index 18).
+        assert_eq!(
+            i, 18,
+            "{kind:?}: contact in action {i}, expected 18 (pose {pose:?})"
+        );
+        let nose_x = pose.x_m + robot.footprint.max_x_m;
+        assert!(
+            (nose_x - 4.0).abs() < 2e-3 && nose_x <= 4.0 + 2e-3,
+            "{kind:?}: nose at x = {nose_x:.4}, expected at the wall x = 4 (within 2 mm, not through it)"
+        );
+        // Keep pushing: the robot must not pass through the wall.
+        for _ in 0..50 {
+            sim.act(BasicAction::Forward, &mut rng);
+        }
+        let nose_x = sim.pose().x_m + robot.footprint.max_x_m;
+        assert!(
+            nose_x < 4.0 + 5e-3,
+            "{kind:?}: pushed through the wall to nose x = {nose_x:.4}"
+        );
+    }
+}
+
+#[test]
+fn same_seed_gives_bit_identical_trajectories() {
+    let world = common::room(6.0, 6.0);
+    for kind in BACKENDS {
+        let run = |seed: u64| -> Vec<[u64; 3]> {
+            let mut sim = Simulator::new(
+                kind.build(&world, &common::robot()),
+                common::robot(),
+                ActionSpec::default(),
+                DynamicsProfile::noisy(),
+            );
+            sim.reset(Pose2::new(3.0, 3.0, 0.5));
+            let mut rng = qnav::rng::stream(seed, qnav::rng::Stream::Dynamics);
+            let mut rng_a = qnav::rng::stream(seed, qnav::rng::Stream::Policy);
+            (0..300)
+                .map(|_| {
+                    let a = BasicAction::ALL[rand::Rng::random_range(&mut rng_a, 0..3)];
+                    let p = sim.act(a, &mut rng).pose;
+                    [p.x_m.to_bits(), p.y_m.to_bits(), p.heading_rad.to_bits()]
+                })
+                .collect()
+        };
+        let (a, b, c) = (run(3), run(3), run(4));
+        assert_eq!(a, b, "{kind:?}: same seed, different trajectory");
+        assert_ne!(a, c, "{kind:?}: different seeds gave the same trajectory");
+    }
+}

@@ -1,0 +1,78 @@
+//! Shared test fixtures: tiny worlds built in code and a diffbot-sized robot.
+#![allow(dead_code)]
+
+use qnav::geom::{P2, Pose2, Segment2};
+use qnav::robot::{DiffDrive, Footprint, SensorFrame};
+use qnav::world::{Goal, Wall, World};
+
+/// A robot with the diffbot's dimensions, built by hand so that physics tests do not depend on the
+/// URDF loader.
+pub fn robot() -> DiffDrive {
+    DiffDrive {
+        name: "test-bot".into(),
+        base_link: "base_link".into(),
+        left_wheel_joint: "l".into(),
+        right_wheel_joint: "r".into(),
+        wheel_radius_m: 0.033,
+        wheel_separation_m: 0.16,
+        axle_height_m: 0.033,
+        footprint: Footprint {
+            min_x_m: -0.13,
+            max_x_m: 0.07,
+            min_y_m: -0.1,
+            max_y_m: 0.1,
+        },
+        height_m: 0.15,
+        mass_kg: 1.3,
+        max_wheel_speed_radps: None,
+        sensor: SensorFrame {
+            link: "base_scan".into(),
+            x_m: -0.03,
+            y_m: 0.0,
+            z_m: 0.17,
+            yaw_rad: 0.0,
+        },
+    }
+}
+
+/// A wall as ((ax, ay), (bx, by), landmark).
+pub type WallSpec = ((f64, f64), (f64, f64), Option<u32>);
+
+/// Walls from a list of specs.
+pub fn walls(list: &[WallSpec]) -> Vec<Wall> {
+    list.iter()
+        .map(|&((ax, ay), (bx, by), landmark)| Wall {
+            segment: Segment2::new(P2::new(ax, ay), P2::new(bx, by)),
+            landmark,
+            color: None,
+        })
+        .collect()
+}
+
+/// A closed rectangular room [0, w] x [0, h]; walls 0 bottom, 1 right, 2 top, 3 left, landmarks
+/// 10, 11, 12, 13. One start in the middle facing +x; goal disc near the right wall.
+pub fn room(w: f64, h: f64) -> World {
+    World {
+        name: "room".into(),
+        description: String::new(),
+        wall_height_m: 0.5,
+        wall_thickness_m: 0.05,
+        robot_radius_m: 0.1,
+        walls: walls(&[
+            ((0.0, 0.0), (w, 0.0), Some(10)),
+            ((w, 0.0), (w, h), Some(11)),
+            ((w, h), (0.0, h), Some(12)),
+            ((0.0, h), (0.0, 0.0), Some(13)),
+        ]),
+        starts: vec![Pose2::new(w / 2.0, h / 2.0, 0.0)],
+        goal: Goal::Circle {
+            center: P2::new(w - 0.5, h / 2.0),
+            radius_m: 0.3,
+        },
+    }
+}
+
+/// Path of a shipped file, relative to the crate root.
+pub fn repo_path(rel: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
+}

@@ -1,0 +1,493 @@
+//! URDF loading: the shipped robots, published-style robots, urdf-rs 0.9 gotchas and the errors.
+
+use qnav::Error;
+use qnav::robot::DiffDrive;
+use qnav::robot::urdf::{load, parse};
+use std::path::{Path, PathBuf};
+
+fn repo(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
+}
+
+fn fixture(name: &str) -> PathBuf {
+    repo("tests/fixtures/urdf").join(name)
+}
+
+fn load_ok(path: &Path) -> DiffDrive {
+    match load(path) {
+        Ok(d) => d,
+        Err(e) => panic!("{} should load: {e}", path.display()),
+    }
+}
+
+#[track_caller]
+fn near(actual: f64, expected: f64, tol: f64, what: &str) {
+    assert!(
+        (actual - expected).abs() <= tol,
+        "{what}: {actual} is not within {tol} of {expected}"
+    );
+}
+
+/// Loads a fixture that must fail and returns (location, message), checking that the error is an
+/// `Invalid` naming the file.
+#[track_caller]
+fn invalid(name: &str) -> (String, String) {
+    let path = fixture(name);
+    match load(&path) {
+        Ok(d) => panic!("{name} should not load, got {d:?}"),
+        Err(e) => {
+            let text = e.to_string();
+            assert!(
+                text.contains(name),
+                "message does not name the file: {text}"
+            );
+            match e {
+                Error::Invalid {
+                    path: p,
+                    location,
+                    message,
+                } => {
+                    assert_eq!(p, path);
+                    (location, message)
+                }
+                other => panic!("{name}: expected Error::Invalid, got {other:?}"),
+            }
+        }
+    }
+}
+
+#[track_caller]
+fn contains_all(text: &str, parts: &[&str]) {
+    for p in parts {
+        assert!(text.contains(p), "`{p}` missing from: {text}");
+    }
+}
+
+fn print(d: &DiffDrive) {
+    println!(
+        "{}: r {} sep {} axle {} footprint x [{}, {}] y [{}, {}] size {} height {} mass {} \
+         vmax {:?} sensor {} at ({}, {}, {}) yaw {}",
+        d.name,
+        d.wheel_radius_m,
+        d.wheel_separation_m,
+        d.axle_height_m,
+        d.footprint.min_x_m,
+        d.footprint.max_x_m,
+        d.footprint.min_y_m,
+        d.footprint.max_y_m,
+        d.size_m(),
+        d.height_m,
+        d.mass_kg,
+        d.max_wheel_speed_radps,
+        d.sensor.link,
+        d.sensor.x_m,
+        d.sensor.y_m,
+        d.sensor.z_m,
+        d.sensor.yaw_rad
+    );
+}
+
+const EXACT: f64 = 1e-9;
+
+#[test]
+fn diffbot_has_the_documented_numbers() {
+    let d = load_ok(&repo("robots/diffbot.urdf"));
+    print(&d);
+    assert_eq!(d.name, "diffbot");
+    assert_eq!(d.base_link, "base_link");
+    assert_eq!(d.left_wheel_joint, "wheel_left_joint");
+    assert_eq!(d.right_wheel_joint, "wheel_right_joint");
+    near(d.wheel_radius_m, 0.033, EXACT, "wheel radius");
+    near(d.wheel_separation_m, 0.16, EXACT, "wheel separation");
+    near(d.axle_height_m, 0.033, EXACT, "axle height");
+    near(d.footprint.min_x_m, -0.10, EXACT, "min x");
+    near(d.footprint.max_x_m, 0.10, EXACT, "max x");
+    near(d.footprint.min_y_m, -0.10, EXACT, "min y");
+    near(d.footprint.max_y_m, 0.10, EXACT, "max y");
+    near(d.size_m(), 0.20, EXACT, "size");
+    near(d.height_m, 0.115, EXACT, "height");
+    near(d.mass_kg, 1.32, EXACT, "mass");
+    near(
+        d.max_wheel_speed_radps.unwrap(),
+        6.5,
+        EXACT,
+        "wheel speed limit",
+    );
+    assert_eq!(d.sensor.link, "base_scan");
+    near(d.sensor.x_m, -0.02, EXACT, "sensor x");
+    near(d.sensor.y_m, 0.0, EXACT, "sensor y");
+    near(d.sensor.z_m, 0.10, EXACT, "sensor z");
+    near(d.sensor.yaw_rad, 0.0, EXACT, "sensor yaw");
+}
+
+#[test]
+fn widebot_has_the_documented_numbers() {
+    let d = load_ok(&repo("robots/widebot.urdf"));
+    print(&d);
+    assert_eq!(d.name, "widebot");
+    assert_eq!(d.base_link, "base_link");
+    assert_eq!(d.left_wheel_joint, "left_wheel_joint");
+    assert_eq!(d.right_wheel_joint, "right_wheel_joint");
+    near(d.wheel_radius_m, 0.06, EXACT, "wheel radius");
+    near(d.wheel_separation_m, 0.36, EXACT, "wheel separation");
+    near(d.axle_height_m, 0.06, EXACT, "axle height");
+    // The robot frame is under the axle, 0.08 m ahead of base_link (the chassis centre).
+    near(d.footprint.min_x_m, -0.28, EXACT, "min x");
+    near(d.footprint.max_x_m, 0.12, EXACT, "max x");
+    near(d.footprint.min_y_m, -0.20, EXACT, "min y");
+    near(d.footprint.max_y_m, 0.20, EXACT, "max y");
+    near(d.size_m(), 0.40, EXACT, "size");
+    near(d.height_m, 0.25, EXACT, "height");
+    near(d.mass_kg, 6.0, EXACT, "mass");
+    near(
+        d.max_wheel_speed_radps.unwrap(),
+        10.0,
+        EXACT,
+        "wheel speed limit",
+    );
+    // `laser` beats the `laser_mount` bracket it sits on.
+    assert_eq!(d.sensor.link, "laser");
+    near(d.sensor.x_m, 0.04, EXACT, "sensor x");
+    near(d.sensor.y_m, 0.0, EXACT, "sensor y");
+    near(d.sensor.z_m, 0.225, EXACT, "sensor z");
+    near(d.sensor.yaw_rad, 0.0, EXACT, "sensor yaw");
+}
+
+#[test]
+fn turtlebot3_burger_style_file_loads() {
+    // rpy="-1.57 0 0" is 0.0008 rad off pi/2: the wheels' y positions shrink by ~5e-8.
+    let d = load_ok(&fixture("turtlebot3_burger_like.urdf"));
+    print(&d);
+    assert_eq!(d.base_link, "base_link");
+    assert_eq!(d.left_wheel_joint, "wheel_left_joint");
+    assert_eq!(d.right_wheel_joint, "wheel_right_joint");
+    near(d.wheel_radius_m, 0.033, EXACT, "wheel radius");
+    near(d.wheel_separation_m, 0.16, 1e-3, "wheel separation");
+    near(d.axle_height_m, 0.033, 1e-6, "axle height");
+    // Chassis box 0.14 m long centred 0.032 m behind the axle.
+    near(d.footprint.min_x_m, -0.102, 1e-6, "min x");
+    near(d.footprint.max_x_m, 0.038, 1e-6, "max x");
+    // Wheels reach y = 0.08 + 0.009.
+    near(d.footprint.max_y_m, 0.089, 1e-4, "max y");
+    near(d.footprint.min_y_m, -0.089, 1e-4, "min y");
+    // Scanner cylinder top: 0.010 + 0.172 - 0.0065 + 0.0315 / 2.
+    near(d.height_m, 0.19125, 1e-6, "height");
+    near(d.mass_kg, 0.975, EXACT, "mass");
+    assert_eq!(
+        d.max_wheel_speed_radps, None,
+        "no <limit> on the wheel joints"
+    );
+    assert_eq!(d.sensor.link, "base_scan");
+    near(d.sensor.x_m, -0.032, 1e-6, "sensor x");
+    near(d.sensor.z_m, 0.182, 1e-6, "sensor z");
+    near(d.sensor.yaw_rad, 0.0, EXACT, "sensor yaw");
+}
+
+#[test]
+fn kobuki_style_file_with_extra_elements_loads() {
+    // urdf-rs 0.9 drops unknown elements at the top level and inside links and joints; the
+    // <origin> elements after <geometry> are read.
+    let d = load_ok(&fixture("kobuki_like.urdf"));
+    print(&d);
+    near(d.wheel_radius_m, 0.035, EXACT, "wheel radius");
+    near(d.wheel_separation_m, 0.23, EXACT, "wheel separation");
+    near(d.axle_height_m, 0.035, EXACT, "axle height");
+    // The base cylinder (r = 0.175, centred on the axle) is the widest part.
+    near(d.footprint.min_x_m, -0.175, EXACT, "min x");
+    near(d.footprint.max_x_m, 0.175, EXACT, "max x");
+    near(d.footprint.min_y_m, -0.175, EXACT, "min y");
+    near(d.footprint.max_y_m, 0.175, EXACT, "max y");
+    // Camera box top: ground is 0.0002 below base_footprint (wheel bottom), camera at
+    // 0.0102 + 0.287, box half height 0.036.
+    near(d.height_m, 0.0102 + 0.287 + 0.036 - 0.0002, 1e-9, "height");
+    near(
+        d.mass_kg,
+        2.4 + 4.0 * 0.01 + 0.001 + 0.0001 + 0.52 + 0.17,
+        EXACT,
+        "mass",
+    );
+    // No scan/laser/lidar link (the gazebo sensor called lidar is not a link): default frame.
+    assert_eq!(d.sensor.link, "default");
+    near(d.sensor.x_m, 0.0, EXACT, "sensor x");
+    near(d.sensor.y_m, 0.0, EXACT, "sensor y");
+    near(d.sensor.z_m, d.height_m, EXACT, "sensor z");
+    near(d.sensor.yaw_rad, 0.0, EXACT, "sensor yaw");
+}
+
+/// The body shared by the small fixtures: chassis box 0.2 x 0.16 x 0.08 centred 0.05 m behind the
+/// axle, wheels r = 0.04 at y = +-0.1 (0.02 wide), a ball caster r = 0.02 at x = -0.12.
+#[track_caller]
+fn assert_small_fixture_body(d: &DiffDrive) {
+    near(d.wheel_radius_m, 0.04, EXACT, "wheel radius");
+    near(d.wheel_separation_m, 0.2, EXACT, "wheel separation");
+    near(d.axle_height_m, 0.04, EXACT, "axle height");
+    near(d.footprint.min_x_m, -0.15, EXACT, "min x");
+    near(d.footprint.max_x_m, 0.05, EXACT, "max x");
+    near(d.footprint.min_y_m, -0.11, EXACT, "min y");
+    near(d.footprint.max_y_m, 0.11, EXACT, "max y");
+    near(d.height_m, 0.13, EXACT, "height");
+}
+
+#[test]
+fn missing_axis_means_the_urdf_default_x() {
+    // urdf-rs 0.9 gives [1,0,0] for a missing <axis>; the joints are yawed so x is lateral.
+    let d = load_ok(&fixture("missing_axis.urdf"));
+    assert_small_fixture_body(&d);
+    near(d.mass_kg, 1.75, EXACT, "mass");
+}
+
+#[test]
+fn origin_after_geometry_is_used() {
+    // If the late <origin> were ignored, the wheel cylinders would stand upright (an error) and
+    // the chassis box would sit around base_link's origin.
+    let d = load_ok(&fixture("origin_after_geometry.urdf"));
+    assert_small_fixture_body(&d);
+}
+
+#[test]
+fn wheel_with_mesh_collision_takes_its_radius_from_the_visual_cylinder() {
+    let d = load_ok(&fixture("mesh_wheels_visual_cylinder.urdf"));
+    near(d.wheel_radius_m, 0.05, EXACT, "wheel radius");
+    near(d.wheel_separation_m, 0.2, EXACT, "wheel separation");
+    // The visual cylinders (0.03 wide) stand in for the mesh in the footprint.
+    near(d.footprint.max_y_m, 0.115, EXACT, "max y");
+    near(d.footprint.min_y_m, -0.115, EXACT, "min y");
+    // lidar_link (yawed 0.5 rad) rather than its frame-only lidar_mount.
+    assert_eq!(d.sensor.link, "lidar_link");
+    near(d.sensor.x_m, -0.02, EXACT, "sensor x");
+    near(d.sensor.y_m, 0.01, EXACT, "sensor y");
+    // Axle 0.01 above base_link, so the ground is 0.05 - 0.01 below it; lidar 0.11 above.
+    near(d.sensor.z_m, 0.15, EXACT, "sensor z");
+    near(d.sensor.yaw_rad, 0.5, EXACT, "sensor yaw");
+}
+
+#[test]
+fn with_four_lateral_wheels_the_left_right_pair_drives() {
+    let d = load_ok(&fixture("four_wheels.urdf"));
+    assert_eq!(d.left_wheel_joint, "wheel_left_joint");
+    assert_eq!(d.right_wheel_joint, "wheel_right_joint");
+    near(d.wheel_separation_m, 0.2, EXACT, "wheel separation");
+    // The support wheels still count in the footprint: x down to -0.12 - 0.04.
+    near(d.footprint.min_x_m, -0.16, EXACT, "min x");
+}
+
+#[test]
+fn xacro_file_is_rejected_with_the_command_to_run() {
+    let (loc, msg) = invalid("xacro_robot.urdf.xacro");
+    assert_eq!(loc, "line 4");
+    contains_all(
+        &msg,
+        &[
+            "<xacro:property>",
+            "xacro files are not supported",
+            "xacro xacro_robot.urdf.xacro > xacro_robot.urdf",
+        ],
+    );
+}
+
+#[test]
+fn robot_without_wheels_is_rejected() {
+    let (loc, msg) = invalid("no_wheels.urdf");
+    assert_eq!(loc, "joints");
+    // The spinning lidar is a continuous joint but not a wheel; the message lists it.
+    contains_all(
+        &msg,
+        &["no drive wheels", "lidar_spin_joint (axis [0,0,1])"],
+    );
+}
+
+#[test]
+fn robot_with_one_wheel_is_rejected() {
+    let (loc, msg) = invalid("one_wheel.urdf");
+    assert_eq!(loc, "joint[wheel_left_joint]");
+    contains_all(&msg, &["only one drive wheel", "expected two"]);
+}
+
+#[test]
+fn wheels_on_one_side_are_rejected() {
+    let (loc, msg) = invalid("wheels_same_side.urdf");
+    assert_eq!(loc, "joint[wheel_a_joint]");
+    contains_all(&msg, &["wheel_a_joint, wheel_b_joint", "left (+y) side"]);
+}
+
+#[test]
+fn non_parallel_wheel_axes_are_rejected() {
+    let (loc, msg) = invalid("non_parallel_axes.urdf");
+    assert_eq!(loc, "joint[wheel_left_joint].axis");
+    contains_all(
+        &msg,
+        &[
+            "wheel axes are not parallel (left [0,0,1], right [1,0,0]",
+            "expected parallel axes",
+        ],
+    );
+}
+
+#[test]
+fn mesh_only_chassis_collision_is_rejected() {
+    let (loc, msg) = invalid("mesh_only_chassis.urdf");
+    assert_eq!(loc, "link[base_link].collision[0].geometry");
+    contains_all(
+        &msg,
+        &[
+            "mesh collisions are not supported",
+            "chassis.stl",
+            "base_link",
+        ],
+    );
+}
+
+#[test]
+fn zero_total_mass_is_rejected() {
+    let (loc, msg) = invalid("zero_mass.urdf");
+    assert_eq!(loc, "link[*].inertial.mass");
+    contains_all(&msg, &["sum to 0 kg"]);
+}
+
+#[test]
+fn malformed_xml_is_rejected_with_the_line() {
+    let (loc, msg) = invalid("malformed.urdf");
+    assert_eq!(loc, "line 13");
+    contains_all(
+        &msg,
+        &["malformed XML", "</robot> closes <link> opened on line 5"],
+    );
+}
+
+#[test]
+fn unexpanded_substitution_is_rejected() {
+    let (loc, msg) = invalid("unexpanded_optenv.urdf");
+    assert_eq!(loc, "joint[imu_joint].origin.rpy");
+    contains_all(
+        &msg,
+        &[
+            "unexpanded substitution `$(optenv ROBOT_IMU_RPY 0 0 0)`",
+            "xacro",
+        ],
+    );
+}
+
+#[test]
+fn missing_file_is_an_io_error_naming_it() {
+    let path = fixture("does_not_exist.urdf");
+    match load(&path) {
+        Err(Error::Io { path: p, .. }) => assert_eq!(p, path),
+        other => panic!("expected Error::Io, got {other:?}"),
+    }
+}
+
+#[test]
+fn parse_uses_the_path_only_for_messages() {
+    let text = std::fs::read_to_string(repo("robots/diffbot.urdf")).unwrap();
+    let a = parse(&text, Path::new("somewhere/else.urdf")).unwrap();
+    let b = load_ok(&repo("robots/diffbot.urdf"));
+    assert_eq!(a, b);
+    let e = parse(
+        "<robot name='x'><link name='a'></robot>",
+        Path::new("inline.urdf"),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.starts_with("inline.urdf: line 1:"), "{e}");
+}
+
+#[test]
+fn lenient_urdf_rs_numbers_are_caught() {
+    // urdf-rs 0.9 would read "0 0.08 O.023" as [0, 0.08] plus an error, and "0 0.08 x 0.023" as
+    // [0, 0.08, 0.023]: a stray token would silently vanish.
+    let text = std::fs::read_to_string(repo("robots/diffbot.urdf"))
+        .unwrap()
+        .replace(r#"xyz="0 0.08 0.023""#, r#"xyz="0 0.08 x 0.023""#);
+    let e = parse(&text, Path::new("typo.urdf"))
+        .unwrap_err()
+        .to_string();
+    contains_all(
+        &e,
+        &[
+            "typo.urdf: joint[wheel_left_joint].origin.xyz:",
+            "`x` is not a finite number",
+        ],
+    );
+    let text = std::fs::read_to_string(repo("robots/diffbot.urdf"))
+        .unwrap()
+        .replace(r#"<mass value="1.0"/>"#, r#"<mass value="nan"/>"#);
+    let e = parse(&text, Path::new("nan.urdf")).unwrap_err().to_string();
+    contains_all(&e, &["link[base_link].inertial.mass.value"]);
+}
+
+#[test]
+fn truncated_or_garbled_files_give_errors_not_panics() {
+    let text = std::fs::read_to_string(repo("robots/widebot.urdf")).unwrap();
+    let path = Path::new("cut.urdf");
+    for (i, _) in text.char_indices() {
+        let cut = &text[..i];
+        if let Err(e) = parse(cut, path) {
+            assert!(e.to_string().starts_with("cut.urdf: "), "{e}");
+        }
+        // Drop one character instead of the tail (every 5th position keeps the test quick).
+        if i % 5 != 0 {
+            continue;
+        }
+        let mut holed = String::with_capacity(text.len());
+        holed.push_str(cut);
+        holed.extend(text[i..].chars().skip(1));
+        let _ = parse(&holed, path);
+    }
+    for junk in [
+        "",
+        "\u{feff}",
+        "<",
+        "<<>>",
+        "</robot>",
+        "<robot",
+        "<robot name='x'/>",
+        "\0\u{1}",
+    ] {
+        assert!(parse(junk, path).is_err(), "{junk:?}");
+    }
+}
+
+fn on_path(program: &str) -> bool {
+    std::env::var_os("PATH")
+        .is_some_and(|paths| std::env::split_paths(&paths).any(|dir| dir.join(program).is_file()))
+}
+
+#[test]
+fn shipped_robots_and_loadable_fixtures_pass_check_urdf() {
+    if !on_path("check_urdf") {
+        if std::env::var_os("CI").is_some() {
+            panic!(
+                "check_urdf is not on PATH but CI is set: install it (Debian: apt-get install \
+                 liburdfdom-tools)"
+            );
+        }
+        eprintln!(
+            "note: check_urdf not on PATH (Debian: apt-get install liburdfdom-tools); skipping \
+             the urdfdom check of the shipped robots"
+        );
+        return;
+    }
+    let files = [
+        repo("robots/diffbot.urdf"),
+        repo("robots/widebot.urdf"),
+        fixture("turtlebot3_burger_like.urdf"),
+        fixture("kobuki_like.urdf"),
+        fixture("missing_axis.urdf"),
+        fixture("origin_after_geometry.urdf"),
+        fixture("mesh_wheels_visual_cylinder.urdf"),
+        fixture("four_wheels.urdf"),
+    ];
+    for file in files {
+        let out = std::process::Command::new("check_urdf")
+            .arg(&file)
+            .output()
+            .expect("run check_urdf");
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            out.status.success() && stdout.contains("Successfully Parsed XML"),
+            "check_urdf {} failed:\n{stdout}\n{}",
+            file.display(),
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+}

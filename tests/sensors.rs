@@ -1,0 +1,193 @@
+//! Ray casts match hand-worked cases on every backend, and lidar hits group into the wall
+//! segments they lie on.
+
+mod common;
+
+use qnav::geom::{P2, Pose2, V2};
+use qnav::sensors::{SensorConfig, Sensors, detect_segments};
+use qnav::sim::{BackendKind, DynamicsProfile};
+
+const BACKENDS: [BackendKind; 2] = [BackendKind::Planar, BackendKind::Reference];
+
+/// rapier2d casts rays in f32.
+const RANGE_TOL_M: f64 = 1e-5;
+
+#[test]
+fn rays_hit_the_walls_worked_out_by_hand() {
+    // Room [0, 4] x [0, 3]: 0 bottom, 1 right, 2 top, 3 left.
+    let world = common::room(4.0, 3.0);
+    let robot = common::robot();
+    let s2 = std::f64::consts::SQRT_2;
+    // (origin, direction, range, expected (distance, wall))
+    type Case = ((f64, f64), (f64, f64), f64, Option<(f64, usize)>);
+    let cases: [Case; 7] = [
+        ((1.0, 1.0), (1.0, 0.0), 20.0, Some((3.0, 1))),
+        ((1.0, 1.0), (-1.0, 0.0), 20.0, Some((1.0, 3))),
+        ((1.0, 1.0), (0.0, 1.0), 20.0, Some((2.0, 2))),
+        ((1.0, 1.0), (0.0, -1.0), 20.0, Some((1.0, 0))),
+        // 45 degrees up-right from (1, 1): meets the top wall y = 3 at (3, 3).
+        ((1.0, 1.0), (1.0 / s2, 1.0 / s2), 20.0, Some((2.0 * s2, 2))),
+        // Out of range.
+        ((1.0, 1.0), (1.0, 0.0), 2.5, None),
+        // 3-4-5 triangle: from (0.5, 0.5) towards (+4, +3)/5 hits the right wall at y = 3.125? no:
+        // x = 4 is reached after t = 3.5 / 0.8 = 4.375 at y = 0.5 + 0.6 * 4.375 = 3.125 > 3, so the
+        // top wall comes first at t = 2.5 / 0.6 = 4.1667.
+        ((0.5, 0.5), (0.8, 0.6), 20.0, Some((2.5 / 0.6, 2))),
+    ];
+    for kind in BACKENDS {
+        let backend = kind.build(&world, &robot);
+        for (o, d, range, want) in cases {
+            let got = backend.cast_ray(&P2::new(o.0, o.1), &V2::new(d.0, d.1), range);
+            match (got, want) {
+                (None, None) => {}
+                (Some(h), Some((dist, wall))) => {
+                    assert_eq!(h.wall, wall, "{kind:?} ray {o:?} {d:?}: wall");
+                    assert!(
+                        (h.distance_m - dist).abs() < RANGE_TOL_M,
+                        "{kind:?} ray {o:?} {d:?}: {} m, expected {dist} m",
+                        h.distance_m
+                    );
+                }
+                _ => panic!("{kind:?} ray {o:?} {d:?}: got {got:?}, expected {want:?}"),
+            }
+        }
+    }
+}
+
+#[test]
+fn the_robot_does_not_see_itself() {
+    let world = common::room(4.0, 3.0);
+    let robot = common::robot();
+    for kind in BACKENDS {
+        let mut b = kind.build(&world, &robot);
+        b.reset(Pose2::new(2.0, 1.5, 0.0));
+        // From inside the robot's own footprint, the first hit is the wall.
+        let h = b
+            .cast_ray(&P2::new(2.0, 1.5), &V2::new(1.0, 0.0), 20.0)
+            .unwrap();
+        assert_eq!(h.wall, 1, "{kind:?}");
+        assert!((h.distance_m - 2.0).abs() < RANGE_TOL_M, "{kind:?}: {h:?}");
+    }
+}
+
+#[test]
+fn landmark_scan_in_a_room() {
+    let world = common::room(4.0, 3.0);
+    let robot = common::robot();
+    let sensors = Sensors::new(
+        &SensorConfig::default(),
+        &robot,
+        &world,
+        DynamicsProfile::ideal().sensor,
+    );
+    for kind in BACKENDS {
+        let mut b = kind.build(&world, &robot);
+        b.reset(Pose2::new(2.0, 1.5, 0.0));
+        let mut rng = qnav::rng::stream(0, qnav::rng::Stream::Sensors);
+        let obs = sensors.observe(b.as_ref(), &mut rng);
+        // Rays at -90, -60, -30, 0, 30, 60, 90 deg from the sensor at (1.97, 1.5): bottom, bottom,
+        // right, right, right, top, top. The -60 ray reaches y = 0 at x = 1.97 + 1.5 / tan 60 = 2.84.
+        assert_eq!(
+            obs.landmarks,
+            vec![
+                Some(10),
+                Some(10),
+                Some(11),
+                Some(11),
+                Some(11),
+                Some(12),
+                Some(12)
+            ],
+            "{kind:?}"
+        );
+        assert!((obs.landmark_distances_m[3].unwrap() - 2.03).abs() < RANGE_TOL_M);
+        assert!(!obs.contact);
+    }
+}
+
+#[test]
+fn lidar_hits_group_into_one_segment_per_visible_wall() {
+    let world = common::room(4.0, 3.0);
+    let robot = common::robot();
+    let sensors = Sensors::new(
+        &SensorConfig::default(),
+        &robot,
+        &world,
+        DynamicsProfile::ideal().sensor,
+    );
+    let mut b = BackendKind::Reference.build(&world, &robot);
+    b.reset(Pose2::new(2.0, 1.5, 0.0));
+    let mut rng = qnav::rng::stream(0, qnav::rng::Stream::Sensors);
+    let scan = sensors.lidar_scan(b.as_ref(), &b.pose(), &mut rng);
+    let segs = detect_segments(&scan);
+    let mut walls: Vec<usize> = segs.iter().map(|s| s.wall).collect();
+    walls.sort_unstable();
+    // Four walls, four segments: the right wall's run crosses the scan's seam at 0 degrees and is
+    // still one segment.
+    assert_eq!(walls, vec![0, 1, 2, 3], "{segs:?}");
+    assert_eq!(segs.iter().map(|s| s.rays).sum::<usize>(), 72);
+    for s in &segs {
+        let (a, bb) = s.ends();
+        let (pa, pb) = (b.pose().transform_point(&a), b.pose().transform_point(&bb));
+        let wall = &world.walls[s.wall].segment;
+        assert!(wall.distance_to_point(&pa) < 1e-9 && wall.distance_to_point(&pb) < 1e-9);
+    }
+}
+
+#[test]
+fn occlusion_splits_a_wall_into_two_segments() {
+    // A long wall behind a short pillar wall: the far wall (3.5 m away, inside the 4 m range) is
+    // seen on both sides of the pillar.
+    let mut world = common::room(10.0, 10.0);
+    world
+        .walls
+        .extend(common::walls(&[((8.0, 4.8), (8.0, 5.2), Some(99))]));
+    let robot = common::robot();
+    let sensors = Sensors::new(
+        &SensorConfig {
+            lidar_rays: 360,
+            ..SensorConfig::default()
+        },
+        &robot,
+        &world,
+        DynamicsProfile::ideal().sensor,
+    );
+    let mut b = BackendKind::Reference.build(&world, &robot);
+    b.reset(Pose2::new(6.5, 5.0, 0.0));
+    let mut rng = qnav::rng::stream(0, qnav::rng::Stream::Sensors);
+    let scan = sensors.lidar_scan(b.as_ref(), &b.pose(), &mut rng);
+    let segs = detect_segments(&scan);
+    let right: Vec<_> = segs.iter().filter(|s| s.wall == 1).collect();
+    let pillar: Vec<_> = segs.iter().filter(|s| s.wall == 4).collect();
+    assert_eq!(right.len(), 2, "right wall seen in two pieces: {segs:?}");
+    assert_eq!(pillar.len(), 1);
+}
+
+#[test]
+fn sensor_noise_changes_readings_only_when_on() {
+    let world = common::room(4.0, 3.0);
+    let robot = common::robot();
+    let noisy = DynamicsProfile::noisy().sensor;
+    let sensors = Sensors::new(&SensorConfig::default(), &robot, &world, noisy);
+    let mut b = BackendKind::Reference.build(&world, &robot);
+    b.reset(Pose2::new(2.0, 1.5, 0.0));
+    let mut rng = qnav::rng::stream(0, qnav::rng::Stream::Sensors);
+    let scan = sensors.lidar_scan(b.as_ref(), &b.pose(), &mut rng);
+    let clean = Sensors::new(
+        &SensorConfig::default(),
+        &robot,
+        &world,
+        DynamicsProfile::ideal().sensor,
+    )
+    .lidar_scan(b.as_ref(), &b.pose(), &mut rng);
+    let differing = scan
+        .hits
+        .iter()
+        .zip(&clean.hits)
+        .filter(|(a, c)| a.map(|h| h.distance_m) != c.map(|h| h.distance_m))
+        .count();
+    assert!(
+        differing > 60,
+        "only {differing} of 72 rays changed under range noise"
+    );
+}
