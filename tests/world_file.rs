@@ -189,3 +189,22 @@ fn a_missing_file_names_the_path() {
         .to_string();
     assert!(e.contains("worlds/does-not-exist.toml"), "{e}");
 }
+
+#[test]
+fn shipped_starts_leave_room_for_the_bundled_robot() {
+    let robot = qnav::bundled::robot("diffbot").unwrap();
+    for name in SHIPPED {
+        let path = common::repo_path(&format!("worlds/{name}.toml"));
+        let w = load(&path).unwrap();
+        qnav::world::file::check_clearance(&w, robot.radius_m(), &path, "diffbot")
+            .unwrap_or_else(|e| panic!("{e}"));
+    }
+}
+
+#[test]
+fn errors_name_the_item_under_a_commented_header() {
+    let text = GOOD.replacen("[[walls]]", "[[walls]]  # the bottom wall", 2);
+    let text = text.replacen("landmark = 2", "lanmark = 2", 1);
+    let msg = error_of(&text);
+    assert_mentions(&msg, &["walls[1]", "lanmark"]);
+}
