@@ -7,10 +7,12 @@ pub mod cli;
 pub mod error;
 pub mod experiment;
 pub mod geom;
+pub mod repr;
 pub mod rng;
 pub mod robot;
 pub mod sensors;
 pub mod sim;
+pub mod tiles;
 pub mod world;
 
 pub use error::{Error, Result};

@@ -274,3 +274,67 @@ fn bad_input_is_a_clear_error_and_writes_nothing() {
     let err = fails(d, &["sim", "--dynamics", "dyn.toml"], 1);
     assert!(err.contains("dyn.toml: translation_noise_frac"), "{err}");
 }
+
+#[test]
+fn observe_reports_landmarks_and_rlpr_bits() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = ok(
+        dir.path(),
+        &[
+            "observe",
+            "--world",
+            "office",
+            "--pose",
+            "1.5,0.6,0",
+            "--json",
+        ],
+    );
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let landmarks: Vec<serde_json::Value> = v["landmarks"].as_array().unwrap().clone();
+    assert_eq!(landmarks.len(), 7);
+    assert_eq!(landmarks[0], 0);
+    assert!(landmarks[3].is_null(), "nothing within 4 m straight ahead");
+    assert_eq!(landmarks[6], 17);
+    let rlpr: Vec<u64> = v["rlpr"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| b.as_u64().unwrap())
+        .collect();
+    assert_eq!(rlpr, vec![1, 1, 0, 0, 1, 1, 0, 0, 0, 0, 0]);
+    let text = ok(
+        dir.path(),
+        &["observe", "--pose", "13,4,0", "--segments", "exact"],
+    );
+    assert!(text.contains("rlpr       111111 00000"), "{text}");
+    assert!(text.contains("tau'(R4)  front"), "{text}");
+    let err = fails(dir.path(), &["observe", "--pose", "13,4"], 2);
+    assert!(err.contains("--pose"), "{err}");
+}
+
+#[test]
+fn render_with_a_pose_shades_the_rlpr_regions() {
+    let dir = tempfile::tempdir().unwrap();
+    ok(
+        dir.path(),
+        &[
+            "world",
+            "render",
+            "office",
+            "-o",
+            "r.svg",
+            "--pose",
+            "13,4,0",
+            "--segments",
+            "exact",
+        ],
+    );
+    let svg = std::fs::read_to_string(dir.path().join("r.svg")).unwrap();
+    // 13 regions; in the dead end all six tau' bits are set: six shaded far regions.
+    assert!(svg.contains("rlpr 111111 00000 (exact)"), "caption");
+    assert_eq!(
+        svg.matches("fill=\"#ff7f0e\" fill-opacity=\"0.28\"")
+            .count(),
+        6
+    );
+}

@@ -1,6 +1,7 @@
 //! The command line: clap definitions and dispatch. Each subcommand lives in its own file and turns
 //! validated arguments into library calls; no simulation logic lives here.
 
+pub(crate) mod observe;
 mod robot;
 mod sim;
 mod world;
@@ -29,6 +30,8 @@ pub enum Command {
     Robot(robot::RobotCommand),
     /// Drive the robot open-loop and record pose, contact and landmark readings per action.
     Sim(sim::SimArgs),
+    /// Show the landmark readings and RLPR bits at a pose.
+    Observe(observe::ObserveArgs),
 }
 
 /// Runs a parsed command line.
@@ -37,6 +40,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::World(c) => world::run(c),
         Command::Robot(c) => robot::run(c),
         Command::Sim(a) => sim::run(a),
+        Command::Observe(a) => observe::run(a),
     }
 }
 

@@ -29,7 +29,8 @@ pub enum WorldCommand {
     /// Example: qnav world transform office --rotate-deg 90 --strip-landmarks -o office-rot.toml
     Transform(TransformArgs),
     /// Draw a world as SVG: walls in their landmark colours with ids, starts, goal; with --pose,
-    /// the robot, its landmark rays, lidar hits and detected segments.
+    /// the robot, its landmark rays, lidar hits, the RLPR regions R1..R13 shaded by their bits
+    /// and the segments RLPR sees.
     ///
     /// Example: qnav world render office -o office.svg --pose 1.5,0.6,0
     Render {
@@ -44,6 +45,9 @@ pub enum WorldCommand {
         /// Robot URDF or bundled name, for --pose.
         #[arg(long, default_value = "diffbot")]
         robot: String,
+        /// Where RLPR's segments come from, for --pose.
+        #[arg(long, value_enum, default_value_t = super::observe::SegmentsArg::Lidar)]
+        segments: super::observe::SegmentsArg,
     },
 }
 
@@ -88,7 +92,8 @@ pub fn run(cmd: WorldCommand) -> Result<()> {
             output,
             pose,
             robot,
-        } => render(&world, &output, pose.as_deref(), &robot),
+            segments,
+        } => render(&world, &output, pose.as_deref(), &robot, segments.into()),
     }
 }
 
@@ -193,7 +198,13 @@ fn transform(a: TransformArgs) -> Result<()> {
     Ok(())
 }
 
-fn render(name: &str, output: &std::path::Path, pose: Option<&str>, robot: &str) -> Result<()> {
+fn render(
+    name: &str,
+    output: &std::path::Path,
+    pose: Option<&str>,
+    robot: &str,
+    segments: crate::repr::SegmentSource,
+) -> Result<()> {
     let w = crate::bundled::world(name)?;
     let mut shapes = Vec::new();
     let mut caption = format!(
@@ -215,15 +226,33 @@ fn render(name: &str, output: &std::path::Path, pose: Option<&str>, robot: &str)
         backend.reset(pose);
         let mut rng = crate::rng::stream(0, crate::rng::Stream::Sensors);
         let obs = sensors.observe(backend.as_ref(), &mut rng);
-        shapes = crate::sensors::overlay::robot_overlay(&robot, &sensors, &obs, &w);
+        let mut config = crate::repr::ReprConfig::new(crate::repr::ReprKind::ColorRlpr);
+        config.segments = segments;
+        let encoder = crate::repr::Encoder::new(config, &robot, &w, &sensors)?;
+        let enc = encoder.encode(&obs);
+        shapes = crate::repr::overlay::region_shapes(
+            encoder.regions(),
+            &pose,
+            &enc,
+            sensors.lidar_range_m(),
+        );
+        shapes.extend(crate::sensors::overlay::robot_overlay(
+            &robot, &sensors, &obs, &w,
+        ));
+        shapes.extend(crate::repr::overlay::segment_shapes(
+            &encoder.segments(&obs),
+            &pose,
+        ));
         let _ = std::fmt::Write::write_fmt(
             &mut caption,
             format_args!(
-                "; robot at ({:.2}, {:.2}, {:.0} deg), landmarks {}",
+                "; robot at ({:.2}, {:.2}, {:.0} deg), landmarks {}, rlpr {} ({})",
                 pose.x_m,
                 pose.y_m,
                 pose.heading_rad.to_degrees(),
-                fmt_landmarks(&obs.landmarks)
+                fmt_landmarks(&obs.landmarks),
+                enc.rlpr,
+                segments.name()
             ),
         );
     }

@@ -1,0 +1,145 @@
+//! `qnav observe`: what the robot senses at a pose, through RLPR.
+
+use super::parse_pose;
+use crate::error::{Error, Result};
+use crate::repr::rlpr::BIT_NAMES;
+use crate::repr::{Encoder, REGION_NAMES, ReprConfig, ReprKind, SegmentSource};
+use crate::sensors::{SensorConfig, Sensors};
+use crate::sim::{BackendKind, DynamicsProfile};
+use clap::{Args, ValueEnum};
+
+/// Segment sources on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SegmentsArg {
+    /// Consecutive lidar hits on one wall.
+    Lidar,
+    /// The walls' visible parts, exactly.
+    Exact,
+}
+
+impl From<SegmentsArg> for SegmentSource {
+    fn from(s: SegmentsArg) -> Self {
+        match s {
+            SegmentsArg::Lidar => SegmentSource::Lidar,
+            SegmentsArg::Exact => SegmentSource::Exact,
+        }
+    }
+}
+
+/// Arguments of `qnav observe`.
+#[derive(Debug, Args)]
+#[command(after_help = "Example: qnav observe --world office --pose 1.5,0.6,0 --json")]
+pub struct ObserveArgs {
+    /// World file or bundled name.
+    #[arg(long, default_value = "office")]
+    world: String,
+    /// Robot URDF or bundled name.
+    #[arg(long, default_value = "diffbot")]
+    robot: String,
+    /// Robot pose x_m,y_m,heading_deg.
+    #[arg(long, allow_hyphen_values = true)]
+    pose: String,
+    /// Where RLPR's segments come from.
+    #[arg(long, value_enum, default_value_t = SegmentsArg::Lidar)]
+    segments: SegmentsArg,
+    /// Number of lidar rays.
+    #[arg(long, default_value_t = 72)]
+    lidar_rays: usize,
+    /// Depth of the near regions R9..R13 beyond the robot's box, robot sizes.
+    #[arg(long, default_value_t = 1.0)]
+    near_depth: f64,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Runs `qnav observe`.
+pub fn run(a: ObserveArgs) -> Result<()> {
+    let world = crate::bundled::world(&a.world)?;
+    let robot = crate::bundled::robot(&a.robot)?;
+    let pose = parse_pose("--pose", &a.pose)?;
+    let sensor_config = SensorConfig {
+        lidar_rays: a.lidar_rays,
+        ..SensorConfig::default()
+    };
+    sensor_config
+        .validate("--lidar-rays")
+        .map_err(|e| Error::usage("--lidar-rays", e.to_string()))?;
+    let sensors = Sensors::new(
+        &sensor_config,
+        &robot,
+        &world,
+        DynamicsProfile::ideal().sensor,
+    );
+    let mut config = ReprConfig::new(ReprKind::ColorRlpr);
+    config.segments = a.segments.into();
+    config.near_depth_d = a.near_depth;
+    let encoder = Encoder::new(config, &robot, &world, &sensors)?;
+    let mut backend = BackendKind::Reference.build(&world, &robot);
+    backend.reset(pose);
+    let mut rng = crate::rng::stream(0, crate::rng::Stream::Sensors);
+    let obs = sensors.observe(backend.as_ref(), &mut rng);
+    let enc = encoder.encode(&obs);
+    let segments = encoder.segments(&obs);
+    let psi_b = enc.counts.psi_b();
+    if a.json {
+        let v = serde_json::json!({
+            "world": world.name,
+            "pose": {"x_m": pose.x_m, "y_m": pose.y_m, "heading_deg": pose.heading_rad.to_degrees()},
+            "segments_source": encoder.config().segments.name(),
+            "landmark_angles_deg": sensors.landmark_angles_rad().iter().map(|a| a.to_degrees()).collect::<Vec<_>>(),
+            "landmarks": obs.landmarks,
+            "landmark_distances_m": obs.landmark_distances_m,
+            "rlpr": enc.rlpr.to_array(),
+            "rlpr_names": BIT_NAMES,
+            "psi_b": psi_b,
+            "tau": REGION_NAMES.iter().zip(enc.counts.tau).map(|(n, c)| serde_json::json!({"region": n, "count": c})).collect::<Vec<_>>(),
+            "tau_prime": enc.counts.tau_prime,
+            "segments": segments.iter().map(|s| [[s.a.x, s.a.y], [s.b.x, s.b.y]]).collect::<Vec<_>>(),
+            "contact": obs.contact,
+        });
+        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        return Ok(());
+    }
+    println!(
+        "{} at ({:.3}, {:.3}, {:.1} deg), segments from {} ({} found)",
+        world.name,
+        pose.x_m,
+        pose.y_m,
+        pose.heading_rad.to_degrees(),
+        encoder.config().segments.name(),
+        segments.len()
+    );
+    let readings: Vec<String> = sensors
+        .landmark_angles_rad()
+        .iter()
+        .zip(&obs.landmarks)
+        .map(|(a, l)| {
+            format!(
+                "{:+.0}: {}",
+                a.to_degrees(),
+                l.map_or_else(|| "-".into(), |i| i.to_string())
+            )
+        })
+        .collect();
+    println!("landmarks  {}", readings.join("  "));
+    println!("rlpr       {}", enc.rlpr);
+    for (i, name) in BIT_NAMES.iter().enumerate() {
+        let region = if i < 6 {
+            REGION_NAMES[i]
+        } else {
+            REGION_NAMES[i + 2]
+        };
+        println!(
+            "  {:<9} {:<21} {}  (count {})",
+            name,
+            region.split_once(' ').map_or(region, |x| x.1),
+            u8::from(enc.rlpr.bit(i)),
+            psi_b[i]
+        );
+    }
+    if obs.contact {
+        println!("the robot touches a wall at this pose");
+    }
+    Ok(())
+}

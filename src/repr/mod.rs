@@ -1,0 +1,452 @@
+//! Representations: what the learner sees of an [`Observation`]. Each maps it to a discrete key
+//! (tabular learning) or to the active tiles of a tile coder (function approximation):
+//!
+//! | name | paper | encoding |
+//! |---|---|---|
+//! | `coordinates` | Sec. 5.1 (i) | (x, y, heading) tile-coded |
+//! | `color-only` | Sec. 4.1, psi_a | key: the 7 landmark readings |
+//! | `color-distance` | Sec. 5.1 (ii) | psi_a exact, ray distances tile-coded |
+//! | `color-rlpr` | Eq. 6 | key: (psi_a, psi'_b) |
+//! | `color-grlpr` | Sec. 4.3 | psi_a tile-coded with N uniform tilings, psi'_b exact |
+//! | `near-rlpr` | Sec. 5.2 ablation | key: (psi_a, tau(R9..R13)) |
+//!
+//! With landmarks off every landmark reading becomes one "unknown" colour that no world uses, so a
+//! policy runs in landmark-free or unknown worlds.
+
+pub mod metric;
+pub mod overlay;
+pub mod rlpr;
+pub mod segments;
+
+pub use rlpr::{REGION_NAMES, Regions, RlprBits, RlprCounts, rlpr};
+pub use segments::SegmentSource;
+
+use crate::error::{Error, Result};
+use crate::geom::Segment2;
+use crate::robot::DiffDrive;
+use crate::sensors::{Observation, Sensors};
+use crate::tiles::{Displacement, TileCoder};
+use crate::world::{LandmarkId, World};
+use serde::{Deserialize, Serialize};
+
+/// Key code of "no landmark seen" in discrete keys.
+pub const NONE_CODE: u32 = 0;
+/// Key code of the unknown colour (landmarks off).
+pub const UNKNOWN_CODE: u32 = u32::MAX;
+
+/// The representations of the paper.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ReprKind {
+    /// (x, y, heading), tile-coded.
+    Coordinates,
+    /// psi_a: the landmark readings.
+    ColorOnly,
+    /// psi_a and tile-coded ray distances.
+    ColorDistance,
+    /// (psi_a, psi'_b).
+    ColorRlpr,
+    /// psi_a tile-coded (GRLPR) with psi'_b exact.
+    ColorGrlpr,
+    /// psi_a with only the near regions R9..R13.
+    NearRlpr,
+}
+
+impl ReprKind {
+    /// All kinds, in the table's order.
+    pub const ALL: [ReprKind; 6] = [
+        ReprKind::Coordinates,
+        ReprKind::ColorOnly,
+        ReprKind::ColorDistance,
+        ReprKind::ColorRlpr,
+        ReprKind::ColorGrlpr,
+        ReprKind::NearRlpr,
+    ];
+
+    /// The name used in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            ReprKind::Coordinates => "coordinates",
+            ReprKind::ColorOnly => "color-only",
+            ReprKind::ColorDistance => "color-distance",
+            ReprKind::ColorRlpr => "color-rlpr",
+            ReprKind::ColorGrlpr => "color-grlpr",
+            ReprKind::NearRlpr => "near-rlpr",
+        }
+    }
+
+    /// Parses a name.
+    pub fn parse(s: &str) -> Result<Self> {
+        Self::ALL
+            .into_iter()
+            .find(|k| k.name() == s)
+            .ok_or_else(|| {
+                Error::usage(
+                    "--repr",
+                    format!(
+                        "unknown representation {s:?}; expected one of {}",
+                        Self::ALL.map(ReprKind::name).join(", ")
+                    ),
+                )
+            })
+    }
+
+    /// Whether this representation needs the RLPR bits.
+    pub fn uses_rlpr(self) -> bool {
+        matches!(
+            self,
+            ReprKind::ColorRlpr | ReprKind::ColorGrlpr | ReprKind::NearRlpr
+        )
+    }
+
+    /// Whether it is tile-coded (else a discrete key).
+    pub fn is_tile_coded(self) -> bool {
+        matches!(
+            self,
+            ReprKind::Coordinates | ReprKind::ColorDistance | ReprKind::ColorGrlpr
+        )
+    }
+}
+
+/// Tile coding of (x, y, heading).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CoordinateTiling {
+    /// Number of tilings.
+    pub tilings: usize,
+    /// Tile width in x and y, metres.
+    pub tile_m: f64,
+    /// Tile width in heading, degrees (360 must be a multiple).
+    pub tile_heading_deg: f64,
+}
+
+impl Default for CoordinateTiling {
+    fn default() -> Self {
+        Self {
+            tilings: 8,
+            tile_m: 0.5,
+            tile_heading_deg: 30.0,
+        }
+    }
+}
+
+/// Tile coding of ray distances for `color-distance`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DistanceTiling {
+    /// Number of rays: 0 uses the landmark rays; n > 0 takes n lidar rays evenly spaced.
+    pub rays: usize,
+    /// Number of tilings.
+    pub tilings: usize,
+    /// Tile width, metres.
+    pub tile_m: f64,
+}
+
+impl Default for DistanceTiling {
+    fn default() -> Self {
+        Self {
+            rays: 0,
+            tilings: 8,
+            tile_m: 0.5,
+        }
+    }
+}
+
+/// Everything that defines a representation. Saved with a policy, so a policy always encodes
+/// observations the way it was trained.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReprConfig {
+    /// Which representation.
+    pub kind: ReprKind,
+    /// Depth of R9..R13 beyond the robot's box, robot sizes d.
+    pub near_depth_d: f64,
+    /// Where RLPR's segments come from.
+    pub segments: SegmentSource,
+    /// Whether landmarks are seen (false: every reading is the unknown colour).
+    pub landmarks: bool,
+    /// GRLPR: number of colours N expected (tilings and colour scale, Sec. 4.3). Colour index 0 is
+    /// "none", landmark id L is L + 1, and N - 1 is the unknown colour; ids beyond are unknown.
+    pub grlpr_colors: usize,
+    /// Coordinates tiling.
+    pub coordinates: CoordinateTiling,
+    /// Color-distance tiling.
+    pub distance: DistanceTiling,
+    /// Size of the hashed tile table.
+    pub table_size: usize,
+}
+
+impl ReprConfig {
+    /// The paper's defaults for a representation.
+    pub fn new(kind: ReprKind) -> Self {
+        Self {
+            kind,
+            near_depth_d: 1.0,
+            segments: SegmentSource::Lidar,
+            landmarks: true,
+            grlpr_colors: 25,
+            coordinates: CoordinateTiling::default(),
+            distance: DistanceTiling::default(),
+            table_size: 1 << 20,
+        }
+    }
+
+    /// Checks ranges.
+    pub fn validate(&self) -> Result<()> {
+        let bad = |opt: &str, msg: String| Err(Error::usage(opt, msg));
+        if !(self.near_depth_d.is_finite() && self.near_depth_d > 0.0) {
+            return bad(
+                "--near-depth",
+                format!(
+                    "{} is not a positive depth in robot sizes",
+                    self.near_depth_d
+                ),
+            );
+        }
+        if self.grlpr_colors < 3 {
+            return bad(
+                "--grlpr-colors",
+                format!(
+                    "{}; expected at least 3 (none, one landmark, unknown)",
+                    self.grlpr_colors
+                ),
+            );
+        }
+        let c = &self.coordinates;
+        if c.tilings == 0
+            || !(c.tile_m > 0.0 && c.tile_m.is_finite())
+            || !(c.tile_heading_deg > 0.0 && c.tile_heading_deg <= 360.0)
+        {
+            return bad(
+                "coordinates",
+                "expected tilings > 0, tile_m > 0, 0 < tile_heading_deg <= 360".into(),
+            );
+        }
+        let wraps = 360.0 / c.tile_heading_deg;
+        if (wraps - wraps.round()).abs() > 1e-9 {
+            return bad(
+                "coordinates.tile_heading_deg",
+                format!("{}; 360 must be a multiple of it", c.tile_heading_deg),
+            );
+        }
+        let d = &self.distance;
+        if d.tilings == 0 || !(d.tile_m > 0.0 && d.tile_m.is_finite()) {
+            return bad("distance", "expected tilings > 0 and tile_m > 0".into());
+        }
+        if self.table_size == 0 || self.table_size > 1 << 28 {
+            return bad(
+                "table_size",
+                format!("{}; expected 1 to 2^28", self.table_size),
+            );
+        }
+        Ok(())
+    }
+}
+
+/// A discrete observation: landmark codes, then (for RLPR kinds) the bits.
+#[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+pub struct ObsKey(pub Vec<u32>);
+
+/// What the learner sees.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub enum Encoded {
+    /// A discrete key for tabular learning.
+    Key(ObsKey),
+    /// Active tiles (one per tiling), indices into a table of `table_size`.
+    Tiles(Vec<u32>),
+}
+
+/// An observation seen through a representation, with its RLPR part when it has one.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Encoding {
+    /// The learner's input.
+    pub encoded: Encoded,
+    /// psi'_b (for every kind, so it can be logged and drawn).
+    pub rlpr: RlprBits,
+    /// The RLPR counts behind the bits.
+    pub counts: RlprCounts,
+    /// The landmark readings as the representation sees them (after landmarks-off).
+    pub landmarks: Vec<Option<LandmarkId>>,
+}
+
+/// Encodes observations for one robot in one world.
+#[derive(Debug, Clone)]
+pub struct Encoder {
+    config: ReprConfig,
+    regions: Regions,
+    world: World,
+    robot: DiffDrive,
+    sensors: Sensors,
+    tiles: TileCoder,
+}
+
+impl Encoder {
+    /// An encoder; `sensors` must be the ones that made the observations.
+    pub fn new(
+        config: ReprConfig,
+        robot: &DiffDrive,
+        world: &World,
+        sensors: &Sensors,
+    ) -> Result<Self> {
+        config.validate()?;
+        let regions = Regions::new(&robot.footprint, config.near_depth_d * robot.size_m());
+        let tiles = match config.kind {
+            ReprKind::Coordinates => TileCoder::new(
+                config.coordinates.tilings,
+                config.table_size,
+                Displacement::Asymmetric,
+            ),
+            ReprKind::ColorDistance => TileCoder::new(
+                config.distance.tilings,
+                config.table_size,
+                Displacement::Asymmetric,
+            ),
+            _ => TileCoder::new(
+                config.grlpr_colors,
+                config.table_size,
+                Displacement::Uniform,
+            ),
+        };
+        Ok(Self {
+            config,
+            regions,
+            world: world.clone(),
+            robot: robot.clone(),
+            sensors: sensors.clone(),
+            tiles,
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &ReprConfig {
+        &self.config
+    }
+
+    /// The RLPR regions.
+    pub fn regions(&self) -> &Regions {
+        &self.regions
+    }
+
+    /// Active tiles per input (tile-coded kinds), or 1.
+    pub fn tiles_per_input(&self) -> usize {
+        if self.config.kind.is_tile_coded() {
+            self.tiles.tilings()
+        } else {
+            1
+        }
+    }
+
+    /// The segments RLPR sees for an observation, in the robot frame.
+    pub fn segments(&self, obs: &Observation) -> Vec<Segment2> {
+        match self.config.segments {
+            SegmentSource::Lidar => segments::lidar_segments(&obs.scan),
+            SegmentSource::Exact => segments::exact_segments(
+                &self.world,
+                &obs.pose,
+                &self.sensors.origin_in_world(&obs.pose),
+                self.sensors.lidar_range_m(),
+            ),
+        }
+        .into_iter()
+        .map(|(_, s)| s)
+        .collect()
+    }
+
+    /// RLPR counts of an observation.
+    pub fn rlpr(&self, obs: &Observation) -> RlprCounts {
+        rlpr(&self.segments(obs), &self.regions)
+    }
+
+    /// The landmark readings after landmarks-off.
+    pub fn landmarks(&self, obs: &Observation) -> Vec<Option<LandmarkId>> {
+        if self.config.landmarks {
+            obs.landmarks.clone()
+        } else {
+            vec![Some(UNKNOWN_CODE); obs.landmarks.len()]
+        }
+    }
+
+    fn landmark_codes(&self, landmarks: &[Option<LandmarkId>]) -> Vec<u32> {
+        landmarks
+            .iter()
+            .map(|l| match l {
+                None => NONE_CODE,
+                Some(UNKNOWN_CODE) => UNKNOWN_CODE,
+                Some(id) => id.saturating_add(1).min(UNKNOWN_CODE - 1),
+            })
+            .collect()
+    }
+
+    /// GRLPR's colour index (Sec. 4.3): none 0, landmark L at L + 1, unknown (and any id beyond
+    /// the N colours expected) N - 1.
+    fn grlpr_index(&self, l: Option<LandmarkId>) -> usize {
+        let n = self.config.grlpr_colors;
+        match l {
+            None => 0,
+            Some(UNKNOWN_CODE) => n - 1,
+            Some(id) => (id as usize + 1).min(n - 1),
+        }
+    }
+
+    /// Encodes an observation.
+    pub fn encode(&self, obs: &Observation) -> Encoding {
+        let counts = self.rlpr(obs);
+        let bits = counts.bits();
+        let landmarks = self.landmarks(obs);
+        let encoded = match self.config.kind {
+            ReprKind::ColorOnly => Encoded::Key(ObsKey(self.landmark_codes(&landmarks))),
+            ReprKind::ColorRlpr => {
+                let mut k = self.landmark_codes(&landmarks);
+                k.push(u32::from(bits.0));
+                Encoded::Key(ObsKey(k))
+            }
+            ReprKind::NearRlpr => {
+                let mut k = self.landmark_codes(&landmarks);
+                k.push(u32::from(bits.0 >> 6));
+                Encoded::Key(ObsKey(k))
+            }
+            ReprKind::ColorGrlpr => {
+                let n = self.config.grlpr_colors as f64;
+                let floats: Vec<f64> = landmarks
+                    .iter()
+                    .map(|l| self.grlpr_index(*l) as f64 / n)
+                    .collect();
+                Encoded::Tiles(self.tiles.tiles(&floats, &[], &[i64::from(bits.0)]))
+            }
+            ReprKind::Coordinates => Encoded::Tiles(metric::coordinate_tiles(
+                &self.tiles,
+                &self.config.coordinates,
+                &obs.pose,
+            )),
+            ReprKind::ColorDistance => {
+                let codes: Vec<i64> = self
+                    .landmark_codes(&landmarks)
+                    .into_iter()
+                    .map(i64::from)
+                    .collect();
+                let d = metric::ray_distances(
+                    &self.config.distance,
+                    obs,
+                    self.sensors.landmark_range_m(),
+                );
+                Encoded::Tiles(metric::distance_tiles(
+                    &self.tiles,
+                    &self.config.distance,
+                    &d,
+                    &codes,
+                ))
+            }
+        };
+        Encoding {
+            encoded,
+            rlpr: bits,
+            counts,
+            landmarks,
+        }
+    }
+
+    /// The robot.
+    pub fn robot(&self) -> &DiffDrive {
+        &self.robot
+    }
+}

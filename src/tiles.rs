@@ -1,0 +1,183 @@
+//! Tile coding in the manner of Sutton's `tiles3`: each of `n` tilings quantises the (pre-scaled)
+//! inputs into tiles, offset from the others; the active tile of each tiling is hashed into a
+//! fixed-size table. Hashing is a fixed function of the coordinates (no per-process seed), so the
+//! same inputs give the same indices on every run and in every saved policy.
+//!
+//! It lives beside `geom` rather than in `learn`: the representations (`repr`) produce active
+//! tiles, and `learn` only sees their indices.
+
+/// How the tilings are displaced against each other.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Displacement {
+    /// tiles3's asymmetric offsets: tiling t shifts dimension k by t (2k + 1) / n of a tile
+    /// (displacement vector 1, 3, 5, ...; Sutton & Barto 2nd ed., Sec. 9.5.4).
+    Asymmetric,
+    /// Every dimension shifted by t / n of a tile in tiling t: the paper's GRLPR (Sec. 4.3), where
+    /// tiling 0 puts every colour in the same tile.
+    Uniform,
+}
+
+/// A tile coder for inputs already scaled so that one unit is one tile width.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TileCoder {
+    tilings: usize,
+    size: usize,
+    displacement: Displacement,
+}
+
+impl TileCoder {
+    /// `tilings` tilings hashed into a table of `size` entries.
+    pub fn new(tilings: usize, size: usize, displacement: Displacement) -> Self {
+        Self {
+            tilings: tilings.max(1),
+            size: size.max(1),
+            displacement,
+        }
+    }
+
+    /// Number of tilings (active tiles per input).
+    pub fn tilings(&self) -> usize {
+        self.tilings
+    }
+
+    /// Size of the index table.
+    pub fn size(&self) -> usize {
+        self.size
+    }
+
+    /// The tile coordinates of every tiling, as tiles3 computes them before hashing:
+    /// `[tiling, q_0, q_1, ..., ints...]`. `wrap[k]` > 0 makes dimension k cyclic with that many
+    /// tiles (tiles3's `tileswrap`).
+    pub fn coords(&self, floats: &[f64], wrap: &[i64], ints: &[i64]) -> Vec<Vec<i64>> {
+        let n = self.tilings as i64;
+        let q: Vec<i64> = floats
+            .iter()
+            .map(|f| (f * n as f64).floor() as i64)
+            .collect();
+        (0..n)
+            .map(|t| {
+                let mut c = Vec::with_capacity(1 + q.len() + ints.len());
+                c.push(t);
+                for (k, qk) in q.iter().enumerate() {
+                    let b = match self.displacement {
+                        Displacement::Asymmetric => t * (1 + 2 * k as i64),
+                        Displacement::Uniform => t,
+                    };
+                    let width = wrap.get(k).copied().unwrap_or(0);
+                    if width > 0 {
+                        let v = (qk + b.rem_euclid(n)).div_euclid(n);
+                        c.push(v.rem_euclid(width));
+                    } else {
+                        c.push((qk + b).div_euclid(n));
+                    }
+                }
+                c.extend_from_slice(ints);
+                c
+            })
+            .collect()
+    }
+
+    /// The active tile of each tiling, hashed into `0..size`.
+    pub fn tiles(&self, floats: &[f64], wrap: &[i64], ints: &[i64]) -> Vec<u32> {
+        self.coords(floats, wrap, ints)
+            .iter()
+            .map(|c| (hash_coords(c) % self.size as u64) as u32)
+            .collect()
+    }
+}
+
+/// FNV-1a over the coordinates' little-endian bytes, then a SplitMix64 finaliser so that nearby
+/// coordinates spread over the table. Fixed forever: saved policies depend on it.
+pub fn hash_coords(coords: &[i64]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for c in coords {
+        for byte in c.to_le_bytes() {
+            h ^= u64::from(byte);
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+    h ^= h >> 30;
+    h = h.wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    h ^= h >> 27;
+    h = h.wrapping_mul(0x94d0_49bb_1331_11eb);
+    h ^ (h >> 31)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// tiles3 by hand: numtilings 4, floats [1.3, 0.6] -> q = [5, 2];
+    /// tiling t: b = t, then b += 2t: coords [t, (5 + t) // 4, (2 + 3t) // 4].
+    #[test]
+    fn coords_match_tiles3() {
+        let tc = TileCoder::new(4, 1 << 16, Displacement::Asymmetric);
+        let c = tc.coords(&[1.3, 0.6], &[], &[7]);
+        assert_eq!(
+            c,
+            vec![
+                vec![0, 1, 0, 7],
+                vec![1, 1, 1, 7],
+                vec![2, 1, 2, 7],
+                vec![3, 2, 2, 7]
+            ]
+        );
+    }
+
+    /// Negative inputs floor like Python's `//`: q = floor(-0.3 * 4) = -2;
+    /// tiling t: (-2 + t) // 4 = -1, -1, 0, 0.
+    #[test]
+    fn negative_inputs_floor() {
+        let tc = TileCoder::new(4, 1 << 16, Displacement::Asymmetric);
+        let c: Vec<i64> = tc.coords(&[-0.3], &[], &[]).iter().map(|v| v[1]).collect();
+        assert_eq!(c, vec![-1, -1, 0, 0]);
+    }
+
+    /// tileswrap by hand: numtilings 2, float 3.9 with wrap width 4: q = 7;
+    /// t = 0: (7 + 0) // 2 = 3 -> 3 mod 4 = 3; t = 1: (7 + 1) // 2 = 4 -> 0 (wrapped).
+    #[test]
+    fn wrap_matches_tileswrap() {
+        let tc = TileCoder::new(2, 1 << 16, Displacement::Asymmetric);
+        let c: Vec<i64> = tc.coords(&[3.9], &[4], &[]).iter().map(|v| v[1]).collect();
+        assert_eq!(c, vec![3, 0]);
+    }
+
+    /// GRLPR's uniform offsets with N = 4 colours: colour i -> (i - 1) / 4; tiling t puts it in
+    /// tile floor(((i - 1) + t) / 4): tiling 0 has every colour in tile 0.
+    #[test]
+    fn uniform_displacement_for_grlpr() {
+        let tc = TileCoder::new(4, 1 << 16, Displacement::Uniform);
+        let per_colour: Vec<Vec<i64>> = (0..4)
+            .map(|i| {
+                tc.coords(&[i as f64 / 4.0], &[], &[])
+                    .iter()
+                    .map(|v| v[1])
+                    .collect()
+            })
+            .collect();
+        assert_eq!(per_colour[0], vec![0, 0, 0, 0]);
+        assert_eq!(per_colour[1], vec![0, 0, 0, 1]);
+        assert_eq!(per_colour[2], vec![0, 0, 1, 1]);
+        assert_eq!(per_colour[3], vec![0, 1, 1, 1]);
+    }
+
+    /// The hash is pinned (values from an independent Python implementation of the same
+    /// FNV-1a + SplitMix64 steps): changing it would silently break every saved policy.
+    #[test]
+    fn hash_is_pinned() {
+        assert_eq!(hash_coords(&[]), 0xf52a_15e9_a9b5_e89b);
+        assert_eq!(hash_coords(&[0, 1, 0, 7]), 0x1bba_0da9_4545_365b);
+        assert_eq!(hash_coords(&[-1, 5]), 0x6677_a4f5_aa4c_b21e);
+        assert_eq!(hash_coords(&[0, 1, 0, 7]), hash_coords(&[0, 1, 0, 7]));
+        assert_ne!(hash_coords(&[0, 1, 0, 7]), hash_coords(&[0, 1, 7, 0]));
+    }
+
+    #[test]
+    fn tiles_are_in_range_and_deterministic() {
+        let tc = TileCoder::new(8, 1000, Displacement::Asymmetric);
+        let a = tc.tiles(&[0.3, 4.2, -1.0], &[0, 0, 8], &[2]);
+        assert_eq!(a.len(), 8);
+        assert!(a.iter().all(|&i| i < 1000));
+        assert_eq!(a, tc.tiles(&[0.3, 4.2, -1.0], &[0, 0, 8], &[2]));
+    }
+}
