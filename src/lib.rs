@@ -4,9 +4,12 @@
 
 pub mod bundled;
 pub mod cli;
+pub mod env;
 pub mod error;
 pub mod experiment;
 pub mod geom;
+pub mod learn;
+pub mod plot;
 pub mod repr;
 pub mod rng;
 pub mod robot;

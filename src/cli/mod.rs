@@ -1,9 +1,12 @@
 //! The command line: clap definitions and dispatch. Each subcommand lives in its own file and turns
 //! validated arguments into library calls; no simulation logic lives here.
 
+mod eval;
 pub(crate) mod observe;
+mod plot;
 mod robot;
 mod sim;
+mod train;
 mod world;
 
 use crate::error::{Error, Result};
@@ -32,6 +35,12 @@ pub enum Command {
     Sim(sim::SimArgs),
     /// Show the landmark readings and RLPR bits at a pose.
     Observe(observe::ObserveArgs),
+    /// Train with Watkins Q(lambda), testing greedily from every start as it goes.
+    Train(train::TrainArgs),
+    /// Run a saved policy greedily from every start of a world.
+    Eval(eval::EvalArgs),
+    /// Draw learning curves of runs.
+    Plot(plot::PlotArgs),
 }
 
 /// Runs a parsed command line.
@@ -41,6 +50,9 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Robot(c) => robot::run(c),
         Command::Sim(a) => sim::run(a),
         Command::Observe(a) => observe::run(a),
+        Command::Train(a) => train::run(a).map(|_| ()),
+        Command::Eval(a) => eval::run(a),
+        Command::Plot(a) => plot::run(a),
     }
 }
 

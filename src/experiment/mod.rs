@@ -1,3 +1,8 @@
 //! Protocols that run the simulator end to end and produce result files.
 
+pub mod agent;
 pub mod drive;
+pub mod eval;
+pub mod policy_file;
+pub mod setup;
+pub mod train;

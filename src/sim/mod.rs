@@ -56,7 +56,8 @@ pub struct WheelCommand {
 
 /// What the basic actions do, in the paper's units of robot size d. Defaults from the paper's
 /// description: a forward action moves 0.25 d, a turn rotates 10 degrees and moves 0.1 d forward,
-/// each within a control period of 0.25 s.
+/// each within a control period of 0.25 s. The default physics substep of 25 ms (10 per action)
+/// moves the robot at most 5 mm, well below anything RLPR resolves; set 5 ms for stiff dynamics.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ActionSpec {
@@ -79,7 +80,7 @@ impl Default for ActionSpec {
             turn_deg: 10.0,
             turn_forward_d: 0.1,
             control_period_s: 0.25,
-            physics_dt_s: 0.005,
+            physics_dt_s: 0.025,
         }
     }
 }

@@ -2,6 +2,7 @@
 //! reading, writing and checking the `worlds/*.toml` files lives in [`file`].
 
 pub mod file;
+pub mod free_space;
 pub mod render;
 pub mod transform;
 

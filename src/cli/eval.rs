@@ -1,0 +1,156 @@
+//! `qnav eval`: greedy runs of a saved policy from every start of a world.
+
+use super::write_output;
+use crate::error::Result;
+use crate::experiment::eval::{EvalConfig, evaluate};
+use crate::experiment::policy_file::PolicyFile;
+use crate::sim::DynamicsProfile;
+use clap::Args;
+use std::path::PathBuf;
+
+/// Arguments of `qnav eval`.
+#[derive(Debug, Args)]
+#[command(
+    after_help = "Example: qnav eval --policy runs/grlpr/policy.qnav --world corridors --landmarks off --no-goal --svg runs.svg"
+)]
+pub struct EvalArgs {
+    /// The policy file (policy.qnav of a training run).
+    #[arg(long)]
+    pub policy: PathBuf,
+    /// World file or bundled name (default: the one it was trained in).
+    #[arg(long)]
+    pub world: Option<String>,
+    /// Robot URDF or bundled name (default: the one it was trained with).
+    #[arg(long)]
+    pub robot: Option<String>,
+    /// Landmarks: on, or off (every reading the unknown colour).
+    #[arg(long, default_value = "on")]
+    pub landmarks: String,
+    /// Run without a goal: runs end only by collision or the action cap.
+    #[arg(long)]
+    pub no_goal: bool,
+    /// Basic actions per run at most (default: the policy's episode cap).
+    #[arg(long)]
+    pub max_actions: Option<usize>,
+    /// Simulation backend.
+    #[arg(long, value_enum, default_value_t = super::sim::BackendArg::Planar)]
+    pub backend: super::sim::BackendArg,
+    /// Dynamics profile: ideal, paper, noisy, or a .toml file.
+    #[arg(long, default_value = "paper")]
+    pub dynamics: String,
+    /// Seed for the runs' noise.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Draw the trajectories on the world as SVG.
+    #[arg(long)]
+    pub svg: Option<PathBuf>,
+}
+
+/// Runs `qnav eval`.
+pub fn run(a: EvalArgs) -> Result<()> {
+    let policy = PolicyFile::load(&a.policy)?;
+    let world_name = a.world.clone().unwrap_or_else(|| policy.world.clone());
+    let world = crate::bundled::world(&world_name)?;
+    let config = EvalConfig {
+        world: world.clone(),
+        robot: a.robot.clone().unwrap_or_else(|| policy.robot.clone()),
+        backend: a.backend.into(),
+        dynamics: DynamicsProfile::resolve(&a.dynamics)?,
+        landmarks: super::train::parse_on_off("--landmarks", &a.landmarks)?,
+        goal: !a.no_goal,
+        max_basic_actions: a.max_actions,
+        seed: a.seed,
+    };
+    if a.max_actions == Some(0) {
+        return Err(crate::Error::usage(
+            "--max-actions",
+            "0; expected at least 1",
+        ));
+    }
+    let r = evaluate(&policy, &config)?;
+    let t = &r.test;
+    if a.json {
+        let runs: Vec<serde_json::Value> = t
+            .per_run
+            .iter()
+            .enumerate()
+            .map(|(i, run)| {
+                let s = world.starts[i];
+                serde_json::json!({
+                    "start": i,
+                    "pose": [s.x_m, s.y_m, s.heading_rad.to_degrees()],
+                    "outcome": run.outcome,
+                    "qualitative_actions": run.qualitative_actions,
+                    "basic_actions": run.basic_actions,
+                })
+            })
+            .collect();
+        let v = serde_json::json!({
+            "policy": a.policy.display().to_string(),
+            "repr": policy.spec.repr.kind.name(),
+            "world": world.name,
+            "landmarks": config.landmarks,
+            "goal": config.goal,
+            "backend": config.backend.name(),
+            "runs": t.runs,
+            "successes": t.successes,
+            "collisions": t.collisions,
+            "truncations": t.truncations,
+            "mean_qualitative_actions": t.mean_qualitative_actions,
+            "mean_basic_actions": t.mean_basic_actions,
+            "per_run": runs,
+        });
+        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+    } else {
+        for (i, run) in t.per_run.iter().enumerate() {
+            println!(
+                "start {i:>2}: {:<10} {:>4} qualitative / {:>5} basic actions",
+                format!("{:?}", run.outcome).to_lowercase(),
+                run.qualitative_actions,
+                run.basic_actions
+            );
+        }
+        println!(
+            "{} ({}) in {}: {}/{} reached the goal, {} collisions, {} truncated; mean {:.1} qualitative / {:.1} basic actions",
+            a.policy.display(),
+            policy.spec.repr.kind.name(),
+            world.name,
+            t.successes,
+            t.runs,
+            t.collisions,
+            t.truncations,
+            t.mean_qualitative_actions,
+            t.mean_basic_actions
+        );
+    }
+    if let Some(path) = &a.svg {
+        let runs: Vec<_> = r
+            .trajectories
+            .into_iter()
+            .zip(t.per_run.iter().map(|x| x.outcome))
+            .collect();
+        let caption = format!(
+            "{} in {}{}{}: {}/{} goal (green), {} collisions (red), {} truncated (grey)",
+            policy.spec.repr.kind.name(),
+            world.name,
+            if config.landmarks {
+                ""
+            } else {
+                ", landmarks off"
+            },
+            if config.goal { "" } else { ", no goal" },
+            t.successes,
+            t.runs,
+            t.collisions,
+            t.truncations
+        );
+        write_output(
+            path,
+            crate::plot::trajectories::render_trajectories(&world, &runs, &caption).as_bytes(),
+        )?;
+    }
+    Ok(())
+}

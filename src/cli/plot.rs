@@ -1,0 +1,51 @@
+//! `qnav plot`: learning curves of several runs in one figure.
+
+use super::write_output;
+use crate::error::Result;
+use crate::plot::curves::{Metric, read_curve, render_curves, run_dirs};
+use clap::Args;
+use std::path::PathBuf;
+
+/// Arguments of `qnav plot`.
+#[derive(Debug, Args)]
+#[command(after_help = "Example: qnav plot runs/rlpr runs/grlpr -o curves.svg")]
+pub struct PlotArgs {
+    /// Run directories (with curve.csv), or directories of seed-K runs.
+    #[arg(required = true)]
+    pub dirs: Vec<PathBuf>,
+    /// Output SVG.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// What to plot: successes, test-collisions, train-collisions, basic-actions.
+    #[arg(long, default_value = "successes")]
+    pub metric: String,
+    /// Title.
+    #[arg(long, default_value = "Test runs reaching the goal")]
+    pub title: String,
+}
+
+/// Runs `qnav plot`.
+pub fn run(a: PlotArgs) -> Result<()> {
+    let metric = Metric::parse(&a.metric)?;
+    let mut curves = Vec::new();
+    for d in &a.dirs {
+        let runs = run_dirs(d)?;
+        let several = runs.len() > 1;
+        for r in runs {
+            let mut c = read_curve(&r, metric)?;
+            if several {
+                c.label = format!(
+                    "{}/{}",
+                    d.file_name()
+                        .map_or_else(String::new, |n| n.to_string_lossy().into_owned()),
+                    c.label
+                );
+            }
+            curves.push(c);
+        }
+    }
+    write_output(
+        &a.output,
+        render_curves(&curves, metric, &a.title).as_bytes(),
+    )
+}

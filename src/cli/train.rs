@@ -1,0 +1,250 @@
+//! `qnav train`: Watkins Q(lambda) on a representation, with periodic greedy tests.
+
+use crate::env::EnvConfig;
+use crate::error::{Error, Result};
+use crate::experiment::setup::AgentSpec;
+use crate::experiment::train::{Progress, TrainConfig, run_name, train};
+use crate::learn::QLambdaParams;
+use crate::repr::{ReprConfig, ReprKind};
+use crate::sensors::SensorConfig;
+use crate::sim::DynamicsProfile;
+use clap::Args;
+use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use std::path::{Path, PathBuf};
+
+/// Arguments of `qnav train`.
+#[derive(Debug, Args)]
+#[command(
+    after_help = "Example: qnav train --world office --repr color-grlpr --episodes 3000 --seeds 0..3 --out runs/grlpr"
+)]
+pub struct TrainArgs {
+    /// World file or bundled name.
+    #[arg(long, default_value = "office")]
+    pub world: String,
+    /// Robot URDF or bundled name.
+    #[arg(long, default_value = "diffbot")]
+    pub robot: String,
+    /// Representation: coordinates, color-only, color-distance, color-rlpr, color-grlpr, near-rlpr.
+    #[arg(long, default_value = "color-grlpr")]
+    pub repr: String,
+    /// Training episodes.
+    #[arg(long, default_value_t = 3000)]
+    pub episodes: u64,
+    /// Seed of the run.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Several seeds A..B (B excluded), run in parallel into OUT/seed-K.
+    #[arg(long, conflicts_with = "seed")]
+    pub seeds: Option<String>,
+    /// Output directory.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Greedy test from every start every this many episodes.
+    #[arg(long, default_value_t = 100)]
+    pub test_every: u64,
+    /// Simulation backend.
+    #[arg(long, value_enum, default_value_t = super::sim::BackendArg::Planar)]
+    pub backend: super::sim::BackendArg,
+    /// Dynamics profile: ideal, paper, noisy, or a .toml file.
+    #[arg(long, default_value = "paper")]
+    pub dynamics: String,
+    /// Continue the run in --out from its last test.
+    #[arg(long)]
+    pub resume: bool,
+    /// Start training episodes at random free poses instead of the world's starts.
+    #[arg(long)]
+    pub random_starts: bool,
+    /// Landmarks: on, or off (every reading the unknown colour).
+    #[arg(long, default_value = "on")]
+    pub landmarks: String,
+    /// Where RLPR's segments come from.
+    #[arg(long, value_enum, default_value_t = super::observe::SegmentsArg::Lidar)]
+    pub segments: super::observe::SegmentsArg,
+    /// Step size alpha.
+    #[arg(long, default_value_t = 0.2)]
+    pub alpha: f64,
+    /// Discount gamma.
+    #[arg(long, default_value_t = 0.98)]
+    pub gamma: f64,
+    /// Trace decay lambda.
+    #[arg(long, default_value_t = 0.9)]
+    pub lambda: f64,
+    /// Exploration rate epsilon.
+    #[arg(long, default_value_t = 0.15)]
+    pub epsilon: f64,
+    /// Basic actions per episode before truncation.
+    #[arg(long, default_value_t = 1500)]
+    pub max_actions: usize,
+    /// Basic actions per qualitative action at most.
+    #[arg(long, default_value_t = 50)]
+    pub max_repeats: usize,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// `on`/`off`.
+pub(crate) fn parse_on_off(option: &str, s: &str) -> Result<bool> {
+    match s {
+        "on" => Ok(true),
+        "off" => Ok(false),
+        _ => Err(Error::usage(option, format!("{s:?}; expected on or off"))),
+    }
+}
+
+/// Parses `A..B`.
+fn parse_seeds(s: &str) -> Result<Vec<u64>> {
+    let bad = || {
+        Error::usage(
+            "--seeds",
+            format!("{s:?}; expected A..B with A < B, like 0..3"),
+        )
+    };
+    let (a, b) = s.split_once("..").ok_or_else(bad)?;
+    let (a, b): (u64, u64) = (
+        a.trim().parse().map_err(|_| bad())?,
+        b.trim().parse().map_err(|_| bad())?,
+    );
+    if a >= b || b - a > 1024 {
+        return Err(bad());
+    }
+    Ok((a..b).collect())
+}
+
+impl TrainArgs {
+    /// The validated configuration for one seed.
+    pub fn config(&self, seed: u64) -> Result<TrainConfig> {
+        let kind = ReprKind::parse(&self.repr)?;
+        let mut repr = ReprConfig::new(kind);
+        repr.landmarks = parse_on_off("--landmarks", &self.landmarks)?;
+        repr.segments = self.segments.into();
+        if self.max_actions == 0 || self.max_repeats == 0 {
+            return Err(Error::usage(
+                "--max-actions/--max-repeats",
+                "expected at least 1",
+            ));
+        }
+        let params = QLambdaParams {
+            alpha: self.alpha,
+            gamma: self.gamma,
+            lambda: self.lambda,
+            epsilon: self.epsilon,
+            ..QLambdaParams::default()
+        };
+        params.validate()?;
+        Ok(TrainConfig {
+            world: self.world.clone(),
+            robot: self.robot.clone(),
+            backend: self.backend.into(),
+            dynamics: DynamicsProfile::resolve(&self.dynamics)?,
+            spec: AgentSpec {
+                repr,
+                sensors: SensorConfig::default(),
+                actions: crate::sim::ActionSpec::default(),
+                env: EnvConfig {
+                    max_basic_actions: self.max_actions,
+                    max_repeats: self.max_repeats,
+                    goal: true,
+                },
+            },
+            params,
+            episodes: self.episodes,
+            test_every: self.test_every,
+            seed,
+            random_starts: self.random_starts,
+        })
+    }
+}
+
+fn bar(multi: &MultiProgress, name: &str, episodes: u64, quiet: bool) -> ProgressBar {
+    if quiet {
+        return ProgressBar::hidden();
+    }
+    let pb = multi.add(ProgressBar::new(episodes));
+    pb.set_style(
+        ProgressStyle::with_template(
+            "{prefix:>32} [{bar:30}] {pos}/{len} episodes  {per_sec:>12}  {msg}",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> "),
+    );
+    pb.set_prefix(name.to_owned());
+    pb
+}
+
+fn on_progress(pb: &ProgressBar) -> impl Fn(Progress) + Sync + '_ {
+    move |p: Progress| {
+        pb.set_position(p.episode);
+        if let Some((s, n)) = p.last_test {
+            pb.set_message(format!("test {s}/{n}"));
+        }
+    }
+}
+
+/// Runs `qnav train`; returns the run directories.
+pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
+    let multi = MultiProgress::new();
+    let seeds = match &a.seeds {
+        Some(s) => parse_seeds(s)?,
+        None => vec![a.seed],
+    };
+    let configs: Vec<(TrainConfig, PathBuf)> = seeds
+        .iter()
+        .map(|&seed| {
+            let dir = if a.seeds.is_some() {
+                a.out.join(format!("seed-{seed}"))
+            } else {
+                a.out.clone()
+            };
+            a.config(seed).map(|c| (c, dir))
+        })
+        .collect::<Result<_>>()?;
+    if !a.resume {
+        for (_, dir) in &configs {
+            if dir.join("policy.qnav").exists() {
+                return Err(Error::usage(
+                    "--out",
+                    format!(
+                        "{} already holds a run; use --resume to continue it or another --out",
+                        dir.display()
+                    ),
+                ));
+            }
+        }
+    }
+    let results: Vec<Result<_>> = configs
+        .par_iter()
+        .map(|(config, dir)| {
+            let pb = bar(&multi, &run_name(config), config.episodes, a.quiet);
+            let s = train(config, dir, a.resume, &on_progress(&pb));
+            pb.finish();
+            s.map(|s| (s, dir.clone()))
+        })
+        .collect();
+    let mut dirs = Vec::new();
+    for r in results {
+        let (s, dir) = r?;
+        println!(
+            "{}: {} episodes in {:.1} s ({:.0} episodes/s, {:.0} basic actions/s); final test {}/{}; collisions: {} training, {} test; {} states, {} state-action pairs -> {}",
+            s.name,
+            s.episodes,
+            s.wall_time_s,
+            s.episodes_per_s,
+            s.basic_actions_per_s,
+            s.final_test_successes,
+            s.test_starts,
+            s.train_collisions,
+            s.test_collisions,
+            s.states,
+            s.state_action_pairs,
+            display(&dir)
+        );
+        dirs.push(dir);
+    }
+    Ok(dirs)
+}
+
+fn display(p: &Path) -> String {
+    p.display().to_string()
+}

@@ -1,0 +1,237 @@
+//! The navigation environment, Gymnasium-shaped: `reset(seed, start)` gives the first observation,
+//! `step(action)` runs one *qualitative* action and gives the next observation, the reward, and
+//! whether the episode terminated (goal, collision) or was truncated (action cap).
+//!
+//! A qualitative action (the paper's Sec. 3) repeats one basic action until the representation's
+//! observation changes, the episode ends, or `max_repeats` is hit, so the learner never sees a
+//! transition from an observation to itself.
+
+use crate::error::Result;
+use crate::geom::Pose2;
+use crate::repr::{Encoder, Encoding};
+use crate::rng::{Rng, Stream};
+use crate::sensors::{Observation, Sensors};
+use crate::sim::{BasicAction, Simulator};
+use crate::world::World;
+use serde::{Deserialize, Serialize};
+
+/// Episode rules.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct EnvConfig {
+    /// Basic actions per episode before it is truncated.
+    pub max_basic_actions: usize,
+    /// Basic actions per qualitative action at most (in open space or turning on the spot the
+    /// observation may not change for a long time).
+    pub max_repeats: usize,
+    /// Whether reaching the goal ends the episode (off: the paper's Fig. 8/9 runs).
+    pub goal: bool,
+}
+
+impl Default for EnvConfig {
+    fn default() -> Self {
+        Self {
+            max_basic_actions: 1500,
+            max_repeats: 50,
+            goal: true,
+        }
+    }
+}
+
+/// Rewards (Eq. 7).
+pub const GOAL_REWARD: f64 = 1.0;
+/// Reward for wall contact.
+pub const COLLISION_REWARD: f64 = -1.0;
+
+/// How an episode ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Outcome {
+    /// Still running.
+    Running,
+    /// Reached the goal (terminated, +1).
+    Goal,
+    /// Touched a wall (terminated, -1).
+    Collision,
+    /// Hit the action cap (truncated).
+    Truncated,
+}
+
+/// One qualitative step.
+#[derive(Debug, Clone)]
+pub struct Step {
+    /// The observation after the step, encoded.
+    pub encoding: Encoding,
+    /// Reward.
+    pub reward: f64,
+    /// Goal or collision: a true end of the task (no bootstrap).
+    pub terminated: bool,
+    /// Action cap: the task went on (bootstrap).
+    pub truncated: bool,
+    /// How the episode stands.
+    pub outcome: Outcome,
+    /// Basic actions this qualitative action took.
+    pub basic_actions: usize,
+}
+
+/// The environment.
+pub struct NavEnv {
+    sim: Simulator,
+    sensors: Sensors,
+    encoder: Encoder,
+    world: World,
+    config: EnvConfig,
+    rng_dynamics: Rng,
+    rng_sensors: Rng,
+    basic_actions: usize,
+    observation: Observation,
+    encoding: Encoding,
+    trajectory: Option<Vec<Pose2>>,
+}
+
+impl NavEnv {
+    /// An environment; the robot waits at the world's first start until `reset`.
+    pub fn new(
+        sim: Simulator,
+        sensors: Sensors,
+        encoder: Encoder,
+        world: World,
+        config: EnvConfig,
+    ) -> Self {
+        let rng_dynamics = crate::rng::stream(0, Stream::Dynamics);
+        let mut rng_sensors = crate::rng::stream(0, Stream::Sensors);
+        let observation = sensors.observe(sim.backend(), &mut rng_sensors);
+        let encoding = encoder.encode(&observation);
+        Self {
+            sim,
+            sensors,
+            encoder,
+            world,
+            config,
+            rng_dynamics,
+            rng_sensors,
+            basic_actions: 0,
+            observation,
+            encoding,
+            trajectory: None,
+        }
+    }
+
+    /// Records the pose after every basic action (for pictures and replays).
+    pub fn record_trajectory(&mut self, on: bool) {
+        self.trajectory = on.then(Vec::new);
+    }
+
+    /// The recorded poses of the current episode.
+    pub fn trajectory(&self) -> &[Pose2] {
+        self.trajectory.as_deref().unwrap_or(&[])
+    }
+
+    /// The episode rules.
+    pub fn config(&self) -> &EnvConfig {
+        &self.config
+    }
+
+    /// Changes the episode rules.
+    pub fn set_config(&mut self, config: EnvConfig) {
+        self.config = config;
+    }
+
+    /// The world.
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// The encoder.
+    pub fn encoder(&self) -> &Encoder {
+        &self.encoder
+    }
+
+    /// The simulator.
+    pub fn sim(&self) -> &Simulator {
+        &self.sim
+    }
+
+    /// The latest raw observation.
+    pub fn observation(&self) -> &Observation {
+        &self.observation
+    }
+
+    /// Basic actions since the reset.
+    pub fn basic_actions(&self) -> usize {
+        self.basic_actions
+    }
+
+    /// Starts an episode at `start`. The episode's noise comes from `seed` alone, so an episode
+    /// can be replayed from its seed.
+    pub fn reset(&mut self, seed: u64, start: Pose2) -> Result<Encoding> {
+        self.rng_dynamics = crate::rng::stream(seed, Stream::Dynamics);
+        self.rng_sensors = crate::rng::stream(seed, Stream::Sensors);
+        self.sim.reset(start);
+        self.basic_actions = 0;
+        self.observation = self
+            .sensors
+            .observe(self.sim.backend(), &mut self.rng_sensors);
+        self.encoding = self.encoder.encode(&self.observation);
+        if let Some(t) = &mut self.trajectory {
+            t.clear();
+            t.push(self.sim.pose());
+        }
+        Ok(self.encoding.clone())
+    }
+
+    /// Runs one qualitative action (index into [`BasicAction::ALL`]).
+    pub fn step(&mut self, action: usize) -> Step {
+        let basic = BasicAction::ALL[action.min(BasicAction::ALL.len() - 1)];
+        let before = self.encoding.encoded.clone();
+        let mut taken = 0;
+        let outcome = loop {
+            let out = self.sim.act(basic, &mut self.rng_dynamics);
+            taken += 1;
+            self.basic_actions += 1;
+            if let Some(t) = &mut self.trajectory {
+                t.push(out.pose);
+            }
+            self.observation = self
+                .sensors
+                .observe(self.sim.backend(), &mut self.rng_sensors);
+            self.observation.contact |= out.contact;
+            self.encoding = self.encoder.encode(&self.observation);
+            // A collision ends the task even if the goal was touched in the same action.
+            if out.contact {
+                break Outcome::Collision;
+            }
+            if self.config.goal && self.world.goal.contains(&out.pose.position()) {
+                break Outcome::Goal;
+            }
+            if self.basic_actions >= self.config.max_basic_actions {
+                break Outcome::Truncated;
+            }
+            if self.encoding.encoded != before || taken >= self.config.max_repeats {
+                break Outcome::Running;
+            }
+        };
+        let reward = match outcome {
+            Outcome::Goal => GOAL_REWARD,
+            Outcome::Collision => COLLISION_REWARD,
+            _ => 0.0,
+        };
+        Step {
+            encoding: self.encoding.clone(),
+            reward,
+            terminated: matches!(outcome, Outcome::Goal | Outcome::Collision),
+            truncated: outcome == Outcome::Truncated,
+            outcome,
+            basic_actions: taken,
+        }
+    }
+}
+
+/// The seed of episode `episode` of a run with seed `seed`: episodes draw from their own streams,
+/// so a resumed run replays exactly what an uninterrupted one would have done.
+pub fn episode_seed(seed: u64, episode: u64) -> u64 {
+    let mut z = seed ^ episode.wrapping_mul(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}

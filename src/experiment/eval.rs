@@ -1,0 +1,78 @@
+//! Evaluating a saved policy: greedy runs from every start of a world, possibly another world than
+//! the one it was trained in, with landmarks off, without a goal, on another backend.
+
+use super::agent::{Agent, TestResult, run_episode, summarize_runs};
+use super::policy_file::PolicyFile;
+use super::setup::build_env;
+use crate::error::Result;
+use crate::geom::Pose2;
+use crate::learn::QLambda;
+use crate::sim::{BackendKind, DynamicsProfile};
+use crate::world::World;
+
+/// How to evaluate.
+#[derive(Debug, Clone)]
+pub struct EvalConfig {
+    /// World to run in.
+    pub world: World,
+    /// Robot (name or path).
+    pub robot: String,
+    /// Backend.
+    pub backend: BackendKind,
+    /// Dynamics.
+    pub dynamics: DynamicsProfile,
+    /// See landmarks (false: the unknown colour everywhere).
+    pub landmarks: bool,
+    /// Whether the goal ends a run.
+    pub goal: bool,
+    /// Basic actions per run at most (default: the policy's episode cap).
+    pub max_basic_actions: Option<usize>,
+    /// Seed for the runs' noise.
+    pub seed: u64,
+}
+
+/// The runs and their trajectories.
+#[derive(Debug, Clone)]
+pub struct EvalResult {
+    /// Totals and per-run outcomes.
+    pub test: TestResult,
+    /// Each run's poses after every basic action.
+    pub trajectories: Vec<Vec<Pose2>>,
+}
+
+/// Runs the policy greedily from every start of the world.
+pub fn evaluate(policy: &PolicyFile, config: &EvalConfig) -> Result<EvalResult> {
+    let robot = crate::bundled::robot(&config.robot)?;
+    let mut spec = policy.spec.clone();
+    spec.repr.landmarks = spec.repr.landmarks && config.landmarks;
+    spec.env.goal = config.goal;
+    if let Some(n) = config.max_basic_actions {
+        spec.env.max_basic_actions = n;
+    }
+    let mut env = build_env(
+        &spec,
+        &config.world,
+        &robot,
+        config.backend,
+        &config.dynamics,
+    )?;
+    env.record_trajectory(true);
+    let mut agent = Agent::from_parts(policy.value.clone(), QLambda::new(policy.params.clone()));
+    let mut runs = Vec::new();
+    let mut trajectories = Vec::new();
+    for (i, start) in config.world.starts.iter().enumerate() {
+        runs.push(run_episode(
+            &mut env,
+            &mut agent,
+            config.seed,
+            i as u64,
+            *start,
+            false,
+        )?);
+        trajectories.push(env.trajectory().to_vec());
+    }
+    Ok(EvalResult {
+        test: summarize_runs(runs),
+        trajectories,
+    })
+}

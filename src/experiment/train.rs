@@ -1,0 +1,381 @@
+//! The training protocol of the paper's Sec. 5: epsilon-greedy Watkins Q(lambda) episodes from the
+//! world's starts, and every `test_every` episodes a greedy test from every start (no exploration,
+//! no learning). Results are written as they come, atomically, so that an interrupted run leaves a
+//! valid directory that `resume` continues exactly where the last test left it.
+//!
+//! Files in the run directory:
+//! - `config.json`: the run's configuration;
+//! - `curve.csv`: one row per test;
+//! - `summary.json`: the figures so far;
+//! - `policy.qnav`: the policy at the last test (see [`super::policy_file`]).
+
+use super::agent::{Agent, EpisodeResult, run_episode, test_all};
+use super::policy_file::{FORMAT, PolicyFile, TrainCounters, VERSION};
+use super::setup::{AgentSpec, build_env};
+use crate::env::Outcome;
+use crate::error::{Error, Result};
+use crate::learn::QLambdaParams;
+use crate::rng::{Stream, stream};
+use crate::sim::{BackendKind, DynamicsProfile};
+use crate::world::free_space::FreeSpace;
+use rand::Rng;
+use serde::{Deserialize, Serialize};
+use std::collections::HashSet;
+use std::io::Write;
+use std::path::Path;
+use std::time::Instant;
+
+/// A training run's configuration.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrainConfig {
+    /// World (name or path).
+    pub world: String,
+    /// Robot (name or path).
+    pub robot: String,
+    /// Backend.
+    pub backend: BackendKind,
+    /// Dynamics profile.
+    pub dynamics: DynamicsProfile,
+    /// Representation, sensors, actions, episode rules.
+    pub spec: AgentSpec,
+    /// Learning parameters.
+    pub params: QLambdaParams,
+    /// Training episodes.
+    pub episodes: u64,
+    /// Test every this many episodes.
+    pub test_every: u64,
+    /// Seed.
+    pub seed: u64,
+    /// Start training episodes from random free poses instead of the world's starts.
+    pub random_starts: bool,
+}
+
+/// The header of `curve.csv`.
+pub const CURVE_HEADER: &str = "episode,train_collisions,train_successes,test_successes,test_starts,test_collisions,test_truncations,mean_qualitative_actions,mean_basic_actions";
+
+/// The figures of a run (`summary.json`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Summary {
+    /// The configuration.
+    pub config: TrainConfig,
+    /// Run name, like `office_color-grlpr_seed3`.
+    pub name: String,
+    /// Training episodes done.
+    pub episodes: u64,
+    /// Successes in the last test.
+    pub final_test_successes: usize,
+    /// Number of test starts.
+    pub test_starts: usize,
+    /// Training collisions.
+    pub train_collisions: u64,
+    /// Training successes.
+    pub train_successes: u64,
+    /// Collisions over all test runs.
+    pub test_collisions: u64,
+    /// Wall-clock seconds.
+    pub wall_time_s: f64,
+    /// Training episodes per wall-clock second.
+    pub episodes_per_s: f64,
+    /// Basic actions in training.
+    pub basic_actions: u64,
+    /// Basic actions per wall-clock second.
+    pub basic_actions_per_s: f64,
+    /// Qualitative actions in training.
+    pub qualitative_actions: u64,
+    /// Distinct states seen (tabular) or non-zero tiles (tile-coded).
+    pub states: usize,
+    /// Distinct (observation, action) pairs taken in training this session.
+    pub state_action_pairs: usize,
+    /// Episode of the first test with every start successful.
+    pub first_full_success: Option<u64>,
+    /// Episode since which every test has been fully successful.
+    pub full_success_since: Option<u64>,
+}
+
+/// Progress reported after each episode.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Progress {
+    /// Episodes done.
+    pub episode: u64,
+    /// Of this many.
+    pub episodes: u64,
+    /// Successes in the latest test (and its number of starts), once there was one.
+    pub last_test: Option<(usize, usize)>,
+}
+
+/// The run's name: world, representation, seed.
+pub fn run_name(config: &TrainConfig) -> String {
+    let world = Path::new(&config.world).file_stem().map_or_else(
+        || config.world.clone(),
+        |s| s.to_string_lossy().into_owned(),
+    );
+    let off = if config.spec.repr.landmarks {
+        ""
+    } else {
+        "-nolandmarks"
+    };
+    format!(
+        "{world}_{}{off}_seed{}",
+        config.spec.repr.kind.name(),
+        config.seed
+    )
+}
+
+/// Trains into `dir`. With `resume`, continues the run in `dir` from its last test.
+pub fn train(
+    config: &TrainConfig,
+    dir: &Path,
+    resume: bool,
+    progress: &(dyn Fn(Progress) + Sync),
+) -> Result<Summary> {
+    config.params.validate()?;
+    if config.test_every == 0 {
+        return Err(Error::usage("--test-every", "0; expected at least 1"));
+    }
+    let world = crate::bundled::world(&config.world)?;
+    let robot = crate::bundled::robot(&config.robot)?;
+    crate::world::file::check_clearance(
+        &world,
+        robot.radius_m(),
+        Path::new(&config.world),
+        &robot.name,
+    )?;
+    let mut env = build_env(
+        &config.spec,
+        &world,
+        &robot,
+        config.backend,
+        &config.dynamics,
+    )?;
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    let (config_path, curve_path, policy_path, summary_path) = (
+        dir.join("config.json"),
+        dir.join("curve.csv"),
+        dir.join("policy.qnav"),
+        dir.join("summary.json"),
+    );
+
+    let (mut agent, mut counters) = if resume && policy_path.exists() {
+        let old: TrainConfig = serde_json::from_str(&crate::error::read_to_string(&config_path)?)
+            .map_err(|e| Error::invalid(&config_path, "-", e.to_string()))?;
+        let same = TrainConfig {
+            episodes: config.episodes,
+            ..old.clone()
+        };
+        if &same != config {
+            return Err(Error::usage(
+                "--resume",
+                format!(
+                    "{} was trained with another configuration; only --episodes may change",
+                    dir.display()
+                ),
+            ));
+        }
+        let p = PolicyFile::load(&policy_path)?;
+        truncate_curve(&curve_path, p.counters.episodes)?;
+        (
+            Agent::from_parts(p.value, crate::learn::QLambda::new(config.params.clone())),
+            p.counters,
+        )
+    } else {
+        if resume {
+            eprintln!("note: {} has no policy yet; starting afresh", dir.display());
+        }
+        let enc = env.encoder();
+        let agent = Agent::new(
+            config.spec.repr.kind,
+            enc.tiles_per_input(),
+            config.spec.repr.table_size,
+            config.params.clone(),
+        );
+        write_json(&config_path, config)?;
+        crate::error::write_atomic(&curve_path, format!("{CURVE_HEADER}\n").as_bytes())?;
+        (agent, TrainCounters::default())
+    };
+
+    let free = config
+        .random_starts
+        .then(|| FreeSpace::new(&world, robot.radius_m() + 0.05, 0.1));
+    let session_start = Instant::now();
+    let wall_before = counters.wall_time_s;
+    let mut pairs: HashSet<u64> = HashSet::new();
+    let mut last_test = None;
+    let mut summary = None;
+    while counters.episodes < config.episodes {
+        let episode = counters.episodes;
+        let mut rng = stream(
+            crate::env::episode_seed(config.seed, episode),
+            Stream::Starts,
+        );
+        let start = match &free {
+            Some(f) => f.sample(&world, &mut rng).unwrap_or(world.starts[0]),
+            None => world.starts[rng.random_range(0..world.starts.len())],
+        };
+        let r = run_training_episode(
+            &mut env,
+            &mut agent,
+            config.seed,
+            episode,
+            start,
+            &mut pairs,
+        )?;
+        counters.episodes += 1;
+        counters.train_collisions += u64::from(r.outcome == Outcome::Collision);
+        counters.train_successes += u64::from(r.outcome == Outcome::Goal);
+        counters.basic_actions += r.basic_actions as u64;
+        counters.qualitative_actions += r.qualitative_actions as u64;
+        let due =
+            counters.episodes % config.test_every == 0 || counters.episodes == config.episodes;
+        if due {
+            let test = test_all(&mut env, &mut agent, config.seed, &world.starts)?;
+            counters.test_collisions += test.collisions as u64;
+            if test.successes == test.runs {
+                counters.first_full_success.get_or_insert(counters.episodes);
+                counters.full_success_since.get_or_insert(counters.episodes);
+            } else {
+                counters.full_success_since = None;
+            }
+            counters.wall_time_s = wall_before + session_start.elapsed().as_secs_f64();
+            PolicyFile {
+                format: FORMAT.into(),
+                version: VERSION,
+                world: config.world.clone(),
+                robot: config.robot.clone(),
+                seed: config.seed,
+                spec: config.spec.clone(),
+                params: config.params.clone(),
+                counters: counters.clone(),
+                value: agent.value.clone(),
+            }
+            .save(&policy_path)?;
+            append_line(
+                &curve_path,
+                &format!(
+                    "{},{},{},{},{},{},{},{:.2},{:.2}",
+                    counters.episodes,
+                    counters.train_collisions,
+                    counters.train_successes,
+                    test.successes,
+                    test.runs,
+                    test.collisions,
+                    test.truncations,
+                    test.mean_qualitative_actions,
+                    test.mean_basic_actions
+                ),
+            )?;
+            let s = make_summary(
+                config,
+                &counters,
+                &agent,
+                test.successes,
+                test.runs,
+                pairs.len(),
+            );
+            write_json(&summary_path, &s)?;
+            summary = Some(s);
+            last_test = Some((test.successes, test.runs));
+        }
+        progress(Progress {
+            episode: counters.episodes,
+            episodes: config.episodes,
+            last_test,
+        });
+    }
+    match summary {
+        Some(s) => Ok(s),
+        // Nothing left to do (resumed a finished run): report what is on disk.
+        None => {
+            let p = PolicyFile::load(&policy_path)?;
+            let last = last_curve_test(&curve_path)?;
+            Ok(make_summary(config, &p.counters, &agent, last.0, last.1, 0))
+        }
+    }
+}
+
+fn run_training_episode(
+    env: &mut crate::env::NavEnv,
+    agent: &mut Agent,
+    seed: u64,
+    episode: u64,
+    start: crate::geom::Pose2,
+    pairs: &mut HashSet<u64>,
+) -> Result<EpisodeResult> {
+    let r = run_episode(env, agent, seed, episode, start, true)?;
+    pairs.extend(agent.last_pairs());
+    Ok(r)
+}
+
+fn make_summary(
+    config: &TrainConfig,
+    c: &TrainCounters,
+    agent: &Agent,
+    successes: usize,
+    starts: usize,
+    pairs: usize,
+) -> Summary {
+    let wall = c.wall_time_s.max(1e-9);
+    Summary {
+        config: config.clone(),
+        name: run_name(config),
+        episodes: c.episodes,
+        final_test_successes: successes,
+        test_starts: starts,
+        train_collisions: c.train_collisions,
+        train_successes: c.train_successes,
+        test_collisions: c.test_collisions,
+        wall_time_s: c.wall_time_s,
+        episodes_per_s: c.episodes as f64 / wall,
+        basic_actions: c.basic_actions,
+        basic_actions_per_s: c.basic_actions as f64 / wall,
+        qualitative_actions: c.qualitative_actions,
+        states: agent.value.states(),
+        state_action_pairs: pairs,
+        first_full_success: c.first_full_success,
+        full_success_since: c.full_success_since,
+    }
+}
+
+fn write_json<T: Serialize>(path: &Path, v: &T) -> Result<()> {
+    let text =
+        serde_json::to_string_pretty(v).map_err(|e| Error::invalid(path, "-", e.to_string()))?;
+    crate::error::write_atomic(path, format!("{text}\n").as_bytes())
+}
+
+/// Appends one line and flushes it to disk, so a killed run keeps every finished test.
+fn append_line(path: &Path, line: &str) -> Result<()> {
+    let mut f = std::fs::OpenOptions::new()
+        .append(true)
+        .open(path)
+        .map_err(|e| Error::io(path, e))?;
+    writeln!(f, "{line}")
+        .and_then(|()| f.sync_data())
+        .map_err(|e| Error::io(path, e))
+}
+
+/// Drops curve rows past `episodes` (written after the last saved policy by a killed run).
+fn truncate_curve(path: &Path, episodes: u64) -> Result<()> {
+    let text = crate::error::read_to_string(path)?;
+    let mut out = String::new();
+    for (i, line) in text.lines().enumerate() {
+        let keep = i == 0
+            || line
+                .split(',')
+                .next()
+                .and_then(|e| e.parse::<u64>().ok())
+                .is_some_and(|e| e <= episodes);
+        if keep {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    crate::error::write_atomic(path, out.as_bytes())
+}
+
+fn last_curve_test(path: &Path) -> Result<(usize, usize)> {
+    let text = crate::error::read_to_string(path)?;
+    let last = text.lines().skip(1).last().unwrap_or_default();
+    let f: Vec<&str> = last.split(',').collect();
+    let get = |i: usize| f.get(i).and_then(|x| x.parse().ok()).unwrap_or(0);
+    Ok((get(3), get(4)))
+}

@@ -1,0 +1,243 @@
+//! Learning curves: test successes over training episodes for several runs in one figure.
+
+use crate::error::{Error, Result};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// One run's curve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Curve {
+    /// Label in the legend.
+    pub label: String,
+    /// (episode, value) points.
+    pub points: Vec<(f64, f64)>,
+}
+
+/// Which column of `curve.csv` to plot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Metric {
+    /// Test successes out of the starts.
+    Successes,
+    /// Test collisions.
+    TestCollisions,
+    /// Training collisions so far.
+    TrainCollisions,
+    /// Mean basic actions per test run.
+    BasicActions,
+}
+
+impl Metric {
+    /// Parses a name.
+    pub fn parse(s: &str) -> Result<Self> {
+        match s {
+            "successes" => Ok(Metric::Successes),
+            "test-collisions" => Ok(Metric::TestCollisions),
+            "train-collisions" => Ok(Metric::TrainCollisions),
+            "basic-actions" => Ok(Metric::BasicActions),
+            _ => Err(Error::usage(
+                "--metric",
+                format!(
+                    "{s:?}; expected successes, test-collisions, train-collisions or basic-actions"
+                ),
+            )),
+        }
+    }
+
+    fn column(self) -> &'static str {
+        match self {
+            Metric::Successes => "test_successes",
+            Metric::TestCollisions => "test_collisions",
+            Metric::TrainCollisions => "train_collisions",
+            Metric::BasicActions => "mean_basic_actions",
+        }
+    }
+
+    fn axis(self) -> &'static str {
+        match self {
+            Metric::Successes => "test runs reaching the goal",
+            Metric::TestCollisions => "test runs ending in a collision",
+            Metric::TrainCollisions => "training collisions so far",
+            Metric::BasicActions => "mean basic actions per test run",
+        }
+    }
+}
+
+/// The run directories under `dir`: itself if it holds a `curve.csv`, else its `seed-*` children.
+pub fn run_dirs(dir: &Path) -> Result<Vec<PathBuf>> {
+    if dir.join("curve.csv").is_file() {
+        return Ok(vec![dir.to_path_buf()]);
+    }
+    let mut out: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(|e| Error::io(dir, e))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.join("curve.csv").is_file())
+        .collect();
+    out.sort();
+    if out.is_empty() {
+        return Err(Error::usage(
+            "DIR",
+            format!(
+                "{} has no curve.csv and no run directories with one",
+                dir.display()
+            ),
+        ));
+    }
+    Ok(out)
+}
+
+/// Reads one column of a run's `curve.csv`.
+pub fn read_curve(dir: &Path, metric: Metric) -> Result<Curve> {
+    let path = dir.join("curve.csv");
+    let text = crate::error::read_to_string(&path)?;
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
+    let col = header
+        .iter()
+        .position(|h| *h == metric.column())
+        .ok_or_else(|| {
+            Error::invalid(
+                &path,
+                "header",
+                format!("no column {}; is this a qnav curve?", metric.column()),
+            )
+        })?;
+    let mut points = Vec::new();
+    for (i, line) in lines.enumerate() {
+        let f: Vec<&str> = line.split(',').collect();
+        let parse = |k: usize| f.get(k).and_then(|v| v.parse::<f64>().ok());
+        match (parse(0), parse(col)) {
+            (Some(x), Some(y)) => points.push((x, y)),
+            _ => {
+                return Err(Error::invalid(
+                    &path,
+                    format!("line {}", i + 2),
+                    "expected numbers",
+                ));
+            }
+        }
+    }
+    let label = dir.file_name().map_or_else(
+        || dir.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    Ok(Curve { label, points })
+}
+
+const PALETTE: [&str; 10] = [
+    "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
+    "#bcbd22", "#17becf",
+];
+
+/// "Nice" tick step for a range.
+fn tick_step(span: f64) -> f64 {
+    let raw = span / 6.0;
+    let mag = 10f64.powf(raw.log10().floor());
+    [1.0, 2.0, 2.5, 5.0, 10.0]
+        .iter()
+        .map(|m| m * mag)
+        .find(|s| *s >= raw)
+        .unwrap_or(10.0 * mag)
+}
+
+/// Draws curves as an SVG line chart.
+pub fn render_curves(curves: &[Curve], metric: Metric, title: &str) -> String {
+    let (w, h) = (900.0, 520.0);
+    let (left, right, top, bottom) = (70.0, 210.0, 40.0, 60.0);
+    let xs = curves.iter().flat_map(|c| c.points.iter().map(|p| p.0));
+    let ys = curves.iter().flat_map(|c| c.points.iter().map(|p| p.1));
+    let x_max = xs.fold(1.0f64, f64::max);
+    let y_max = ys.fold(1.0f64, f64::max);
+    let y_max = if metric == Metric::Successes {
+        y_max.ceil()
+    } else {
+        y_max * 1.05
+    };
+    let px = |x: f64| left + x / x_max * (w - left - right);
+    let py = |y: f64| h - bottom - y / y_max * (h - top - bottom);
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        r##"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="DejaVu Sans, Arial, sans-serif"><rect width="{w}" height="{h}" fill="#ffffff"/>"##
+    );
+    let _ = writeln!(
+        s,
+        r##"<text x="{}" y="24" font-size="16" text-anchor="middle" fill="#222">{}</text>"##,
+        (left + w - right) / 2.0,
+        xml(title)
+    );
+    let step = tick_step(x_max);
+    let mut x = 0.0;
+    while x <= x_max + 1e-9 {
+        let _ = writeln!(
+            s,
+            r##"<line x1="{0:.1}" y1="{1}" x2="{0:.1}" y2="{2}" stroke="#e0e0e0"/><text x="{0:.1}" y="{3}" font-size="11" text-anchor="middle" fill="#444">{4}</text>"##,
+            px(x),
+            top,
+            h - bottom,
+            h - bottom + 16.0,
+            x
+        );
+        x += step;
+    }
+    let ystep = tick_step(y_max).max(if metric == Metric::Successes {
+        1.0
+    } else {
+        0.0
+    });
+    let mut y = 0.0;
+    while y <= y_max + 1e-9 {
+        let _ = writeln!(
+            s,
+            r##"<line x1="{left}" y1="{0:.1}" x2="{1}" y2="{0:.1}" stroke="#e0e0e0"/><text x="{2}" y="{3:.1}" font-size="11" text-anchor="end" fill="#444">{4}</text>"##,
+            py(y),
+            w - right,
+            left - 6.0,
+            py(y) + 4.0,
+            y
+        );
+        y += ystep;
+    }
+    let _ = writeln!(
+        s,
+        r##"<rect x="{left}" y="{top}" width="{}" height="{}" fill="none" stroke="#444"/><text x="{}" y="{}" font-size="13" text-anchor="middle" fill="#222">training episodes</text><text x="18" y="{}" font-size="13" text-anchor="middle" fill="#222" transform="rotate(-90 18 {})">{}</text>"##,
+        w - left - right,
+        h - top - bottom,
+        (left + w - right) / 2.0,
+        h - 16.0,
+        (top + h - bottom) / 2.0,
+        (top + h - bottom) / 2.0,
+        metric.axis()
+    );
+    for (i, c) in curves.iter().enumerate() {
+        let color = PALETTE[i % PALETTE.len()];
+        let pts: Vec<String> = c
+            .points
+            .iter()
+            .map(|(x, y)| format!("{:.1},{:.1}", px(*x), py(*y)))
+            .collect();
+        let _ = writeln!(
+            s,
+            r#"<polyline points="{}" fill="none" stroke="{color}" stroke-width="1.6"/>"#,
+            pts.join(" ")
+        );
+        let ly = top + 14.0 + 18.0 * i as f64;
+        let _ = writeln!(
+            s,
+            r##"<line x1="{0}" y1="{1}" x2="{2}" y2="{1}" stroke="{color}" stroke-width="3"/><text x="{3}" y="{4}" font-size="12" fill="#222">{5}</text>"##,
+            w - right + 12.0,
+            ly,
+            w - right + 34.0,
+            w - right + 40.0,
+            ly + 4.0,
+            xml(&c.label)
+        );
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
+fn xml(t: &str) -> String {
+    t.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}

@@ -1,0 +1,32 @@
+//! Trajectories of test runs on their world, coloured by outcome (the paper's Fig. 7-9).
+
+use crate::env::Outcome;
+use crate::geom::Pose2;
+use crate::world::World;
+use crate::world::render::{Shape, render_svg};
+
+/// Draws each run's path: green reached the goal, red collided, grey was cut by the action cap.
+pub fn render_trajectories(world: &World, runs: &[(Vec<Pose2>, Outcome)], caption: &str) -> String {
+    let mut shapes = Vec::new();
+    for (poses, outcome) in runs {
+        let color = match outcome {
+            Outcome::Goal => "#2ca02c",
+            Outcome::Collision => "#d62728",
+            _ => "#7f7f7f",
+        };
+        shapes.push(Shape::Polyline {
+            points: poses.iter().map(Pose2::position).collect(),
+            color: color.into(),
+            width_m: 0.035,
+            opacity: 0.85,
+        });
+        if let (Outcome::Collision, Some(last)) = (outcome, poses.last()) {
+            shapes.push(Shape::Dot {
+                center: last.position(),
+                radius_m: 0.07,
+                fill: "#d62728".into(),
+            });
+        }
+    }
+    render_svg(world, &shapes, caption)
+}
