@@ -163,10 +163,17 @@ fn walls_stop_the_robot_and_count_as_contact() {
             i, 18,
             "{kind:?}: contact in action {i}, expected 18 (pose {pose:?})"
         );
+        // The robot stops within one substep's travel of the wall (the reference stays at its last
+        // free pose; rapier's contact holds the box at the wall), and never more than 2 mm in it.
+        let substep_m = sim
+            .actions()
+            .body_speeds(BasicAction::Forward, robot.size_m())
+            .0
+            * sim.actions().physics_dt_s;
         let nose_x = pose.x_m + robot.footprint.max_x_m;
         assert!(
-            (nose_x - 4.0).abs() < 2e-3 && nose_x <= 4.0 + 2e-3,
-            "{kind:?}: nose at x = {nose_x:.4}, expected at the wall x = 4 (within 2 mm, not through it)"
+            nose_x > 4.0 - substep_m - 1e-3 && nose_x <= 4.0 + 2e-3,
+            "{kind:?}: nose at x = {nose_x:.4}, expected within {substep_m} m before the wall x = 4, not through it"
         );
         // Keep pushing: the robot must not pass through the wall.
         for _ in 0..50 {

@@ -2,6 +2,8 @@
 //! exploratory action, bootstrapping on truncation but not on termination, and the tile-coded
 //! step size; then a quick end-to-end check that the robot learns a tiny world.
 
+mod common;
+
 use qnav::learn::{Features, QLambda, QLambdaParams, ValueFunction};
 use qnav::repr::{Encoded, ObsKey};
 
@@ -72,7 +74,8 @@ fn one_step(next: Option<f64>) -> (f64, f64) {
         gamma: 0.9,
         ..QLambdaParams::default()
     });
-    ql.update(&mut v, &s, 0, 0.5 / 0.5, None); // Q(S, 0): 0 -> 0.5
+    // A terminal update with reward 1 at alpha 0.5 sets Q(S, 0) from 0 to 0.5.
+    ql.update(&mut v, &s, 0, 1.0, None);
     ql.begin_episode();
     if let Some(q) = next {
         // Q(S', 1) = q: one terminal update with reward 2q from 0 moves it to q.
@@ -158,53 +161,11 @@ fn value_functions_round_trip_through_json() {
     assert!(serde_json::from_str::<ValueFunction>(bad).is_err());
 }
 
-/// An L-shaped corridor: start heading east, the goal is around the left corner. A few hundred
-/// episodes of color-RLPR must find it.
-pub const TINY_WORLD: &str = r#"
-name = "tiny-l"
-description = "An L-shaped corridor for quick learning checks."
-[goal]
-center = [2.5, 2.4]
-radius_m = 0.35
-[[walls]]
-a = [0.0, 0.0]
-b = [3.0, 0.0]
-landmark = 0
-[[walls]]
-a = [3.0, 0.0]
-b = [3.0, 3.0]
-landmark = 1
-[[walls]]
-a = [3.0, 3.0]
-b = [2.0, 3.0]
-landmark = 2
-[[walls]]
-a = [2.0, 3.0]
-b = [2.0, 1.0]
-landmark = 3
-[[walls]]
-a = [2.0, 1.0]
-b = [0.0, 1.0]
-landmark = 4
-[[walls]]
-a = [0.0, 1.0]
-b = [0.0, 0.0]
-landmark = 5
-[[starts]]
-x = 0.5
-y = 0.5
-heading_deg = 0
-[[starts]]
-x = 1.0
-y = 0.5
-heading_deg = 0
-"#;
-
 #[test]
 fn the_robot_learns_a_tiny_world() {
     let dir = tempfile::tempdir().unwrap();
     let world = dir.path().join("tiny.toml");
-    std::fs::write(&world, TINY_WORLD).unwrap();
+    std::fs::write(&world, common::TINY_WORLD).unwrap();
     for repr in ["color-rlpr", "color-grlpr"] {
         let out = dir.path().join(repr);
         let s = qnav_train(&world, repr, &out, 400);

@@ -2,9 +2,12 @@
 
 use crate::env::EnvConfig;
 use crate::error::{Error, Result};
+use crate::experiment::eval::{EvalConfig, evaluate};
 use crate::experiment::setup::AgentSpec;
 use crate::experiment::train::{Progress, TrainConfig, run_name, train};
 use crate::learn::QLambdaParams;
+use crate::plot::curves::{Metric, read_curve, render_curves};
+use crate::plot::trajectories::render_trajectories;
 use crate::repr::{ReprConfig, ReprKind};
 use crate::sensors::SensorConfig;
 use crate::sim::DynamicsProfile;
@@ -225,6 +228,7 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
     let mut dirs = Vec::new();
     for r in results {
         let (s, dir) = r?;
+        let figures = figures(&s, &dir)?;
         println!(
             "{}: {} episodes in {:.1} s ({:.0} episodes/s, {:.0} basic actions/s); final test {}/{}; collisions: {} training, {} test; {} states, {} state-action pairs -> {}",
             s.name,
@@ -240,9 +244,71 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
             s.state_action_pairs,
             display(&dir)
         );
+        println!(
+            "  figures: {}",
+            figures
+                .iter()
+                .map(|p| display(p))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
         dirs.push(dir);
     }
+    if dirs.len() > 1 {
+        let curves: Vec<_> = dirs
+            .iter()
+            .map(|d| read_curve(d, Metric::Successes))
+            .collect::<Result<_>>()?;
+        let path = a.out.join("curves.svg");
+        let title = format!("{} in {}: test runs reaching the goal", a.repr, a.world);
+        crate::error::write_atomic(
+            &path,
+            render_curves(&curves, Metric::Successes, &title).as_bytes(),
+        )?;
+        println!("all seeds: {}", display(&path));
+    }
     Ok(dirs)
+}
+
+/// Draws a finished run: its learning curve, and its final policy's greedy runs from every start.
+fn figures(s: &crate::experiment::train::Summary, dir: &Path) -> Result<Vec<PathBuf>> {
+    let curve = read_curve(dir, Metric::Successes)?;
+    let curve_path = dir.join("curve.svg");
+    let title = format!("{}: test runs reaching the goal", s.name);
+    crate::error::write_atomic(
+        &curve_path,
+        render_curves(&[curve], Metric::Successes, &title).as_bytes(),
+    )?;
+    let policy = crate::experiment::policy_file::PolicyFile::load(&dir.join("policy.qnav"))?;
+    let world = crate::bundled::world(&s.config.world)?;
+    let r = evaluate(
+        &policy,
+        &EvalConfig {
+            world: world.clone(),
+            robot: s.config.robot.clone(),
+            backend: s.config.backend,
+            dynamics: s.config.dynamics.clone(),
+            landmarks: true,
+            goal: true,
+            max_basic_actions: None,
+            seed: s.config.seed,
+        },
+    )?;
+    let runs: Vec<_> = r
+        .trajectories
+        .into_iter()
+        .zip(r.test.per_run.iter().map(|x| x.outcome))
+        .collect();
+    let caption = format!(
+        "{} after {} episodes: {}/{} reach the goal (green), {} collide (red)",
+        s.name, s.episodes, r.test.successes, r.test.runs, r.test.collisions
+    );
+    let traj_path = dir.join("trajectories.svg");
+    crate::error::write_atomic(
+        &traj_path,
+        render_trajectories(&world, &runs, &caption).as_bytes(),
+    )?;
+    Ok(vec![curve_path, traj_path])
 }
 
 fn display(p: &Path) -> String {

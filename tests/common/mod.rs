@@ -76,3 +76,45 @@ pub fn room(w: f64, h: f64) -> World {
 pub fn repo_path(rel: &str) -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
 }
+
+/// An L-shaped corridor: start heading east, the goal is around the left corner. A few hundred
+/// episodes of color-RLPR must find it.
+pub const TINY_WORLD: &str = r#"
+name = "tiny-l"
+description = "An L-shaped corridor for quick learning checks."
+[goal]
+center = [2.5, 2.4]
+radius_m = 0.35
+[[walls]]
+a = [0.0, 0.0]
+b = [3.0, 0.0]
+landmark = 0
+[[walls]]
+a = [3.0, 0.0]
+b = [3.0, 3.0]
+landmark = 1
+[[walls]]
+a = [3.0, 3.0]
+b = [2.0, 3.0]
+landmark = 2
+[[walls]]
+a = [2.0, 3.0]
+b = [2.0, 1.0]
+landmark = 3
+[[walls]]
+a = [2.0, 1.0]
+b = [0.0, 1.0]
+landmark = 4
+[[walls]]
+a = [0.0, 1.0]
+b = [0.0, 0.0]
+landmark = 5
+[[starts]]
+x = 0.5
+y = 0.5
+heading_deg = 0
+[[starts]]
+x = 1.0
+y = 0.5
+heading_deg = 0
+"#;

@@ -1,0 +1,296 @@
+//! `qnav train`, `eval` and `plot` end to end in temporary directories: the files a run writes,
+//! determinism, resuming, evaluation with landmarks off and without a goal, and bad input.
+
+mod common;
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn qnav(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_qnav"))
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .expect("run qnav")
+}
+
+fn ok(dir: &Path, args: &[&str]) -> String {
+    let out = qnav(dir, args);
+    assert!(
+        out.status.success(),
+        "qnav {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+fn setup() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("tiny.toml"), common::TINY_WORLD).unwrap();
+    dir
+}
+
+fn train(dir: &Path, out: &str, episodes: &str, extra: &[&str]) -> String {
+    let mut args = vec![
+        "train",
+        "--quiet",
+        "--world",
+        "tiny.toml",
+        "--repr",
+        "color-rlpr",
+        "--episodes",
+        episodes,
+        "--test-every",
+        "50",
+        "--seed",
+        "3",
+        "--out",
+        out,
+    ];
+    args.extend_from_slice(extra);
+    ok(dir, &args)
+}
+
+#[test]
+fn a_run_writes_curve_summary_and_policy_and_is_deterministic() {
+    let dir = setup();
+    let d = dir.path();
+    let stdout = train(d, "a", "150", &[]);
+    assert!(
+        stdout.contains("tiny_color-rlpr_seed3: 150 episodes"),
+        "{stdout}"
+    );
+    train(d, "b", "150", &[]);
+    let curve = std::fs::read_to_string(d.join("a/curve.csv")).unwrap();
+    assert_eq!(
+        curve.lines().count(),
+        4,
+        "header + tests at 50, 100, 150:\n{curve}"
+    );
+    assert!(
+        curve.starts_with("episode,train_collisions,train_successes,test_successes,test_starts")
+    );
+    assert_eq!(
+        curve,
+        std::fs::read_to_string(d.join("b/curve.csv")).unwrap(),
+        "same seed, same curve"
+    );
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("a/summary.json")).unwrap()).unwrap();
+    for k in [
+        "episodes",
+        "final_test_successes",
+        "test_starts",
+        "train_collisions",
+        "test_collisions",
+        "wall_time_s",
+        "basic_actions",
+        "state_action_pairs",
+    ] {
+        assert!(s.get(k).is_some(), "summary.json lacks {k}: {s}");
+    }
+    assert_eq!(s["episodes"], 150);
+    assert_eq!(s["test_starts"], 2);
+    let policy = |run: &str| -> serde_json::Value {
+        let mut p: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(d.join(run).join("policy.qnav")).unwrap(),
+        )
+        .unwrap();
+        p["counters"]["wall_time_s"] = 0.into();
+        p
+    };
+    assert_eq!(policy("a")["format"], "qnav-policy");
+    assert_eq!(policy("a"), policy("b"), "same seed, same policy");
+    // Training again into a finished run without --resume is refused.
+    let out = qnav(
+        d,
+        &[
+            "train",
+            "--quiet",
+            "--world",
+            "tiny.toml",
+            "--out",
+            "a",
+            "--episodes",
+            "10",
+        ],
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--resume"));
+}
+
+#[test]
+fn resume_continues_exactly_where_the_run_stopped() {
+    let dir = setup();
+    let d = dir.path();
+    train(d, "whole", "200", &[]);
+    train(d, "parts", "100", &[]);
+    // A killed run may have appended a row past its last policy; resume must drop it.
+    let curve = d.join("parts/curve.csv");
+    let mut text = std::fs::read_to_string(&curve).unwrap();
+    text.push_str("150,0,0,0,2,0,0,0,0\n");
+    std::fs::write(&curve, text).unwrap();
+    train(d, "parts", "200", &["--resume"]);
+    assert_eq!(
+        std::fs::read_to_string(d.join("whole/curve.csv")).unwrap(),
+        std::fs::read_to_string(&curve).unwrap(),
+        "100 + 100 resumed episodes must equal 200 in one go"
+    );
+    // Resuming with another configuration is refused.
+    let out = qnav(
+        d,
+        &[
+            "train",
+            "--quiet",
+            "--world",
+            "tiny.toml",
+            "--repr",
+            "color-only",
+            "--episodes",
+            "300",
+            "--test-every",
+            "50",
+            "--seed",
+            "3",
+            "--out",
+            "parts",
+            "--resume",
+        ],
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn eval_reports_runs_and_draws_them() {
+    let dir = setup();
+    let d = dir.path();
+    train(d, "r", "300", &[]);
+    let v: serde_json::Value = serde_json::from_str(&ok(
+        d,
+        &[
+            "eval",
+            "--policy",
+            "r/policy.qnav",
+            "--json",
+            "--svg",
+            "e.svg",
+        ],
+    ))
+    .unwrap();
+    for k in ["runs", "successes", "collisions", "truncations", "per_run"] {
+        assert!(v.get(k).is_some(), "eval JSON lacks {k}");
+    }
+    assert_eq!(v["runs"], 2);
+    assert_eq!(v["per_run"].as_array().unwrap().len(), 2);
+    let outcome = v["per_run"][0]["outcome"].as_str().unwrap();
+    assert!(
+        ["goal", "collision", "truncated"].contains(&outcome),
+        "{outcome}"
+    );
+    assert!(
+        std::fs::read_to_string(d.join("e.svg"))
+            .unwrap()
+            .contains("<polyline")
+    );
+    // Without a goal and landmarks a run ends only by collision or the cap.
+    let v: serde_json::Value = serde_json::from_str(&ok(
+        d,
+        &[
+            "eval",
+            "--policy",
+            "r/policy.qnav",
+            "--json",
+            "--no-goal",
+            "--landmarks",
+            "off",
+            "--max-actions",
+            "200",
+        ],
+    ))
+    .unwrap();
+    assert_eq!(v["successes"], 0);
+    assert_eq!(v["landmarks"], false);
+    let n = v["collisions"].as_u64().unwrap() + v["truncations"].as_u64().unwrap();
+    assert_eq!(n, 2);
+    // And on the reference backend, in the world's file given again.
+    ok(
+        d,
+        &[
+            "eval",
+            "--policy",
+            "r/policy.qnav",
+            "--world",
+            "tiny.toml",
+            "--backend",
+            "reference",
+        ],
+    );
+}
+
+#[test]
+fn plot_draws_one_curve_per_run() {
+    let dir = setup();
+    let d = dir.path();
+    ok(
+        d,
+        &[
+            "train",
+            "--quiet",
+            "--world",
+            "tiny.toml",
+            "--repr",
+            "color-grlpr",
+            "--episodes",
+            "100",
+            "--test-every",
+            "50",
+            "--seeds",
+            "0..2",
+            "--out",
+            "g",
+        ],
+    );
+    assert!(d.join("g/seed-0/curve.csv").is_file() && d.join("g/seed-1/curve.csv").is_file());
+    ok(d, &["plot", "g", "-o", "c.svg"]);
+    let svg = std::fs::read_to_string(d.join("c.svg")).unwrap();
+    assert_eq!(svg.matches("<polyline").count(), 2);
+    assert!(svg.contains("g/seed-1"));
+}
+
+#[test]
+fn bad_training_input_is_refused_clearly() {
+    let dir = setup();
+    let d = dir.path();
+    for (args, needle) in [
+        (vec!["--repr", "colour-rlpr"], "color-grlpr"),
+        (vec!["--seeds", "3..1"], "--seeds"),
+        (vec!["--alpha", "2"], "--alpha"),
+        (vec!["--landmarks", "maybe"], "--landmarks"),
+        (vec!["--test-every", "0"], "--test-every"),
+    ] {
+        let mut a = vec![
+            "train",
+            "--quiet",
+            "--world",
+            "tiny.toml",
+            "--episodes",
+            "10",
+            "--out",
+            "x",
+        ];
+        a.extend(args);
+        let out = qnav(d, &a);
+        assert_eq!(out.status.code(), Some(2), "{a:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(needle), "{a:?}: {err}");
+    }
+    std::fs::write(d.join("p.qnav"), "{\"format\": \"something\"}").unwrap();
+    let out = qnav(d, &["eval", "--policy", "p.qnav"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("p.qnav: format"));
+}
