@@ -53,6 +53,14 @@ fn sensor_sweep(c: &mut Criterion) {
             b.iter(|| black_box(sensors.observe(backend.as_ref(), &mut rng)))
         });
     }
+    // The same sweep through rapier's BVH scene queries instead of the static-wall caster.
+    let mut rapier = qnav::sim::planar::PlanarBackend::new(&world, &robot);
+    rapier.use_rapier_rays(true);
+    qnav::sim::Backend::reset(&mut rapier, world.starts[0]);
+    let mut rng = qnav::rng::stream(0, qnav::rng::Stream::Sensors);
+    g.bench_function("planar_rapier_queries", |b| {
+        b.iter(|| black_box(sensors.observe(&rapier, &mut rng)))
+    });
     g.finish();
 }
 

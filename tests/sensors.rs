@@ -191,3 +191,52 @@ fn sensor_noise_changes_readings_only_when_on() {
         "only {differing} of 72 rays changed under range noise"
     );
 }
+
+#[test]
+fn rapier_rays_agree_with_the_exact_static_caster() {
+    let world = qnav::bundled::world("office").unwrap();
+    let robot = common::robot();
+    let mut exact = qnav::sim::planar::PlanarBackend::new(&world, &robot);
+    let mut rapier = qnav::sim::planar::PlanarBackend::new(&world, &robot);
+    rapier.use_rapier_rays(true);
+    use qnav::sim::Backend;
+    let mut n = 0;
+    for (i, s) in world.starts.iter().enumerate() {
+        exact.reset(*s);
+        rapier.reset(*s);
+        for k in 0..72 {
+            let th = s.heading_rad + f64::from(k) * 5f64.to_radians();
+            let dir = V2::new(th.cos(), th.sin());
+            let (a, b) = (
+                exact.cast_ray(&s.position(), &dir, 4.0),
+                rapier.cast_ray(&s.position(), &dir, 4.0),
+            );
+            match (a, b) {
+                (None, None) => {}
+                // A wall exactly at the range limit (start 13 looks 4.0 m down to wall 0) is in
+                // range for f64 and out of it after rounding to f32.
+                (Some(h), None) | (None, Some(h)) if h.distance_m > 4.0 - 1e-4 => {}
+                (Some(a), Some(b)) => {
+                    assert!(
+                        (a.distance_m - b.distance_m).abs() < 1e-4,
+                        "start {i} ray {k}: {a:?} vs {b:?}"
+                    );
+                    // At a corner both walls are hit at the same distance; either may be named.
+                    if a.wall != b.wall {
+                        let wa = &world.walls[a.wall].segment;
+                        let wb = &world.walls[b.wall].segment;
+                        assert!(
+                            wa.distance_to_segment(wb) < 1e-9,
+                            "start {i} ray {k}: walls {} vs {}",
+                            a.wall,
+                            b.wall
+                        );
+                    }
+                    n += 1;
+                }
+                _ => panic!("start {i} ray {k}: {a:?} vs {b:?}"),
+            }
+        }
+    }
+    assert!(n > 500, "only {n} hits compared");
+}

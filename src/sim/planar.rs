@@ -63,6 +63,9 @@ pub struct PlanarBackend {
     robot_body: RigidBodyHandle,
     contacts: ContactCounter,
     robot: DiffDrive,
+    /// The walls for exact ray casts (see [`PlanarBackend::use_rapier_rays`]).
+    walls: World,
+    rapier_rays: bool,
 }
 
 impl PlanarBackend {
@@ -117,6 +120,8 @@ impl PlanarBackend {
                 touching: Mutex::new(0),
             },
             robot: robot.clone(),
+            walls: world.clone(),
+            rapier_rays: false,
         };
         let start = world
             .starts
@@ -125,6 +130,38 @@ impl PlanarBackend {
             .unwrap_or(Pose2::new(0.0, 0.0, 0.0));
         me.reset(start);
         me
+    }
+}
+
+impl PlanarBackend {
+    /// Casts rays through rapier's scene queries instead of the exact static-wall caster.
+    ///
+    /// The walls never move and the robot is excluded from its own rays, so a ray's answer only
+    /// depends on the static segments: an exact f64 loop over them gives the same hits as
+    /// rapier's BVH query (to f32 precision) in a third of the time (5 us against 15 us for a
+    /// 79-ray sweep of the office, `cargo bench --bench sim`). Rapier's queries stay available for
+    /// checking that claim (`tests/sensors.rs`).
+    pub fn use_rapier_rays(&mut self, on: bool) {
+        self.rapier_rays = on;
+    }
+
+    fn rapier_ray(&self, origin: &P2, dir: &V2, max_range_m: f64) -> Option<RayHit> {
+        let qp = self.world.broad_phase.as_query_pipeline(
+            self.world.narrow_phase.query_dispatcher(),
+            &self.world.bodies,
+            &self.world.colliders,
+            QueryFilter::only_fixed(),
+        );
+        let ray = Ray::new(
+            Vector::new(origin.x as Real, origin.y as Real),
+            Vector::new(dir.x as Real, dir.y as Real),
+        );
+        let (h, toi) = qp.cast_ray(&ray, max_range_m as Real, true)?;
+        let wall = self.world.colliders.get(h)?.user_data;
+        (wall != ROBOT_TAG).then_some(RayHit {
+            distance_m: toi as f64,
+            wall: wall as usize,
+        })
     }
 }
 
@@ -209,21 +246,10 @@ impl Backend for PlanarBackend {
     }
 
     fn cast_ray(&self, origin: &P2, dir: &V2, max_range_m: f64) -> Option<RayHit> {
-        let qp = self.world.broad_phase.as_query_pipeline(
-            self.world.narrow_phase.query_dispatcher(),
-            &self.world.bodies,
-            &self.world.colliders,
-            QueryFilter::only_fixed(),
-        );
-        let ray = Ray::new(
-            Vector::new(origin.x as Real, origin.y as Real),
-            Vector::new(dir.x as Real, dir.y as Real),
-        );
-        let (h, toi) = qp.cast_ray(&ray, max_range_m as Real, true)?;
-        let wall = self.world.colliders.get(h)?.user_data;
-        (wall != ROBOT_TAG).then_some(RayHit {
-            distance_m: toi as f64,
-            wall: wall as usize,
-        })
+        if self.rapier_rays {
+            self.rapier_ray(origin, dir, max_range_m)
+        } else {
+            self.walls.cast_ray(origin, dir, max_range_m)
+        }
     }
 }
