@@ -1,37 +1,8 @@
 //! The `qnav` binary end to end, in temporary directories: files, exit codes, messages.
 
-use std::path::Path;
-use std::process::{Command, Output};
+mod common;
 
-fn qnav(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_qnav"))
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .expect("run qnav")
-}
-
-fn ok(dir: &Path, args: &[&str]) -> String {
-    let out = qnav(dir, args);
-    assert!(
-        out.status.success(),
-        "qnav {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
-
-fn fails(dir: &Path, args: &[&str], code: i32) -> String {
-    let out = qnav(dir, args);
-    assert_eq!(
-        out.status.code(),
-        Some(code),
-        "qnav {args:?}: expected exit {code}; stdout {} stderr {}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
+use common::{fails, ok};
 
 #[test]
 fn sim_writes_csv_and_svg_and_is_deterministic() {

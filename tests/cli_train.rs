@@ -3,26 +3,9 @@
 
 mod common;
 
+use common::{ok, qnav};
+
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn qnav(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_qnav"))
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .expect("run qnav")
-}
-
-fn ok(dir: &Path, args: &[&str]) -> String {
-    let out = qnav(dir, args);
-    assert!(
-        out.status.success(),
-        "qnav {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
 
 fn setup() -> tempfile::TempDir {
     let dir = tempfile::tempdir().unwrap();

@@ -118,3 +118,36 @@ x = 1.0
 y = 0.5
 heading_deg = 0
 "#;
+
+/// Runs the `qnav` binary in `dir`.
+pub fn qnav(dir: &std::path::Path, args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_qnav"))
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .expect("run qnav")
+}
+
+/// Runs `qnav`, requires success, returns stdout.
+pub fn ok(dir: &std::path::Path, args: &[&str]) -> String {
+    let out = qnav(dir, args);
+    assert!(
+        out.status.success(),
+        "qnav {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// Runs `qnav`, requires exit code `code`, returns stderr.
+pub fn fails(dir: &std::path::Path, args: &[&str], code: i32) -> String {
+    let out = qnav(dir, args);
+    assert_eq!(
+        out.status.code(),
+        Some(code),
+        "qnav {args:?}: expected exit {code}; stdout {} stderr {}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
