@@ -17,7 +17,9 @@ fn encodings(c: &mut Criterion) {
         &world,
         DynamicsProfile::ideal().sensor,
     );
-    let mut backend = BackendKind::Reference.build(&world, &robot);
+    let mut backend = BackendKind::Reference
+        .build(&world, &robot)
+        .expect("backend");
     // At the junction left of the goal's dead end: many walls in view.
     backend.reset(Pose2::new(11.5, 4.0, 0.0));
     let mut rng = qnav::rng::stream(0, qnav::rng::Stream::Sensors);

@@ -1,5 +1,7 @@
 //! Simulation speed per backend on the paper's office world: one physics substep, one sensor sweep
-//! (7 landmark rays + 72 lidar rays), and one basic action (50 substeps of 5 ms + the sweep).
+//! (7 landmark rays + 72 lidar rays), one basic action (0.25 s: 10 substeps of 25 ms, which the full
+//! backend runs as 50 physics steps of 5 ms, + the sweep) and one qualitative action (color-RLPR:
+//! basic actions until the observation changes).
 //! Run: `cargo bench --bench sim`.
 //! The reference backend is the baseline in the same run.
 
@@ -8,7 +10,11 @@ use qnav::sensors::{SensorConfig, Sensors};
 use qnav::sim::{ActionSpec, BackendKind, DynamicsProfile, Simulator, WheelCommand};
 use std::hint::black_box;
 
-const KINDS: [BackendKind; 2] = [BackendKind::Reference, BackendKind::Planar];
+const KINDS: [BackendKind; 3] = [
+    BackendKind::Reference,
+    BackendKind::Planar,
+    BackendKind::Full,
+];
 
 fn setup() -> (qnav::world::World, qnav::robot::DiffDrive) {
     let world = qnav::bundled::world("office").expect("bundled office world");
@@ -21,7 +27,7 @@ fn physics_step(c: &mut Criterion) {
     let mut g = c.benchmark_group("physics_step");
     g.throughput(Throughput::Elements(1));
     for kind in KINDS {
-        let mut backend = kind.build(&world, &robot);
+        let mut backend = kind.build(&world, &robot).expect("backend");
         backend.reset(world.starts[0]);
         // Slow in-place turning keeps the robot clear of walls for as long as the bench runs.
         let turn = WheelCommand {
@@ -46,7 +52,7 @@ fn sensor_sweep(c: &mut Criterion) {
     let mut g = c.benchmark_group("sensor_sweep_7_plus_72_rays");
     g.throughput(Throughput::Elements(1));
     for kind in KINDS {
-        let mut backend = kind.build(&world, &robot);
+        let mut backend = kind.build(&world, &robot).expect("backend");
         backend.reset(world.starts[0]);
         let mut rng = qnav::rng::stream(0, qnav::rng::Stream::Sensors);
         g.bench_function(kind.name(), |b| {
@@ -76,7 +82,7 @@ fn basic_action(c: &mut Criterion) {
     g.throughput(Throughput::Elements(1));
     for kind in KINDS {
         let mut sim = Simulator::new(
-            kind.build(&world, &robot),
+            kind.build(&world, &robot).expect("backend"),
             robot.clone(),
             ActionSpec::default(),
             DynamicsProfile::paper(),
@@ -101,9 +107,39 @@ fn basic_action(c: &mut Criterion) {
     g.finish();
 }
 
+fn qualitative_action(c: &mut Criterion) {
+    use qnav::experiment::setup::{AgentSpec, build_env};
+    let (world, robot) = setup();
+    let spec = AgentSpec {
+        repr: qnav::repr::ReprConfig::new(qnav::repr::ReprKind::ColorRlpr),
+        sensors: SensorConfig::default(),
+        actions: ActionSpec::default(),
+        env: qnav::env::EnvConfig::default(),
+    };
+    let mut g = c.benchmark_group("qualitative_action_color_rlpr");
+    for kind in KINDS {
+        let mut env =
+            build_env(&spec, &world, &robot, kind, &DynamicsProfile::ideal()).expect("env");
+        // Office start 0, facing along the bottom corridor: one forward qualitative action.
+        g.bench_function(kind.name(), |b| {
+            b.iter_custom(|iters| {
+                let mut total = std::time::Duration::ZERO;
+                for _ in 0..iters {
+                    env.reset(0, world.starts[0]).expect("reset");
+                    let t = std::time::Instant::now();
+                    black_box(env.step(0));
+                    total += t.elapsed();
+                }
+                total
+            })
+        });
+    }
+    g.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().without_plots();
-    targets = physics_step, sensor_sweep, basic_action
+    targets = physics_step, sensor_sweep, basic_action, qualitative_action
 }
 criterion_main!(benches);

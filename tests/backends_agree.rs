@@ -21,7 +21,7 @@ const HEADING_TOL_RAD: f64 = 2e-3;
 fn simulator(kind: BackendKind, world: &qnav::world::World) -> Simulator {
     let robot = common::robot();
     Simulator::new(
-        kind.build(world, &robot),
+        kind.build(world, &robot).unwrap(),
         robot,
         ActionSpec::default(),
         DynamicsProfile::ideal(),
@@ -111,7 +111,7 @@ fn backends_agree_on_a_noisy_action_sequence() {
     let mut poses = Vec::new();
     for kind in BACKENDS {
         let mut sim = Simulator::new(
-            kind.build(&world, &robot),
+            kind.build(&world, &robot).unwrap(),
             robot.clone(),
             ActionSpec::default(),
             DynamicsProfile::paper(),
@@ -193,7 +193,7 @@ fn same_seed_gives_bit_identical_trajectories() {
     for kind in BACKENDS {
         let run = |seed: u64| -> Vec<[u64; 3]> {
             let mut sim = Simulator::new(
-                kind.build(&world, &common::robot()),
+                kind.build(&world, &common::robot()).unwrap(),
                 common::robot(),
                 ActionSpec::default(),
                 DynamicsProfile::noisy(),

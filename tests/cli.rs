@@ -238,7 +238,10 @@ fn bad_input_is_a_clear_error_and_writes_nothing() {
     assert!(err.contains("walls[13]") && err.contains("radius"), "{err}");
     assert!(!d.join("x.svg").exists());
     let err = fails(d, &["sim", "--dynamics", "bumpy"], 2);
-    assert!(err.contains("ideal, paper, noisy"), "{err}");
+    assert!(
+        err.contains("heavy, ideal, noisy, paper, slippery, worn-motors"),
+        "{err}"
+    );
     let err = fails(d, &["sim", "--start", "99"], 2);
     assert!(err.contains("starts 0..19"), "{err}");
     std::fs::write(d.join("dyn.toml"), "translation_noise_frac = 2.0\n").unwrap();

@@ -34,7 +34,9 @@ impl Rig {
     }
 
     fn observe(&self, pose: Pose2) -> Observation {
-        let mut b = BackendKind::Reference.build(&self.world, &self.robot);
+        let mut b = BackendKind::Reference
+            .build(&self.world, &self.robot)
+            .unwrap();
         b.reset(pose);
         let mut rng = qnav::rng::stream(0, qnav::rng::Stream::Sensors);
         self.sensors.observe(b.as_ref(), &mut rng)
@@ -182,7 +184,7 @@ fn count_distinct(actions: usize) -> (usize, usize, usize) {
     let rig = Rig::new("office");
     let e = rig.encoder(ReprConfig::new(ReprKind::ColorRlpr));
     let mut sim = qnav::sim::Simulator::new(
-        BackendKind::Planar.build(&rig.world, &rig.robot),
+        BackendKind::Planar.build(&rig.world, &rig.robot).unwrap(),
         rig.robot.clone(),
         qnav::sim::ActionSpec::default(),
         DynamicsProfile::paper(),

@@ -69,7 +69,7 @@ fn bits_of(case: &Case, source: SegmentSource, lidar_rays: usize) -> RlprBits {
     let mut config = ReprConfig::new(ReprKind::ColorRlpr);
     config.segments = source;
     let encoder = Encoder::new(config, &robot, &world, &sensors).unwrap();
-    let mut backend = BackendKind::Reference.build(&world, &robot);
+    let mut backend = BackendKind::Reference.build(&world, &robot).unwrap();
     backend.reset(world.starts[0]);
     let mut rng = qnav::rng::stream(0, qnav::rng::Stream::Sensors);
     let obs = sensors.observe(backend.as_ref(), &mut rng);

@@ -28,7 +28,7 @@ fn bits(world: &World, pose: Pose2, source: SegmentSource, rays: usize) -> RlprB
     let mut config = ReprConfig::new(ReprKind::ColorRlpr);
     config.segments = source;
     let encoder = Encoder::new(config, &robot, world, &sensors).unwrap();
-    let mut backend = BackendKind::Reference.build(world, &robot);
+    let mut backend = BackendKind::Reference.build(world, &robot).unwrap();
     backend.reset(pose);
     let mut rng = qnav::rng::stream(0, qnav::rng::Stream::Sensors);
     encoder

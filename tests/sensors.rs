@@ -35,7 +35,7 @@ fn rays_hit_the_walls_worked_out_by_hand() {
         ((0.5, 0.5), (0.8, 0.6), 20.0, Some((2.5 / 0.6, 2))),
     ];
     for kind in BACKENDS {
-        let backend = kind.build(&world, &robot);
+        let backend = kind.build(&world, &robot).unwrap();
         for (o, d, range, want) in cases {
             let got = backend.cast_ray(&P2::new(o.0, o.1), &V2::new(d.0, d.1), range);
             match (got, want) {
@@ -59,7 +59,7 @@ fn the_robot_does_not_see_itself() {
     let world = common::room(4.0, 3.0);
     let robot = common::robot();
     for kind in BACKENDS {
-        let mut b = kind.build(&world, &robot);
+        let mut b = kind.build(&world, &robot).unwrap();
         b.reset(Pose2::new(2.0, 1.5, 0.0));
         // From inside the robot's own footprint, the first hit is the wall.
         let h = b
@@ -81,7 +81,7 @@ fn landmark_scan_in_a_room() {
         DynamicsProfile::ideal().sensor,
     );
     for kind in BACKENDS {
-        let mut b = kind.build(&world, &robot);
+        let mut b = kind.build(&world, &robot).unwrap();
         b.reset(Pose2::new(2.0, 1.5, 0.0));
         let mut rng = qnav::rng::stream(0, qnav::rng::Stream::Sensors);
         let obs = sensors.observe(b.as_ref(), &mut rng);
@@ -115,7 +115,7 @@ fn lidar_hits_group_into_one_segment_per_visible_wall() {
         &world,
         DynamicsProfile::ideal().sensor,
     );
-    let mut b = BackendKind::Reference.build(&world, &robot);
+    let mut b = BackendKind::Reference.build(&world, &robot).unwrap();
     b.reset(Pose2::new(2.0, 1.5, 0.0));
     let mut rng = qnav::rng::stream(0, qnav::rng::Stream::Sensors);
     let scan = sensors.lidar_scan(b.as_ref(), &b.pose(), &mut rng);
@@ -152,7 +152,7 @@ fn occlusion_splits_a_wall_into_two_segments() {
         &world,
         DynamicsProfile::ideal().sensor,
     );
-    let mut b = BackendKind::Reference.build(&world, &robot);
+    let mut b = BackendKind::Reference.build(&world, &robot).unwrap();
     b.reset(Pose2::new(6.5, 5.0, 0.0));
     let mut rng = qnav::rng::stream(0, qnav::rng::Stream::Sensors);
     let scan = sensors.lidar_scan(b.as_ref(), &b.pose(), &mut rng);
@@ -169,7 +169,7 @@ fn sensor_noise_changes_readings_only_when_on() {
     let robot = common::robot();
     let noisy = DynamicsProfile::noisy().sensor;
     let sensors = Sensors::new(&SensorConfig::default(), &robot, &world, noisy);
-    let mut b = BackendKind::Reference.build(&world, &robot);
+    let mut b = BackendKind::Reference.build(&world, &robot).unwrap();
     b.reset(Pose2::new(2.0, 1.5, 0.0));
     let mut rng = qnav::rng::stream(0, qnav::rng::Stream::Sensors);
     let scan = sensors.lidar_scan(b.as_ref(), &b.pose(), &mut rng);

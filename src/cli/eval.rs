@@ -4,7 +4,6 @@ use super::write_output;
 use crate::error::Result;
 use crate::experiment::eval::{EvalConfig, evaluate};
 use crate::experiment::policy_file::PolicyFile;
-use crate::sim::DynamicsProfile;
 use clap::Args;
 use std::path::PathBuf;
 
@@ -38,6 +37,10 @@ pub struct EvalArgs {
     /// Dynamics profile: ideal, paper, noisy, or a .toml file.
     #[arg(long, default_value = "paper")]
     pub dynamics: String,
+    /// Override one field of the dynamics profile, like physics.wheel_friction_left=0.4
+    /// (repeatable).
+    #[arg(long = "set", value_name = "FIELD=VALUE")]
+    pub set: Vec<String>,
     /// Seed for the runs' noise.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
@@ -58,7 +61,7 @@ pub fn run(a: EvalArgs) -> Result<()> {
         world: world.clone(),
         robot: a.robot.clone().unwrap_or_else(|| policy.robot.clone()),
         backend: a.backend.into(),
-        dynamics: DynamicsProfile::resolve(&a.dynamics)?,
+        dynamics: super::dynamics(&a.dynamics, &a.set)?,
         landmarks: super::train::parse_on_off("--landmarks", &a.landmarks)?,
         goal: !a.no_goal,
         max_basic_actions: a.max_actions,

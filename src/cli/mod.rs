@@ -79,3 +79,12 @@ pub(crate) fn write_output(path: &std::path::Path, content: &[u8]) -> Result<()>
     eprintln!("wrote {}", path.display());
     Ok(())
 }
+
+/// A dynamics profile by name or file, with `--set` overrides applied in order.
+pub(crate) fn dynamics(name: &str, overrides: &[String]) -> Result<crate::sim::DynamicsProfile> {
+    let mut p = crate::sim::DynamicsProfile::resolve(name)?;
+    for o in overrides {
+        p.set(o)?;
+    }
+    Ok(p)
+}

@@ -48,6 +48,9 @@ pub struct ObserveArgs {
     /// Depth of the near regions R9..R13 beyond the robot's box, robot sizes.
     #[arg(long, default_value_t = 1.0)]
     near_depth: f64,
+    /// Simulation backend whose ray casts make the observation.
+    #[arg(long, value_enum, default_value_t = super::sim::BackendArg::Planar)]
+    backend: super::sim::BackendArg,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -75,7 +78,7 @@ pub fn run(a: ObserveArgs) -> Result<()> {
     config.segments = a.segments.into();
     config.near_depth_d = a.near_depth;
     let encoder = Encoder::new(config, &robot, &world, &sensors)?;
-    let mut backend = BackendKind::Reference.build(&world, &robot);
+    let mut backend = BackendKind::from(a.backend).build(&world, &robot)?;
     backend.reset(pose);
     let mut rng = crate::rng::stream(0, crate::rng::Stream::Sensors);
     let obs = sensors.observe(backend.as_ref(), &mut rng);
@@ -87,6 +90,7 @@ pub fn run(a: ObserveArgs) -> Result<()> {
             "world": world.name,
             "pose": {"x_m": pose.x_m, "y_m": pose.y_m, "heading_deg": pose.heading_rad.to_degrees()},
             "segments_source": encoder.config().segments.name(),
+            "backend": backend.name(),
             "landmark_angles_deg": sensors.landmark_angles_rad().iter().map(|a| a.to_degrees()).collect::<Vec<_>>(),
             "landmarks": obs.landmarks,
             "landmark_distances_m": obs.landmark_distances_m,

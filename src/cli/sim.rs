@@ -4,7 +4,7 @@ use super::{parse_pose, write_output};
 use crate::error::{Error, Result};
 use crate::experiment::drive::{DrivePolicy, OnContact, drive, summarize, to_csv};
 use crate::sensors::{SensorConfig, Sensors};
-use crate::sim::{ActionSpec, BackendKind, DynamicsProfile, Simulator};
+use crate::sim::{ActionSpec, BackendKind, Simulator};
 use crate::world::render::Shape;
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
@@ -16,6 +16,8 @@ pub enum BackendArg {
     Planar,
     /// Analytic unicycle with exact geometry (the test oracle).
     Reference,
+    /// rapier3d: the URDF robot on its wheels, with gravity, friction and motors.
+    Full,
 }
 
 impl From<BackendArg> for BackendKind {
@@ -23,6 +25,7 @@ impl From<BackendArg> for BackendKind {
         match b {
             BackendArg::Planar => BackendKind::Planar,
             BackendArg::Reference => BackendKind::Reference,
+            BackendArg::Full => BackendKind::Full,
         }
     }
 }
@@ -64,6 +67,10 @@ pub struct SimArgs {
     /// Dynamics profile: ideal, paper, noisy, or a .toml file.
     #[arg(long, default_value = "paper")]
     dynamics: String,
+    /// Override one field of the dynamics profile, like physics.wheel_friction_left=0.4
+    /// (repeatable).
+    #[arg(long = "set", value_name = "FIELD=VALUE")]
+    set: Vec<String>,
     /// Action spec file (TOML with forward_d, turn_deg, turn_forward_d, control_period_s,
     /// physics_dt_s); defaults from the paper.
     #[arg(long)]
@@ -93,7 +100,7 @@ pub fn run(a: SimArgs) -> Result<()> {
     let world = crate::bundled::world(&a.world)?;
     let robot = crate::bundled::robot(&a.robot)?;
     let policy: DrivePolicy = a.policy.parse()?;
-    let dynamics = DynamicsProfile::resolve(&a.dynamics)?;
+    let dynamics = super::dynamics(&a.dynamics, &a.set)?;
     let actions = load_actions(a.actions.as_deref())?;
     let on_contact: OnContact = a.on_contact.parse()?;
     let start = match &a.pose {
@@ -129,7 +136,7 @@ pub fn run(a: SimArgs) -> Result<()> {
         &world,
         dynamics.sensor.clone(),
     );
-    let backend = BackendKind::from(a.backend).build(&world, &robot);
+    let backend = BackendKind::from(a.backend).build_with(&world, &robot, &dynamics.physics)?;
     let mut sim = Simulator::new(backend, robot.clone(), actions, dynamics);
     // Restarts go through the world's starts from the chosen one on; a --pose is its own cycle.
     let starts: Vec<_> = match &a.pose {

@@ -10,7 +10,6 @@ use crate::plot::curves::{Metric, read_curve, render_curves};
 use crate::plot::trajectories::render_trajectories;
 use crate::repr::{ReprConfig, ReprKind};
 use crate::sensors::SensorConfig;
-use crate::sim::DynamicsProfile;
 use clap::Args;
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -52,6 +51,10 @@ pub struct TrainArgs {
     /// Dynamics profile: ideal, paper, noisy, or a .toml file.
     #[arg(long, default_value = "paper")]
     pub dynamics: String,
+    /// Override one field of the dynamics profile, like physics.wheel_friction_left=0.4
+    /// (repeatable).
+    #[arg(long = "set", value_name = "FIELD=VALUE")]
+    pub set: Vec<String>,
     /// Continue the run in --out from its last test.
     #[arg(long)]
     pub resume: bool,
@@ -140,7 +143,7 @@ impl TrainArgs {
             world: self.world.clone(),
             robot: self.robot.clone(),
             backend: self.backend.into(),
-            dynamics: DynamicsProfile::resolve(&self.dynamics)?,
+            dynamics: super::dynamics(&self.dynamics, &self.set)?,
             spec: AgentSpec {
                 repr,
                 sensors: SensorConfig::default(),

@@ -222,7 +222,7 @@ fn render(
             &w,
             DynamicsProfile::ideal().sensor,
         );
-        let mut backend = BackendKind::Reference.build(&w, &robot);
+        let mut backend = BackendKind::Reference.build(&w, &robot)?;
         backend.reset(pose);
         let mut rng = crate::rng::stream(0, crate::rng::Stream::Sensors);
         let obs = sensors.observe(backend.as_ref(), &mut rng);

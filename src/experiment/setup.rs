@@ -37,7 +37,7 @@ pub fn build_env(
     let sensors = Sensors::new(&spec.sensors, robot, world, dynamics.sensor.clone());
     let encoder = Encoder::new(spec.repr.clone(), robot, world, &sensors)?;
     let sim = Simulator::new(
-        backend.build(world, robot),
+        backend.build_with(world, robot, &dynamics.physics)?,
         robot.clone(),
         spec.actions.clone(),
         dynamics.clone(),

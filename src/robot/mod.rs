@@ -106,6 +106,10 @@ pub struct DiffDrive {
     /// The sensor frame (a link named like scan, laser or lidar), or a default on top of the
     /// chassis centre.
     pub sensor: SensorFrame,
+    /// The URDF text it was read from (the full 3D backend builds the robot from it); empty for a
+    /// spec built in code.
+    #[serde(skip)]
+    pub urdf: String,
 }
 
 impl DiffDrive {

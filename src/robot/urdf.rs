@@ -60,7 +60,9 @@ pub fn parse(text: &str, path: &Path) -> Result<DiffDrive> {
         )
     })?;
     let model = Model::build(&robot, path)?;
-    model.diff_drive()
+    let mut spec = model.diff_drive()?;
+    spec.urdf = text.to_owned();
+    Ok(spec)
 }
 
 /// A URDF `<origin>` as a rigid transform. URDF's `rpy` is roll about the fixed x axis, then pitch
@@ -908,6 +910,7 @@ impl<'a> Model<'a> {
             mass_kg,
             max_wheel_speed_radps,
             sensor,
+            urdf: String::new(),
         })
     }
 }

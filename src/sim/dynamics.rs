@@ -7,6 +7,9 @@ use rand::Rng;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
+/// The named profiles shipped with qnav.
+pub const PROFILES: &str = include_str!("../../robots/dynamics.toml");
+
 /// Noise on the sensors. Off in every built-in profile except `noisy`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
@@ -17,6 +20,46 @@ pub struct SensorNoise {
     pub dropout_prob: f64,
     /// Probability that a landmark ray reports a wrong landmark (a random one of the world's).
     pub misread_prob: f64,
+}
+
+/// What only a physical model has: the full 3D backend applies these, the planar and reference
+/// backends (kinematic) ignore them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PhysicalParams {
+    /// Friction coefficient between the left wheel and the ground.
+    pub wheel_friction_left: f64,
+    /// Friction coefficient between the right wheel and the ground.
+    pub wheel_friction_right: f64,
+    /// Friction coefficient of the caster (and any other non-wheel part) on the ground.
+    pub caster_friction: f64,
+    /// Factor on every link's mass.
+    pub mass_scale: f64,
+    /// Factor on every link's rotational inertia (on top of the mass scale).
+    pub inertia_scale: f64,
+    /// Most torque a wheel motor gives, N m.
+    pub motor_max_torque_nm: f64,
+    /// Velocity gain of the force-based wheel motors, N m s / rad: how hard the motor pulls the
+    /// wheel to its speed target (its response).
+    pub motor_gain: f64,
+    /// The wheels' true radius differs from the controller's model by this fraction (0.05: the
+    /// wheels are 5 % larger than the controller thinks).
+    pub wheel_radius_error_frac: f64,
+}
+
+impl Default for PhysicalParams {
+    fn default() -> Self {
+        Self {
+            wheel_friction_left: 1.0,
+            wheel_friction_right: 1.0,
+            caster_friction: 0.0,
+            mass_scale: 1.0,
+            inertia_scale: 1.0,
+            motor_max_torque_nm: 1.0,
+            motor_gain: 10.0,
+            wheel_radius_error_frac: 0.0,
+        }
+    }
 }
 
 /// Noise and imperfection of the robot's motion and sensing.
@@ -39,6 +82,8 @@ pub struct DynamicsProfile {
     pub motor_time_constant_s: f64,
     /// Sensor noise.
     pub sensor: SensorNoise,
+    /// Physical parameters (full backend only).
+    pub physics: PhysicalParams,
 }
 
 impl Default for DynamicsProfile {
@@ -48,9 +93,6 @@ impl Default for DynamicsProfile {
 }
 
 impl DynamicsProfile {
-    /// Names of the built-in profiles.
-    pub const BUILTIN: [&'static str; 3] = ["ideal", "paper", "noisy"];
-
     /// No noise at all: the test profile.
     pub fn ideal() -> Self {
         Self {
@@ -61,6 +103,7 @@ impl DynamicsProfile {
             wheel_slip_frac: 0.0,
             motor_time_constant_s: 0.0,
             sensor: SensorNoise::default(),
+            physics: PhysicalParams::default(),
         }
     }
 
@@ -91,25 +134,90 @@ impl DynamicsProfile {
                 dropout_prob: 0.02,
                 misread_prob: 0.01,
             },
+            physics: PhysicalParams::default(),
         }
     }
 
-    /// A built-in profile by name, or a TOML file with the fields of this struct (missing fields
-    /// take the `paper` values).
+    /// A named profile from `robots/dynamics.toml` (bundled), or a TOML file with the fields of
+    /// this struct (missing fields take the `paper` values).
     pub fn resolve(name_or_path: &str) -> Result<Self> {
-        match name_or_path {
-            "ideal" => Ok(Self::ideal()),
-            "paper" => Ok(Self::paper()),
-            "noisy" => Ok(Self::noisy()),
-            other if other.ends_with(".toml") => Self::load(Path::new(other)),
-            other => Err(Error::usage(
-                "--dynamics",
-                format!(
-                    "unknown profile {other:?}; expected one of {} or a .toml file",
-                    Self::BUILTIN.join(", ")
-                ),
-            )),
+        if name_or_path.ends_with(".toml") {
+            return Self::load(Path::new(name_or_path));
         }
+        let named = Self::named()?;
+        named
+            .into_iter()
+            .find(|p| p.name == name_or_path)
+            .ok_or_else(|| {
+                Error::usage(
+                    "--dynamics",
+                    format!(
+                        "unknown profile {name_or_path:?}; expected one of {} (robots/dynamics.toml) or a .toml file",
+                        Self::names().join(", ")
+                    ),
+                )
+            })
+    }
+
+    /// The names in `robots/dynamics.toml`, sorted.
+    pub fn names() -> Vec<String> {
+        Self::named()
+            .map(|v| v.into_iter().map(|p| p.name).collect())
+            .unwrap_or_default()
+    }
+
+    /// Every profile of the bundled `robots/dynamics.toml`.
+    pub fn named() -> Result<Vec<Self>> {
+        let path = Path::new("robots/dynamics.toml");
+        let table: toml::Table = toml::from_str(PROFILES)
+            .map_err(|e| Error::invalid(path, "-", e.message().trim().to_owned()))?;
+        let mut out = Vec::new();
+        for (name, value) in table {
+            let mut p: Self = value.try_into().map_err(|e: toml::de::Error| {
+                Error::invalid(path, &name, e.message().trim().to_owned())
+            })?;
+            p.name = name.clone();
+            p.validate(&format!("robots/dynamics.toml [{name}]"))?;
+            out.push(p);
+        }
+        Ok(out)
+    }
+
+    /// Sets one field from the command line, like `physics.wheel_friction_left=0.4`.
+    pub fn set(&mut self, assignment: &str) -> Result<()> {
+        let bad = |m: String| Error::usage("--set", m);
+        let (key, value) = assignment
+            .split_once('=')
+            .ok_or_else(|| bad(format!("{assignment:?}; expected field=value")))?;
+        let v: f64 = value
+            .trim()
+            .parse()
+            .map_err(|_| bad(format!("{value:?} is not a number ({key})")))?;
+        let mut tree = toml::Table::try_from(&*self).map_err(|e| bad(e.to_string()))?;
+        let mut node = &mut tree;
+        let parts: Vec<&str> = key.trim().split('.').collect();
+        for part in &parts[..parts.len() - 1] {
+            node = node
+                .get_mut(*part)
+                .and_then(toml::Value::as_table_mut)
+                .ok_or_else(|| bad(format!("no section {part:?} in a dynamics profile")))?;
+        }
+        let leaf = parts[parts.len() - 1];
+        if !node
+            .get(leaf)
+            .is_some_and(|x| x.is_float() || x.is_integer())
+        {
+            return Err(bad(format!(
+                "no numeric field {key:?} in a dynamics profile"
+            )));
+        }
+        node.insert(leaf.to_owned(), toml::Value::Float(v));
+        let name = self.name.clone();
+        *self = toml::Value::Table(tree)
+            .try_into()
+            .map_err(|e: toml::de::Error| bad(e.to_string()))?;
+        self.name = format!("{name}+{}", key.trim());
+        self.validate("--set")
     }
 
     /// Reads a profile from a TOML file.
@@ -137,8 +245,44 @@ impl DynamicsProfile {
             ("sensor.range_sigma_m", self.sensor.range_sigma_m, 10.0),
             ("sensor.dropout_prob", self.sensor.dropout_prob, 1.0),
             ("sensor.misread_prob", self.sensor.misread_prob, 1.0),
+            (
+                "physics.wheel_friction_left",
+                self.physics.wheel_friction_left,
+                10.0,
+            ),
+            (
+                "physics.wheel_friction_right",
+                self.physics.wheel_friction_right,
+                10.0,
+            ),
+            (
+                "physics.caster_friction",
+                self.physics.caster_friction,
+                10.0,
+            ),
+            ("physics.mass_scale", self.physics.mass_scale, 100.0),
+            ("physics.inertia_scale", self.physics.inertia_scale, 100.0),
+            (
+                "physics.motor_max_torque_nm",
+                self.physics.motor_max_torque_nm,
+                1000.0,
+            ),
+            ("physics.motor_gain", self.physics.motor_gain, 1e6),
+            (
+                "physics.wheel_radius_error_frac",
+                self.physics.wheel_radius_error_frac.abs(),
+                0.5,
+            ),
         ];
         for (field, v, max) in fields {
+            let factor = field.starts_with("physics.mass") || field.starts_with("physics.inertia");
+            if factor && v <= 0.0 {
+                return Err(Error::invalid(
+                    source,
+                    field,
+                    format!("{v}; expected a positive factor"),
+                ));
+            }
             if !(v.is_finite() && (0.0..=max).contains(&v)) {
                 return Err(Error::invalid(
                     source,

@@ -7,6 +7,7 @@
 //! lag) and the substep loop, so that backends differ in physics and nothing else.
 
 pub mod dynamics;
+pub mod full;
 pub mod planar;
 pub mod reference;
 
@@ -176,6 +177,8 @@ pub enum BackendKind {
     Planar,
     /// Analytic unicycle and exact geometry: the test oracle.
     Reference,
+    /// rapier3d: the URDF robot on its wheels, with gravity, friction and motors.
+    Full,
 }
 
 impl BackendKind {
@@ -184,15 +187,29 @@ impl BackendKind {
         match self {
             BackendKind::Planar => "planar",
             BackendKind::Reference => "reference",
+            BackendKind::Full => "full",
         }
     }
 
-    /// Builds the backend for a world and robot, with the robot at the world's first start.
-    pub fn build(self, world: &World, robot: &DiffDrive) -> Box<dyn Backend> {
-        match self {
+    /// Builds the backend for a world and robot, with the robot at the world's first start and
+    /// default physical parameters.
+    pub fn build(self, world: &World, robot: &DiffDrive) -> Result<Box<dyn Backend>> {
+        self.build_with(world, robot, &dynamics::PhysicalParams::default())
+    }
+
+    /// Builds the backend with the physical parameters of a dynamics profile (only `full` uses
+    /// them).
+    pub fn build_with(
+        self,
+        world: &World,
+        robot: &DiffDrive,
+        physics: &dynamics::PhysicalParams,
+    ) -> Result<Box<dyn Backend>> {
+        Ok(match self {
             BackendKind::Planar => Box::new(planar::PlanarBackend::new(world, robot)),
             BackendKind::Reference => Box::new(reference::ReferenceBackend::new(world, robot)),
-        }
+            BackendKind::Full => Box::new(full::FullBackend::new(world, robot, physics)?),
+        })
     }
 }
 

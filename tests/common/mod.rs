@@ -32,6 +32,7 @@ pub fn robot() -> DiffDrive {
             z_m: 0.17,
             yaw_rad: 0.0,
         },
+        urdf: String::new(),
     }
 }
 
