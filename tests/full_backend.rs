@@ -210,3 +210,33 @@ fn every_robot_loads_and_drives() {
         );
     }
 }
+
+#[test]
+fn rays_run_at_the_sensor_height_in_3d() {
+    // Walls 5 cm high, below the diffbot's scanner at 10 cm: the full backend's rays pass over
+    // them, the planar backend (a top view) sees them.
+    let mut world = common::room(4.0, 4.0);
+    let robot = qnav::bundled::robot("diffbot").unwrap();
+    let dir = qnav::geom::V2::new(1.0, 0.0);
+    let origin = qnav::geom::P2::new(2.0, 2.0);
+    world.wall_height_m = 0.5;
+    let tall = BackendKind::Full.build(&world, &robot).unwrap();
+    let hit = tall
+        .cast_ray(&origin, &dir, 10.0)
+        .expect("a 0.5 m wall is seen");
+    assert_eq!(hit.wall, 1);
+    assert!(
+        (hit.distance_m - (2.0 - world.wall_thickness_m / 2.0)).abs() < 1e-4,
+        "{hit:?}"
+    );
+    world.wall_height_m = 0.05;
+    let low = BackendKind::Full.build(&world, &robot).unwrap();
+    assert_eq!(low.cast_ray(&origin, &dir, 10.0), None);
+    assert!(
+        BackendKind::Planar
+            .build(&world, &robot)
+            .unwrap()
+            .cast_ray(&origin, &dir, 10.0)
+            .is_some()
+    );
+}
