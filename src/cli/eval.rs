@@ -31,16 +31,9 @@ pub struct EvalArgs {
     /// Basic actions per run at most (default: the policy's episode cap).
     #[arg(long)]
     pub max_actions: Option<usize>,
-    /// Simulation backend.
-    #[arg(long, value_enum, default_value_t = super::sim::BackendArg::Planar)]
-    pub backend: super::sim::BackendArg,
-    /// Dynamics profile: ideal, paper, noisy, or a .toml file.
-    #[arg(long, default_value = "paper")]
-    pub dynamics: String,
-    /// Override one field of the dynamics profile, like physics.wheel_friction_left=0.4
-    /// (repeatable).
-    #[arg(long = "set", value_name = "FIELD=VALUE")]
-    pub set: Vec<String>,
+    /// Backend and dynamics.
+    #[command(flatten)]
+    pub physics: super::PhysicsArgs,
     /// Seed for the runs' noise.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
@@ -60,8 +53,8 @@ pub fn run(a: EvalArgs) -> Result<()> {
     let config = EvalConfig {
         world: world.clone(),
         robot: a.robot.clone().unwrap_or_else(|| policy.robot.clone()),
-        backend: a.backend.into(),
-        dynamics: super::dynamics(&a.dynamics, &a.set)?,
+        backend: a.physics.backend.into(),
+        dynamics: a.physics.profile()?,
         landmarks: super::train::parse_on_off("--landmarks", &a.landmarks)?,
         goal: !a.no_goal,
         max_basic_actions: a.max_actions,

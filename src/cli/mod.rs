@@ -80,11 +80,29 @@ pub(crate) fn write_output(path: &std::path::Path, content: &[u8]) -> Result<()>
     Ok(())
 }
 
-/// A dynamics profile by name or file, with `--set` overrides applied in order.
-pub(crate) fn dynamics(name: &str, overrides: &[String]) -> Result<crate::sim::DynamicsProfile> {
-    let mut p = crate::sim::DynamicsProfile::resolve(name)?;
-    for o in overrides {
-        p.set(o)?;
+/// The backend and its dynamics, shared by every command that simulates.
+#[derive(Debug, clap::Args)]
+pub struct PhysicsArgs {
+    /// Simulation backend.
+    #[arg(long, value_enum, default_value_t = sim::BackendArg::Planar)]
+    pub backend: sim::BackendArg,
+    /// Dynamics profile: a name from robots/dynamics.toml (ideal, paper, noisy, slippery, heavy,
+    /// worn-motors) or a .toml file.
+    #[arg(long, default_value = "paper")]
+    pub dynamics: String,
+    /// Override one field of the dynamics profile, like physics.wheel_friction_left=0.4
+    /// (repeatable).
+    #[arg(long = "set", value_name = "FIELD=VALUE")]
+    pub set: Vec<String>,
+}
+
+impl PhysicsArgs {
+    /// The dynamics profile with the `--set` overrides applied in order.
+    pub fn profile(&self) -> Result<crate::sim::DynamicsProfile> {
+        let mut p = crate::sim::DynamicsProfile::resolve(&self.dynamics)?;
+        for o in &self.set {
+            p.set(o)?;
+        }
+        Ok(p)
     }
-    Ok(p)
 }

@@ -42,9 +42,9 @@ pub struct SimArgs {
     /// Robot URDF or bundled name.
     #[arg(long, default_value = "diffbot")]
     robot: String,
-    /// Simulation backend.
-    #[arg(long, value_enum, default_value_t = BackendArg::Planar)]
-    backend: BackendArg,
+    /// Backend and dynamics.
+    #[command(flatten)]
+    physics: super::PhysicsArgs,
     /// Open-loop policy: random or forward.
     #[arg(long, default_value = "random")]
     policy: String,
@@ -64,13 +64,6 @@ pub struct SimArgs {
     /// --pose), stop, or continue.
     #[arg(long, default_value = "restart")]
     on_contact: String,
-    /// Dynamics profile: ideal, paper, noisy, or a .toml file.
-    #[arg(long, default_value = "paper")]
-    dynamics: String,
-    /// Override one field of the dynamics profile, like physics.wheel_friction_left=0.4
-    /// (repeatable).
-    #[arg(long = "set", value_name = "FIELD=VALUE")]
-    set: Vec<String>,
     /// Action spec file (TOML with forward_d, turn_deg, turn_forward_d, control_period_s,
     /// physics_dt_s); defaults from the paper.
     #[arg(long)]
@@ -100,7 +93,7 @@ pub fn run(a: SimArgs) -> Result<()> {
     let world = crate::bundled::world(&a.world)?;
     let robot = crate::bundled::robot(&a.robot)?;
     let policy: DrivePolicy = a.policy.parse()?;
-    let dynamics = super::dynamics(&a.dynamics, &a.set)?;
+    let dynamics = a.physics.profile()?;
     let actions = load_actions(a.actions.as_deref())?;
     let on_contact: OnContact = a.on_contact.parse()?;
     let start = match &a.pose {
@@ -136,7 +129,8 @@ pub fn run(a: SimArgs) -> Result<()> {
         &world,
         dynamics.sensor.clone(),
     );
-    let backend = BackendKind::from(a.backend).build_with(&world, &robot, &dynamics.physics)?;
+    let backend =
+        BackendKind::from(a.physics.backend).build_with(&world, &robot, &dynamics.physics)?;
     let mut sim = Simulator::new(backend, robot.clone(), actions, dynamics);
     // Restarts go through the world's starts from the chosen one on; a --pose is its own cycle.
     let starts: Vec<_> = match &a.pose {

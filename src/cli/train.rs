@@ -45,16 +45,9 @@ pub struct TrainArgs {
     /// Greedy test from every start every this many episodes.
     #[arg(long, default_value_t = 100)]
     pub test_every: u64,
-    /// Simulation backend.
-    #[arg(long, value_enum, default_value_t = super::sim::BackendArg::Planar)]
-    pub backend: super::sim::BackendArg,
-    /// Dynamics profile: ideal, paper, noisy, or a .toml file.
-    #[arg(long, default_value = "paper")]
-    pub dynamics: String,
-    /// Override one field of the dynamics profile, like physics.wheel_friction_left=0.4
-    /// (repeatable).
-    #[arg(long = "set", value_name = "FIELD=VALUE")]
-    pub set: Vec<String>,
+    /// Backend and dynamics.
+    #[command(flatten)]
+    pub physics: super::PhysicsArgs,
     /// Continue the run in --out from its last test.
     #[arg(long)]
     pub resume: bool,
@@ -142,8 +135,8 @@ impl TrainArgs {
         Ok(TrainConfig {
             world: self.world.clone(),
             robot: self.robot.clone(),
-            backend: self.backend.into(),
-            dynamics: super::dynamics(&self.dynamics, &self.set)?,
+            backend: self.physics.backend.into(),
+            dynamics: self.physics.profile()?,
             spec: AgentSpec {
                 repr,
                 sensors: SensorConfig::default(),
