@@ -243,6 +243,10 @@ fn plot_draws_one_curve_per_run() {
     let svg = std::fs::read_to_string(d.join("c.svg")).unwrap();
     assert_eq!(svg.matches("<polyline").count(), 2);
     assert!(svg.contains("g/seed-1"));
+    ok(d, &["plot", "g", "--mean", "-o", "m.svg"]);
+    let svg = std::fs::read_to_string(d.join("m.svg")).unwrap();
+    assert_eq!(svg.matches("<polyline").count(), 1, "one mean curve");
+    assert!(svg.contains("g (mean of 2)"));
 }
 
 #[test]

@@ -2,7 +2,7 @@
 
 use super::write_output;
 use crate::error::Result;
-use crate::plot::curves::{Metric, read_curve, render_curves, run_dirs};
+use crate::plot::curves::{Metric, mean_curve, read_curve, render_curves, run_dirs};
 use clap::Args;
 use std::path::PathBuf;
 
@@ -22,6 +22,9 @@ pub struct PlotArgs {
     /// Title.
     #[arg(long, default_value = "Test runs reaching the goal")]
     pub title: String,
+    /// Draw one curve per directory: the mean over its seed runs.
+    #[arg(long)]
+    pub mean: bool,
 }
 
 /// Runs `qnav plot`.
@@ -31,6 +34,20 @@ pub fn run(a: PlotArgs) -> Result<()> {
     for d in &a.dirs {
         let runs = run_dirs(d)?;
         let several = runs.len() > 1;
+        if a.mean && several {
+            let each: Vec<_> = runs
+                .iter()
+                .map(|r| read_curve(r, metric))
+                .collect::<Result<_>>()?;
+            let label = format!(
+                "{} (mean of {})",
+                d.file_name()
+                    .map_or_else(String::new, |n| n.to_string_lossy().into_owned()),
+                each.len()
+            );
+            curves.push(mean_curve(&each, label));
+            continue;
+        }
         for r in runs {
             let mut c = read_curve(&r, metric)?;
             if several {

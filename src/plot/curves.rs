@@ -123,6 +123,24 @@ pub fn read_curve(dir: &Path, metric: Metric) -> Result<Curve> {
     Ok(Curve { label, points })
 }
 
+/// The mean of several curves at the episodes they all have (runs of different lengths are cut to
+/// the shortest).
+pub fn mean_curve(curves: &[Curve], label: String) -> Curve {
+    let n = curves.iter().map(|c| c.points.len()).min().unwrap_or(0);
+    let points = (0..n)
+        .filter(|i| {
+            curves
+                .iter()
+                .all(|c| c.points[*i].0 == curves[0].points[*i].0)
+        })
+        .map(|i| {
+            let y = curves.iter().map(|c| c.points[i].1).sum::<f64>() / curves.len() as f64;
+            (curves[0].points[i].0, y)
+        })
+        .collect();
+    Curve { label, points }
+}
+
 const PALETTE: [&str; 10] = [
     "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
     "#bcbd22", "#17becf",
