@@ -281,3 +281,37 @@ fn bad_training_input_is_refused_clearly() {
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("p.qnav: format"));
 }
+
+#[test]
+fn an_action_spec_file_sets_the_basic_actions() {
+    let dir = setup();
+    let d = dir.path();
+    std::fs::write(d.join("a.toml"), "physics_dt_s = 0.05\nturn_deg = 15.0\n").unwrap();
+    train(d, "a", "50", &["--actions", "a.toml"]);
+    let c: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("a/config.json")).unwrap()).unwrap();
+    assert_eq!(c["spec"]["actions"]["physics_dt_s"], 0.05);
+    assert_eq!(c["spec"]["actions"]["turn_deg"], 15.0);
+    std::fs::write(d.join("bad.toml"), "physics_dt_s = 1.0\n").unwrap();
+    let out = qnav(d, &["sim", "--actions", "bad.toml"]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("bad.toml: physics_dt_s"), "{err}");
+    std::fs::write(d.join("typo.toml"), "turn_degrees = 5\n").unwrap();
+    let out = qnav(
+        d,
+        &[
+            "train",
+            "--quiet",
+            "--world",
+            "tiny.toml",
+            "--episodes",
+            "5",
+            "--out",
+            "t",
+            "--actions",
+            "typo.toml",
+        ],
+    );
+    assert!(String::from_utf8_lossy(&out.stderr).contains("turn_degrees"));
+}

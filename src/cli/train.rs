@@ -72,6 +72,10 @@ pub struct TrainArgs {
     /// Exploration rate epsilon.
     #[arg(long, default_value_t = 0.15)]
     pub epsilon: f64,
+    /// Action spec file (TOML with forward_d, turn_deg, turn_forward_d, control_period_s,
+    /// physics_dt_s); defaults from the paper.
+    #[arg(long)]
+    pub actions: Option<PathBuf>,
     /// Basic actions per episode before truncation.
     #[arg(long, default_value_t = 1500)]
     pub max_actions: usize,
@@ -140,7 +144,7 @@ impl TrainArgs {
             spec: AgentSpec {
                 repr,
                 sensors: SensorConfig::default(),
-                actions: crate::sim::ActionSpec::default(),
+                actions: super::sim::load_actions(self.actions.as_deref())?,
                 env: EnvConfig {
                     max_basic_actions: self.max_actions,
                     max_repeats: self.max_repeats,
