@@ -1,6 +1,8 @@
 //! Random training starts come from the free space reachable from the world's starts: clear of
 //! every wall and never inside a closed block.
 
+mod common;
+
 use qnav::geom::{P2, polygon_contains};
 use qnav::world::free_space::FreeSpace;
 
@@ -44,9 +46,9 @@ fn random_starts_are_clear_and_outside_the_blocks() {
 #[test]
 fn training_from_random_starts_runs() {
     let dir = tempfile::tempdir().unwrap();
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_qnav"))
-        .current_dir(dir.path())
-        .args([
+    common::ok(
+        dir.path(),
+        &[
             "train",
             "--quiet",
             "--world",
@@ -57,14 +59,10 @@ fn training_from_random_starts_runs() {
             "60",
             "--test-every",
             "30",
-        ])
-        .args(["--random-starts", "--out", "r"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+            "--random-starts",
+            "--out",
+            "r",
+        ],
     );
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("r/summary.json")).unwrap())

@@ -179,25 +179,27 @@ fn qnav_train(
     out: &std::path::Path,
     episodes: u64,
 ) -> serde_json::Value {
-    let status = std::process::Command::new(env!("CARGO_BIN_EXE_qnav"))
-        .args(["train", "--quiet", "--world"])
-        .arg(world)
-        .args([
+    let (world, out_s, eps) = (
+        world.to_string_lossy(),
+        out.to_string_lossy(),
+        episodes.to_string(),
+    );
+    common::ok(
+        std::path::Path::new("."),
+        &[
+            "train",
+            "--quiet",
+            "--world",
+            &world,
             "--repr",
             repr,
             "--episodes",
-            &episodes.to_string(),
+            &eps,
             "--test-every",
             "50",
             "--out",
-        ])
-        .arg(out)
-        .output()
-        .unwrap();
-    assert!(
-        status.status.success(),
-        "{}",
-        String::from_utf8_lossy(&status.stderr)
+            &out_s,
+        ],
     );
     serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap()
 }

@@ -2,11 +2,19 @@
 //! `cargo test --release --test learning_long -- --ignored --nocapture` (about 10 minutes on two
 //! cores). Each trains in the office world with the defaults of `qnav train`.
 
+mod common;
+
 use std::path::Path;
 
 fn train(repr: &str, episodes: u64, seed: u64, out: &Path) -> (serde_json::Value, Vec<(u64, u64)>) {
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_qnav"))
-        .args([
+    let (eps, seed, out_s) = (
+        episodes.to_string(),
+        seed.to_string(),
+        out.to_string_lossy(),
+    );
+    let stdout = common::ok(
+        Path::new("."),
+        &[
             "train",
             "--quiet",
             "--world",
@@ -14,14 +22,14 @@ fn train(repr: &str, episodes: u64, seed: u64, out: &Path) -> (serde_json::Value
             "--repr",
             repr,
             "--episodes",
-        ])
-        .arg(episodes.to_string())
-        .args(["--seed", &seed.to_string(), "--out"])
-        .arg(out)
-        .output()
-        .expect("run qnav");
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    println!("{}", String::from_utf8_lossy(&o.stdout));
+            &eps,
+            "--seed",
+            &seed,
+            "--out",
+            &out_s,
+        ],
+    );
+    println!("{stdout}");
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let curve = std::fs::read_to_string(out.join("curve.csv")).unwrap();

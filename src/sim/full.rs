@@ -235,11 +235,7 @@ impl FullBackend {
             params: params.clone(),
             sensor_z_m: robot.sensor.z_m,
         };
-        let start = world
-            .starts
-            .first()
-            .copied()
-            .unwrap_or(Pose2::new(0.0, 0.0, 0.0));
+        let start = world.first_start();
         me.reset(start);
         Ok(me)
     }

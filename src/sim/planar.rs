@@ -123,11 +123,7 @@ impl PlanarBackend {
             walls: world.clone(),
             rapier_rays: false,
         };
-        let start = world
-            .starts
-            .first()
-            .copied()
-            .unwrap_or(Pose2::new(0.0, 0.0, 0.0));
+        let start = world.first_start();
         me.reset(start);
         me
     }

@@ -17,11 +17,7 @@ pub struct ReferenceBackend {
 impl ReferenceBackend {
     /// A backend with the robot at the world's first start.
     pub fn new(world: &World, robot: &DiffDrive) -> Self {
-        let pose = world
-            .starts
-            .first()
-            .copied()
-            .unwrap_or(Pose2::new(0.0, 0.0, 0.0));
+        let pose = world.first_start();
         Self {
             world: world.clone(),
             robot: robot.clone(),

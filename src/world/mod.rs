@@ -123,6 +123,15 @@ pub struct World {
 }
 
 impl World {
+    /// Where a freshly built backend puts the robot: the first start (a validated world has one),
+    /// or the origin for a world built in code without starts.
+    pub fn first_start(&self) -> Pose2 {
+        self.starts
+            .first()
+            .copied()
+            .unwrap_or(Pose2::new(0.0, 0.0, 0.0))
+    }
+
     /// The landmark ids used, in ascending order.
     pub fn landmarks(&self) -> Vec<LandmarkId> {
         let mut ids: Vec<LandmarkId> = self.walls.iter().filter_map(|w| w.landmark).collect();
