@@ -2,6 +2,8 @@
 //! (7 landmark rays + 72 lidar rays), one basic action (0.25 s: 10 substeps of 25 ms, which the full
 //! backend runs as 50 physics steps of 5 ms, + the sweep) and one qualitative action (color-RLPR:
 //! basic actions until the observation changes).
+//! `control_step` is `qnav bench`'s control step (10 physics steps of 5 ms, one landmark scan, one
+//! lidar scan over 4 m, the contact check), through the same code.
 //! Run: `cargo bench --bench sim`.
 //! The reference backend is the baseline in the same run.
 
@@ -67,6 +69,32 @@ fn sensor_sweep(c: &mut Criterion) {
     g.bench_function("planar_rapier_queries", |b| {
         b.iter(|| black_box(sensors.observe(&rapier, &mut rng)))
     });
+    g.finish();
+}
+
+fn control_step(c: &mut Criterion) {
+    use qnav::experiment::bench::{BenchSettings, workloads};
+    let (world, robot) = setup();
+    let settings = BenchSettings::default();
+    let sensors = Sensors::new(
+        &workloads::sensor_config(&settings, &robot),
+        &robot,
+        &world,
+        DynamicsProfile::ideal().sensor,
+    );
+    let wheels = workloads::turn_command(&robot, settings.turn_rate_radps);
+    let mut g = c.benchmark_group("control_step_10x5ms_7_plus_72_rays_4m");
+    g.throughput(Throughput::Elements(1));
+    for kind in KINDS {
+        let mut backend = kind.build(&world, &robot).expect("backend");
+        backend.reset(world.starts[0]);
+        let mut rng = qnav::rng::stream(0, qnav::rng::Stream::Sensors);
+        g.bench_function(kind.name(), |b| {
+            b.iter(|| {
+                workloads::control_step(backend.as_mut(), &sensors, &wheels, &settings, &mut rng)
+            })
+        });
+    }
     g.finish();
 }
 
@@ -140,6 +168,6 @@ fn qualitative_action(c: &mut Criterion) {
 criterion_group! {
     name = benches;
     config = Criterion::default().without_plots();
-    targets = physics_step, sensor_sweep, basic_action, qualitative_action
+    targets = physics_step, sensor_sweep, control_step, basic_action, qualitative_action
 }
 criterion_main!(benches);

@@ -240,3 +240,54 @@ fn rays_run_at_the_sensor_height_in_3d() {
             .is_some()
     );
 }
+
+/// The exact wall-box caster answers every lidar ray as rapier3d's scene query does (to f32
+/// precision), from random free poses in three worlds, and whole fans equal ray-by-ray casts.
+#[test]
+fn exact_wall_box_rays_agree_with_rapier3d_queries() {
+    use qnav::world::fan::{Fan, circle_dirs};
+    let robot = qnav::bundled::robot("diffbot").unwrap();
+    let mut rng = qnav::rng::stream(5, qnav::rng::Stream::Starts);
+    let (mut rays, mut ties) = (0, 0);
+    for name in ["office", "corridors", "unknown"] {
+        let world = qnav::bundled::world(name).unwrap();
+        let free = qnav::world::free_space::FreeSpace::new(&world, robot.radius_m() + 0.05, 0.1);
+        let exact = FullBackend::new(&world, &robot, &DynamicsProfile::ideal().physics).unwrap();
+        let mut rapier =
+            FullBackend::new(&world, &robot, &DynamicsProfile::ideal().physics).unwrap();
+        rapier.use_rapier_rays(true);
+        for _ in 0..40 {
+            let pose = free.sample(&world, &mut rng).unwrap();
+            let dirs = circle_dirs(pose.heading_rad, 72);
+            let fan = Fan {
+                first_rad: pose.heading_rad,
+                dirs: &dirs,
+            };
+            let origin = pose.position();
+            let (mut a, mut b) = (Vec::new(), Vec::new());
+            exact.cast_fan(&origin, &fan, 4.0, &mut a);
+            rapier.cast_fan(&origin, &fan, 4.0, &mut b);
+            for (i, (x, y)) in a.iter().zip(&b).enumerate() {
+                assert_eq!(x.is_some(), y.is_some(), "{name} {pose:?} ray {i}");
+                if let (Some(x), Some(y)) = (x, y) {
+                    // Boxes overlap at the corners they close: where a ray meets two at the
+                    // same distance, either wall is right (f32 rounding picks rapier's).
+                    assert!(
+                        (x.distance_m - y.distance_m).abs() < 1e-4,
+                        "{name} {pose:?} ray {i}: {x:?} vs {y:?}"
+                    );
+                    if x.wall != y.wall {
+                        ties += 1;
+                    }
+                }
+                assert_eq!(*x, exact.cast_ray(&origin, &dirs[i], 4.0), "fan vs ray {i}");
+                rays += 1;
+            }
+        }
+    }
+    assert_eq!(rays, 3 * 40 * 72);
+    assert!(
+        ties * 100 < rays,
+        "{ties} of {rays} rays disagree on the wall"
+    );
+}

@@ -240,3 +240,62 @@ fn rapier_rays_agree_with_the_exact_static_caster() {
     }
     assert!(n > 500, "only {n} hits compared");
 }
+
+/// The batched fan caster gives what casting each ray alone gives, bit for bit: at random poses,
+/// for coarse and fine fans, and at the awkward origins (on a wall, at a corner, on a wall's line).
+#[test]
+fn fan_casts_equal_ray_by_ray_casts_bit_for_bit() {
+    use qnav::world::fan::{Fan, circle_dirs};
+    use rand::Rng;
+    let mut rng = qnav::rng::stream(11, qnav::rng::Stream::Starts);
+    let mut checked = 0;
+    for name in ["office", "corridors", "unknown", "office-transfer-skewed"] {
+        let world = qnav::bundled::world(name).unwrap();
+        let (lo, hi) = world.bounds();
+        let mut origins: Vec<P2> = (0..150)
+            .map(|_| P2::new(rng.random_range(lo.x..hi.x), rng.random_range(lo.y..hi.y)))
+            .collect();
+        for w in world.walls.iter().take(6) {
+            let (a, b) = (w.segment.a, w.segment.b);
+            origins.push(a);
+            origins.push(a + (b - a) * 0.5);
+            // On the wall's line, beyond its end.
+            origins.push(b + (b - a) * 0.25);
+        }
+        for origin in origins {
+            let first = rng.random_range(-4.0..4.0);
+            for n in [3, 7, 72, 360] {
+                for range in [0.5, 4.0, 50.0] {
+                    let dirs = circle_dirs(first, n);
+                    let mut fan_hits = Vec::new();
+                    world.cast_fan(
+                        &origin,
+                        &Fan {
+                            first_rad: first,
+                            dirs: &dirs,
+                        },
+                        range,
+                        &mut fan_hits,
+                    );
+                    let one_by_one: Vec<_> = dirs
+                        .iter()
+                        .map(|d| world.cast_ray(&origin, d, range))
+                        .collect();
+                    assert_eq!(fan_hits.len(), n);
+                    for (i, (f, o)) in fan_hits.iter().zip(&one_by_one).enumerate() {
+                        let bits = |h: &Option<qnav::world::RayHit>| {
+                            h.map(|h| (h.distance_m.to_bits(), h.wall))
+                        };
+                        assert_eq!(
+                            bits(f),
+                            bits(o),
+                            "{name}: origin {origin:?}, first {first}, {n} rays, range {range}, ray {i}"
+                        );
+                    }
+                    checked += n;
+                }
+            }
+        }
+    }
+    assert!(checked > 100_000, "{checked}");
+}

@@ -1,6 +1,7 @@
 //! The command line: clap definitions and dispatch. Each subcommand lives in its own file and turns
 //! validated arguments into library calls; no simulation logic lives here.
 
+mod bench;
 mod eval;
 pub(crate) mod observe;
 mod plot;
@@ -41,6 +42,8 @@ pub enum Command {
     Eval(eval::EvalArgs),
     /// Draw learning curves of runs.
     Plot(plot::PlotArgs),
+    /// Measure simulation steps per second per backend, side by side.
+    Bench(bench::BenchArgs),
 }
 
 /// Runs a parsed command line.
@@ -53,6 +56,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Train(a) => train::run(a).map(|_| ()),
         Command::Eval(a) => eval::run(a),
         Command::Plot(a) => plot::run(a),
+        Command::Bench(a) => bench::run(a),
     }
 }
 

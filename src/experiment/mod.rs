@@ -1,6 +1,7 @@
 //! Protocols that run the simulator end to end and produce result files.
 
 pub mod agent;
+pub mod bench;
 pub mod drive;
 pub mod eval;
 pub mod policy_file;

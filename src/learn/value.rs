@@ -111,6 +111,23 @@ impl ValueFunction {
         }
     }
 
+    /// Heap memory held, bytes: the weights, and for a tabular function its state index (hash
+    /// table slots, one control byte each, and the keys' own storage).
+    pub fn heap_bytes(&self) -> usize {
+        let weights = self.weights.capacity() * std::mem::size_of::<f64>();
+        let index = match &self.kind {
+            Storage::Tabular { index } => {
+                index.capacity() * (std::mem::size_of::<(ObsKey, u32)>() + 1)
+                    + index
+                        .keys()
+                        .map(|k| k.0.capacity() * std::mem::size_of::<u32>())
+                        .sum::<usize>()
+            }
+            Storage::TileCoded { .. } => 0,
+        };
+        weights + index
+    }
+
     /// Index of weight (feature, action).
     pub fn weight_index(&self, feature: u32, action: usize) -> usize {
         feature as usize * self.actions + action

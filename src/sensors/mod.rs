@@ -8,6 +8,7 @@ use crate::error::{Error, Result};
 use crate::geom::{P2, Pose2, V2};
 use crate::robot::DiffDrive;
 use crate::sim::{Backend, SensorNoise};
+use crate::world::fan::Fan;
 use crate::world::{LandmarkId, WallIndex, World};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
@@ -131,6 +132,11 @@ pub struct Observation {
     pub contact: bool,
 }
 
+/// `u` turned by the rotation (cos, sin).
+fn rotate(rot: &(f64, f64), u: &V2) -> V2 {
+    V2::new(rot.0 * u.x - rot.1 * u.y, rot.1 * u.x + rot.0 * u.y)
+}
+
 /// The sensors of one robot in one world, resolved to metres and radians.
 #[derive(Debug, Clone)]
 pub struct Sensors {
@@ -138,6 +144,10 @@ pub struct Sensors {
     landmark_range_m: f64,
     lidar_angles_rad: Vec<f64>,
     lidar_range_m: f64,
+    /// Unit vectors of the landmark and lidar rays in the sensor frame: a scan rotates them by
+    /// the sensor's heading (one sine and cosine per scan, not per ray).
+    landmark_units: Vec<V2>,
+    lidar_units: Vec<V2>,
     /// The sensor frame in the robot frame.
     mount: Pose2,
     /// Landmark of each wall, by wall index.
@@ -157,7 +167,14 @@ impl Sensors {
     ) -> Self {
         let d = robot.size_m();
         let n = config.lidar_rays;
+        let unit = |a: f64| V2::new(a.cos(), a.sin());
         Self {
+            landmark_units: config
+                .landmark_angles_deg
+                .iter()
+                .map(|a| unit(a.to_radians()))
+                .collect(),
+            lidar_units: crate::world::fan::circle_dirs(0.0, n),
             landmark_angles_rad: config
                 .landmark_angles_deg
                 .iter()
@@ -195,6 +212,12 @@ impl Sensors {
         pose.transform_point(&self.mount.position())
     }
 
+    /// The sensor's heading in the world as (cos, sin).
+    fn sensor_rotation(&self, pose: &Pose2) -> (f64, f64) {
+        let (s, c) = (pose.heading_rad + self.mount.heading_rad).sin_cos();
+        (c, s)
+    }
+
     /// Casts the landmark rays: (landmark or none, distance or none) per ray.
     pub fn landmark_scan<R: Rng + ?Sized>(
         &self,
@@ -203,12 +226,11 @@ impl Sensors {
         rng: &mut R,
     ) -> (Vec<Option<LandmarkId>>, Vec<Option<f64>>) {
         let origin = self.origin_in_world(pose);
-        let mut ids = Vec::with_capacity(self.landmark_angles_rad.len());
-        let mut dists = Vec::with_capacity(self.landmark_angles_rad.len());
-        for a in &self.landmark_angles_rad {
-            let th = pose.heading_rad + self.mount.heading_rad + a;
-            let hit =
-                backend.cast_ray(&origin, &V2::new(th.cos(), th.sin()), self.landmark_range_m);
+        let rot = self.sensor_rotation(pose);
+        let mut ids = Vec::with_capacity(self.landmark_units.len());
+        let mut dists = Vec::with_capacity(self.landmark_units.len());
+        for u in &self.landmark_units {
+            let hit = backend.cast_ray(&origin, &rotate(&rot, u), self.landmark_range_m);
             let mut id = hit.and_then(|h| self.wall_landmarks.get(h.wall).copied().flatten());
             if id.is_some()
                 && self.noise.misread_prob > 0.0
@@ -231,13 +253,18 @@ impl Sensors {
         rng: &mut R,
     ) -> LidarScan {
         let origin = self.origin_in_world(pose);
-        let hits = self
-            .lidar_angles_rad
-            .iter()
-            .map(|a| {
-                let th = pose.heading_rad + self.mount.heading_rad + a;
-                let hit =
-                    backend.cast_ray(&origin, &V2::new(th.cos(), th.sin()), self.lidar_range_m)?;
+        let rot = self.sensor_rotation(pose);
+        let dirs: Vec<V2> = self.lidar_units.iter().map(|u| rotate(&rot, u)).collect();
+        let fan = Fan {
+            first_rad: pose.heading_rad + self.mount.heading_rad,
+            dirs: &dirs,
+        };
+        let mut raw = Vec::with_capacity(dirs.len());
+        backend.cast_fan(&origin, &fan, self.lidar_range_m, &mut raw);
+        let hits = raw
+            .into_iter()
+            .map(|hit| {
+                let hit = hit?;
                 if self.noise.dropout_prob > 0.0 && rng.random_bool(self.noise.dropout_prob) {
                     return None;
                 }

@@ -45,6 +45,10 @@ pub struct PhysicalParams {
     /// The wheels' true radius differs from the controller's model by this fraction (0.05: the
     /// wheels are 5 % larger than the controller thinks).
     pub wheel_radius_error_frac: f64,
+    /// Velocity iterations of rapier's constraint solver per step (rapier's default, 4). Two cost
+    /// a third less but let the diffbot creep about a millimetre in 5 s at rest and turn 1 % off
+    /// its commanded rate; use them for throughput studies that can take that.
+    pub solver_iterations: usize,
 }
 
 impl Default for PhysicalParams {
@@ -58,6 +62,7 @@ impl Default for PhysicalParams {
             motor_max_torque_nm: 1.0,
             motor_gain: 10.0,
             wheel_radius_error_frac: 0.0,
+            solver_iterations: 4,
         }
     }
 }
@@ -203,15 +208,21 @@ impl DynamicsProfile {
                 .ok_or_else(|| bad(format!("no section {part:?} in a dynamics profile")))?;
         }
         let leaf = parts[parts.len() - 1];
-        if !node
-            .get(leaf)
-            .is_some_and(|x| x.is_float() || x.is_integer())
-        {
-            return Err(bad(format!(
-                "no numeric field {key:?} in a dynamics profile"
-            )));
-        }
-        node.insert(leaf.to_owned(), toml::Value::Float(v));
+        let value = match node.get(leaf) {
+            Some(x) if x.is_float() => toml::Value::Float(v),
+            Some(x) if x.is_integer() => {
+                if v.fract() != 0.0 || !(0.0..=1e9).contains(&v) {
+                    return Err(bad(format!("{key} takes a whole number, not {v}")));
+                }
+                toml::Value::Integer(v as i64)
+            }
+            _ => {
+                return Err(bad(format!(
+                    "no numeric field {key:?} in a dynamics profile"
+                )));
+            }
+        };
+        node.insert(leaf.to_owned(), value);
         let name = self.name.clone();
         *self = toml::Value::Table(tree)
             .try_into()
@@ -274,6 +285,16 @@ impl DynamicsProfile {
                 0.5,
             ),
         ];
+        if !(1..=64).contains(&self.physics.solver_iterations) {
+            return Err(Error::invalid(
+                source,
+                "physics.solver_iterations",
+                format!(
+                    "{} is out of range; expected 1 to 64",
+                    self.physics.solver_iterations
+                ),
+            ));
+        }
         for (field, v, max) in fields {
             let factor = field.starts_with("physics.mass") || field.starts_with("physics.inertia");
             if factor && v <= 0.0 {
@@ -319,6 +340,22 @@ impl DynamicsProfile {
             left * (1.0 + symmetric(rng, self.wheel_slip_frac)),
             right * (1.0 + symmetric(rng, self.wheel_slip_frac)),
         )
+    }
+
+    /// The mean wheel speeds over a substep of the same response: what moves the robot in that
+    /// substep. Driving with the mean, not the end value, keeps a lagging drive's distance exact
+    /// whatever the substep length.
+    pub fn motor_mean(&self, now: &WheelCommand, target: &WheelCommand, dt_s: f64) -> WheelCommand {
+        if self.motor_time_constant_s <= 0.0 || dt_s <= 0.0 {
+            return *target;
+        }
+        // The mean of target + (now - target) e^(-t / tau) over [0, dt].
+        let tau = self.motor_time_constant_s;
+        let k = tau / dt_s * (1.0 - (-dt_s / tau).exp());
+        WheelCommand {
+            left_radps: target.left_radps + k * (now.left_radps - target.left_radps),
+            right_radps: target.right_radps + k * (now.right_radps - target.right_radps),
+        }
     }
 
     /// The wheel speeds after one substep of `dt_s` of first-order motor response towards `target`.

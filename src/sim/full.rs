@@ -19,11 +19,13 @@
 //! - Physics runs at its own 5 ms step whatever substep the caller asks for: wheel-ground contact
 //!   needs it, and the kinematic backends' 25 ms would be too coarse.
 
+use super::wall_boxes::WallBoxes;
 use super::{Backend, WheelCommand};
 use crate::error::{Error, Result};
 use crate::geom::{P2, Pose2, V2};
 use crate::robot::DiffDrive;
 use crate::sim::dynamics::PhysicalParams;
+use crate::world::fan::Fan;
 use crate::world::{RayHit, World};
 use rapier3d::prelude::*;
 use rapier3d_urdf::{UrdfLoaderOptions, UrdfRobot};
@@ -54,10 +56,15 @@ pub struct FullBackend {
     /// The chassis body's pose in the robot frame.
     chassis_in_robot: Pose,
     chassis_colliders: Vec<ColliderHandle>,
+    /// The wheel links' bodies by URDF link name, for recordings.
+    wheel_bodies: Vec<(String, RigidBodyHandle)>,
     left: Wheel,
     right: Wheel,
     params: PhysicalParams,
     sensor_z_m: f64,
+    /// The walls for exact level ray casts (see [`FullBackend::use_rapier_rays`]).
+    walls: WallBoxes,
+    rapier_rays: bool,
 }
 
 impl FullBackend {
@@ -77,6 +84,7 @@ impl FullBackend {
         pw.integration_parameters.dt = PHYSICS_DT_S as Real;
         // Manifold distances decide contact; with recycling they go stale while bodies touch.
         pw.integration_parameters.contact_recycling = false;
+        pw.integration_parameters.num_solver_iterations = params.solver_iterations.max(1);
         add_walls(&mut pw, world);
 
         let options = UrdfLoaderOptions {
@@ -200,23 +208,41 @@ impl FullBackend {
                 }
             }
         }
-        let handles = urdf.insert_using_impulse_joints(
-            &mut pw.bodies,
-            &mut pw.colliders,
-            &mut pw.impulse_joints,
-        );
+        let inserted = insert_merging_fixed_links(urdf, &mut pw);
         let mut bodies = Vec::new();
-        let mut chassis_colliders = Vec::new();
-        for (i, l) in handles.links.iter().enumerate() {
-            if let Some(rb) = pw.bodies.get_mut(l.body) {
-                rb.enable_ccd(false);
-                bodies.push((l.body, robot_rest.inv_mul(rb.position())));
+        for (l, &h) in inserted.link_body.iter().enumerate() {
+            // Each body once: merged links share their representative's.
+            if inserted.link_body[..l].contains(&h) {
+                continue;
             }
-            if !wheel_links.contains(&names[i]) {
-                chassis_colliders.extend(l.colliders.iter().map(|c| c.handle));
+            if let Some(rb) = pw.bodies.get_mut(h) {
+                rb.enable_ccd(false);
+                bodies.push((h, robot_rest.inv_mul(rb.position())));
             }
         }
-        let chassis = handles.links[chassis_index].body;
+        let mut chassis_colliders = Vec::new();
+        for (i, cs) in inserted.link_colliders.iter().enumerate() {
+            if !wheel_links.contains(&names[i]) {
+                chassis_colliders.extend(cs.iter().copied());
+            }
+        }
+        let chassis = inserted.link_body[chassis_index];
+        let wheel_bodies: Vec<(String, RigidBodyHandle)> = names
+            .iter()
+            .zip(&inserted.link_body)
+            .filter(|(n, _)| wheel_links.contains(n))
+            .map(|(n, h)| (n.clone(), *h))
+            .collect();
+        let chassis_pose = pw
+            .bodies
+            .get(chassis)
+            .map_or(chassis_pose, |rb| *rb.position());
+        let (Some(left_joint), Some(right_joint)) = (inserted.joint[lj], inserted.joint[rj]) else {
+            return Err(Error::usage(
+                "--robot",
+                "a wheel joint was merged away as a fixed joint".to_owned(),
+            ));
+        };
         let chassis_in_robot = robot_rest.inv_mul(&chassis_pose);
         let mut me = Self {
             pw,
@@ -224,16 +250,19 @@ impl FullBackend {
             chassis,
             chassis_in_robot,
             chassis_colliders,
+            wheel_bodies,
             left: Wheel {
-                joint: handles.joints[lj].joint,
+                joint: left_joint,
                 sign: ls,
             },
             right: Wheel {
-                joint: handles.joints[rj].joint,
+                joint: right_joint,
                 sign: rs,
             },
             params: params.clone(),
             sensor_z_m: robot.sensor.z_m,
+            walls: WallBoxes::new(world),
+            rapier_rays: false,
         };
         let start = world.first_start();
         me.reset(start);
@@ -256,6 +285,36 @@ impl FullBackend {
         }
     }
 
+    /// Casts rays through rapier3d's scene queries instead of the exact wall-box caster.
+    ///
+    /// Rays are level at the sensor's height, the walls are static boxes and the robot is never
+    /// hit, so a ray's answer is the first crossing of a box outline in the plane: the exact
+    /// caster gives rapier's hits (to f32 precision, `tests/full_backend.rs` compares them) at a
+    /// fraction of the cost. Rapier's queries stay available for that check.
+    pub fn use_rapier_rays(&mut self, on: bool) {
+        self.rapier_rays = on;
+    }
+
+    fn rapier_ray(&self, origin: &P2, dir: &V2, max_range_m: f64) -> Option<RayHit> {
+        let not_ground = |_h: ColliderHandle, c: &Collider| c.user_data < GROUND_TAG;
+        let qp = self.pw.broad_phase.as_query_pipeline(
+            self.pw.narrow_phase.query_dispatcher(),
+            &self.pw.bodies,
+            &self.pw.colliders,
+            QueryFilter::only_fixed().predicate(&not_ground),
+        );
+        let ray = Ray::new(
+            Vector::new(origin.x as Real, origin.y as Real, self.sensor_z_m as Real),
+            Vector::new(dir.x as Real, dir.y as Real, 0.0),
+        );
+        let (h, toi) = qp.cast_ray(&ray, max_range_m as Real, true)?;
+        let c = self.pw.colliders.get(h)?;
+        (c.user_data < GROUND_TAG).then_some(RayHit {
+            distance_m: toi as f64,
+            wall: c.user_data as usize,
+        })
+    }
+
     /// Sets a wheel's motor target.
     fn drive(&mut self, left_radps: f64, right_radps: f64) {
         // The controller's wheel model is off by the radius error: it asks for the speed its
@@ -268,6 +327,109 @@ impl FullBackend {
                     .set_motor_velocity(JointAxis::AngX, w.sign * (target * k) as Real, gain);
             }
         }
+    }
+}
+
+/// The robot as inserted: per URDF-loader link its body (shared by links merged through fixed
+/// joints) and its own colliders, per loader joint its handle (`None` when merged away).
+struct Inserted {
+    link_body: Vec<RigidBodyHandle>,
+    link_colliders: Vec<Vec<ColliderHandle>>,
+    joint: Vec<Option<ImpulseJointHandle>>,
+}
+
+/// Inserts the robot, with every link hung from its parent by a fixed joint folded into the
+/// parent's body: its colliders are re-attached there and its mass added. A fixed joint costs as
+/// much to solve as a wheel's revolute one and does nothing a rigid body does not do exactly
+/// (the diffbot's caster alone was a third of the joint work).
+fn insert_merging_fixed_links(urdf: UrdfRobot, pw: &mut PhysicsWorld) -> Inserted {
+    let n = urdf.links.len();
+    let mut fixed_parent: Vec<Option<usize>> = vec![None; n];
+    for j in &urdf.joints {
+        if j.joint.locked_axes == JointAxesMask::LOCKED_FIXED_AXES && j.link1 != j.link2 {
+            fixed_parent[j.link2] = Some(j.link1);
+        }
+    }
+    // A link's representative: the first ancestor not hung by a fixed joint (bounded, in case
+    // of a malformed cycle).
+    let rep = |mut l: usize| {
+        for _ in 0..n {
+            match fixed_parent[l] {
+                Some(p) => l = p,
+                None => break,
+            }
+        }
+        l
+    };
+    let reps: Vec<usize> = (0..n).map(rep).collect();
+    let rest: Vec<Pose> = urdf.links.iter().map(|l| *l.body.position()).collect();
+    let mut links: Vec<Option<rapier3d_urdf::UrdfLink>> =
+        urdf.links.into_iter().map(Some).collect();
+    // Fold each merged link's mass into its representative, in the representative's frame.
+    for l in 0..n {
+        let r = reps[l];
+        if r == l {
+            continue;
+        }
+        let rel = rest[r].inv_mul(&rest[l]);
+        let child = links[l].as_ref().and_then(|x| local_mass(&x.body));
+        if let (Some(mp), Some(parent)) = (child, links[r].as_mut()) {
+            let sum = local_mass(&parent.body).unwrap_or_default() + mp.transform_by(&rel);
+            parent.body.set_additional_mass_properties(sum, false);
+        }
+    }
+    let mut body_of: Vec<Option<RigidBodyHandle>> = vec![None; n];
+    for l in 0..n {
+        if reps[l] == l
+            && let Some(link) = links[l].as_mut()
+        {
+            let body = std::mem::replace(&mut link.body, RigidBodyBuilder::fixed().build());
+            body_of[l] = Some(pw.bodies.insert(body));
+        }
+    }
+    let link_body: Vec<RigidBodyHandle> = (0..n)
+        .map(|l| body_of[reps[l]].unwrap_or_else(RigidBodyHandle::invalid))
+        .collect();
+    let mut link_colliders = vec![Vec::new(); n];
+    for l in 0..n {
+        let r = reps[l];
+        let rel = rest[r].inv_mul(&rest[l]);
+        let Some(link) = links[l].take() else {
+            continue;
+        };
+        for c in link.colliders {
+            let mut collider = c.collider;
+            // Before insertion a collider's position is its pose in its own link's frame.
+            collider.set_position(rel * *collider.position());
+            link_colliders[l].push(pw.colliders.insert_with_parent(
+                collider,
+                link_body[l],
+                &mut pw.bodies,
+            ));
+        }
+    }
+    let joint = urdf
+        .joints
+        .into_iter()
+        .map(|j| {
+            (reps[j.link2] == j.link2).then(|| {
+                pw.impulse_joints
+                    .insert(link_body[j.link1], link_body[j.link2], j.joint, false)
+            })
+        })
+        .collect();
+    Inserted {
+        link_body,
+        link_colliders,
+        joint,
+    }
+}
+
+/// A body's mass properties as set from its URDF inertial, in its own frame.
+fn local_mass(body: &RigidBody) -> Option<MassProperties> {
+    match body.mass_properties().additional_local_mprops.as_deref() {
+        Some(rapier3d::dynamics::RigidBodyAdditionalMassProps::MassProps(mp)) => Some(*mp),
+        _ => None,
     }
 }
 
@@ -325,6 +487,28 @@ fn scale_mass(body: &mut RigidBody, mass_scale: f64, inertia_scale: f64) {
 impl Backend for FullBackend {
     fn name(&self) -> &'static str {
         "full"
+    }
+
+    /// The wheels' link frames relative to the planar robot frame: they carry the chassis' tilt
+    /// and bounce and the wheels' spin, slip included.
+    fn link_poses(&self) -> Vec<super::LinkPose> {
+        let p = self.pose();
+        let robot = Pose::from_parts(
+            Vector::new(p.x_m as Real, p.y_m as Real, 0.0),
+            Rotation::from_rotation_z(p.heading_rad as Real),
+        );
+        self.wheel_bodies
+            .iter()
+            .filter_map(|(link, h)| {
+                let rel = robot.inv_mul(self.pw.bodies.get(*h)?.position());
+                let (t, q) = (rel.translation, rel.rotation);
+                Some(super::LinkPose {
+                    link: link.clone(),
+                    translation_m: [t.x, t.y, t.z].map(f64::from),
+                    rotation_xyzw: [q.x, q.y, q.z, q.w].map(f64::from),
+                })
+            })
+            .collect()
     }
 
     fn reset(&mut self, pose: Pose2) {
@@ -400,25 +584,33 @@ impl Backend for FullBackend {
         })
     }
 
-    /// Rays run in the 3D scene, level, at the sensor frame's height: a wall lower than the
-    /// sensor is not seen.
+    /// Rays run level at the sensor frame's height: a wall lower than the sensor is not seen.
     fn cast_ray(&self, origin: &P2, dir: &V2, max_range_m: f64) -> Option<RayHit> {
-        let not_ground = |_h: ColliderHandle, c: &Collider| c.user_data < GROUND_TAG;
-        let qp = self.pw.broad_phase.as_query_pipeline(
-            self.pw.narrow_phase.query_dispatcher(),
-            &self.pw.bodies,
-            &self.pw.colliders,
-            QueryFilter::only_fixed().predicate(&not_ground),
-        );
-        let ray = Ray::new(
-            Vector::new(origin.x as Real, origin.y as Real, self.sensor_z_m as Real),
-            Vector::new(dir.x as Real, dir.y as Real, 0.0),
-        );
-        let (h, toi) = qp.cast_ray(&ray, max_range_m as Real, true)?;
-        let c = self.pw.colliders.get(h)?;
-        (c.user_data < GROUND_TAG).then_some(RayHit {
-            distance_m: toi as f64,
-            wall: c.user_data as usize,
-        })
+        if self.rapier_rays {
+            self.rapier_ray(origin, dir, max_range_m)
+        } else {
+            self.walls
+                .cast_ray(origin, dir, max_range_m, self.sensor_z_m)
+        }
+    }
+
+    fn cast_fan(
+        &self,
+        origin: &P2,
+        fan: &Fan<'_>,
+        max_range_m: f64,
+        out: &mut Vec<Option<RayHit>>,
+    ) {
+        if self.rapier_rays {
+            out.clear();
+            out.extend(
+                fan.dirs
+                    .iter()
+                    .map(|d| self.rapier_ray(origin, d, max_range_m)),
+            );
+        } else {
+            self.walls
+                .cast_fan(origin, fan, max_range_m, self.sensor_z_m, out);
+        }
     }
 }

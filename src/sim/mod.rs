@@ -10,12 +10,14 @@ pub mod dynamics;
 pub mod full;
 pub mod planar;
 pub mod reference;
+pub mod wall_boxes;
 
 pub use dynamics::{DynamicsProfile, SensorNoise};
 
 use crate::error::{Error, Result};
 use crate::geom::{P2, Pose2, V2};
 use crate::robot::DiffDrive;
+use crate::world::fan::Fan;
 use crate::world::{RayHit, World};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
@@ -57,8 +59,14 @@ pub struct WheelCommand {
 
 /// What the basic actions do, in the paper's units of robot size d. Defaults from the paper's
 /// description: a forward action moves 0.25 d, a turn rotates 10 degrees and moves 0.1 d forward,
-/// each within a control period of 0.25 s. The default physics substep of 25 ms (10 per action)
-/// moves the robot at most 5 mm, well below anything RLPR resolves; set 5 ms for stiff dynamics.
+/// each within a control period of 0.25 s, in two physics substeps of 125 ms.
+///
+/// The substep does not change where an action takes the robot: the kinematic backends move along
+/// the exact arc at any step, motor lag drives with its exact mean over each step, and contact is
+/// judged at the pose reached, with rapier predicting contacts over the whole step. It decides
+/// how early within an action a wall can stop it (at most one substep's travel, 2.5 cm, is slid
+/// along the wall before the contact ends the action) and what a step costs: two substeps train
+/// 2.4 times as fast as ten. The full backend steps its own physics at 5 ms whatever this is.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ActionSpec {
@@ -81,7 +89,7 @@ impl Default for ActionSpec {
             turn_deg: 10.0,
             turn_forward_d: 0.1,
             control_period_s: 0.25,
-            physics_dt_s: 0.025,
+            physics_dt_s: 0.125,
         }
     }
 }
@@ -164,9 +172,31 @@ pub trait Backend {
     fn pose(&self) -> Pose2;
     /// Whether the robot's chassis touches a wall now.
     fn in_contact(&self) -> bool;
+    /// Poses of the robot's moving links (the wheels of a 3D robot) in the robot frame, for
+    /// recordings. Backends that move a rigid footprint have none.
+    fn link_poses(&self) -> Vec<LinkPose> {
+        Vec::new()
+    }
     /// The first wall on the ray from `origin` (world frame) along unit `dir` within `max_range_m`.
     /// The robot itself is never hit.
     fn cast_ray(&self, origin: &P2, dir: &V2, max_range_m: f64) -> Option<RayHit>;
+    /// Every ray of a full-circle fan (a lidar scan) into `out`, one answer per ray as
+    /// [`Backend::cast_ray`] gives it. Backends whose rays only meet the static walls answer the
+    /// whole fan at once ([`World::cast_fan`]).
+    fn cast_fan(
+        &self,
+        origin: &P2,
+        fan: &Fan<'_>,
+        max_range_m: f64,
+        out: &mut Vec<Option<RayHit>>,
+    ) {
+        out.clear();
+        out.extend(
+            fan.dirs
+                .iter()
+                .map(|d| self.cast_ray(origin, d, max_range_m)),
+        );
+    }
 }
 
 /// Which backend to build.
@@ -211,6 +241,17 @@ impl BackendKind {
             BackendKind::Full => Box::new(full::FullBackend::new(world, robot, physics)?),
         })
     }
+}
+
+/// A robot link's pose in the robot frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinkPose {
+    /// The URDF link.
+    pub link: String,
+    /// Position, metres.
+    pub translation_m: [f64; 3],
+    /// Orientation as a unit quaternion (x, y, z, w).
+    pub rotation_xyzw: [f64; 4],
 }
 
 /// What happened during one basic action.
@@ -315,8 +356,9 @@ impl Simulator {
         let mut contact = false;
         let mut done = 0;
         for _ in 0..substeps {
+            let mean = self.dynamics.motor_mean(&self.wheels_now, target, dt);
             self.wheels_now = self.dynamics.motor_response(&self.wheels_now, target, dt);
-            self.backend.step(&self.wheels_now, dt);
+            self.backend.step(&mean, dt);
             self.time_s += dt;
             done += 1;
             if self.backend.in_contact() {

@@ -8,6 +8,7 @@
 use super::{Backend, WheelCommand};
 use crate::geom::{P2, Pose2, V2};
 use crate::robot::DiffDrive;
+use crate::world::fan::Fan;
 use crate::world::{RayHit, World};
 use rapier2d::prelude::*;
 use std::sync::Mutex;
@@ -66,6 +67,12 @@ pub struct PlanarBackend {
     /// The walls for exact ray casts (see [`PlanarBackend::use_rapier_rays`]).
     walls: World,
     rapier_rays: bool,
+    /// The footprint grown by [`CONTACT_DISTANCE_M`] (a rounded box: exactly the points within
+    /// that distance), and its centre in the robot frame: the contact probe.
+    probe: SharedShape,
+    probe_center: Vector,
+    /// Farthest a footprint point is from the robot origin, metres.
+    reach_m: f64,
 }
 
 impl PlanarBackend {
@@ -122,6 +129,13 @@ impl PlanarBackend {
             robot: robot.clone(),
             walls: world.clone(),
             rapier_rays: false,
+            probe: SharedShape::round_cuboid(
+                (0.5 * l) as Real,
+                (0.5 * wd) as Real,
+                CONTACT_DISTANCE_M as Real,
+            ),
+            probe_center: Vector::new(c.x as Real, c.y as Real),
+            reach_m: fp.circumradius_m(),
         };
         let start = world.first_start();
         me.reset(start);
@@ -130,6 +144,23 @@ impl PlanarBackend {
 }
 
 impl PlanarBackend {
+    /// Whether a wall is within [`CONTACT_DISTANCE_M`] of the footprint at the current pose.
+    fn touches_a_wall(&self) -> bool {
+        let Some(rb) = self.world.bodies.get(self.robot_body) else {
+            return false;
+        };
+        let pose = *rb.position() * Pose::from_translation(self.probe_center);
+        let qp = self.world.broad_phase.as_query_pipeline(
+            self.world.narrow_phase.query_dispatcher(),
+            &self.world.bodies,
+            &self.world.colliders,
+            QueryFilter::only_fixed(),
+        );
+        qp.intersect_shape(pose, self.probe.as_ref())
+            .next()
+            .is_some()
+    }
+
     /// Casts rays through rapier's scene queries instead of the exact static-wall caster.
     ///
     /// The walls never move and the robot is excluded from its own rays, so a ray's answer only
@@ -199,15 +230,39 @@ impl Backend for PlanarBackend {
             .body_speeds(wheels.left_radps, wheels.right_radps);
         if let Some(rb) = self.world.bodies.get_mut(self.robot_body) {
             let th = rb.rotation().angle() as f64;
-            // The heading at mid-step makes rapier's first-order position update follow the
-            // unicycle's arc to second order.
-            let mid = th + 0.5 * w * dt_s;
+            // Rapier moves the centre of mass (the axle) in a straight line per step. Along the
+            // arc's chord (at the mid-step heading, shortened by sinc) that line ends where the
+            // unicycle's arc ends, so the pose is exact at every step, whatever its length.
+            let half = 0.5 * w * dt_s;
+            let mid = th + half;
+            let chord = if half.abs() < 1e-9 {
+                v
+            } else {
+                v * half.sin() / half
+            };
             rb.set_linvel(
-                Vector::new((v * mid.cos()) as Real, (v * mid.sin()) as Real),
+                Vector::new((chord * mid.cos()) as Real, (chord * mid.sin()) as Real),
                 true,
             );
-            rb.set_angvel(w as Real, true);
+            // The solver advances the rotation in `num_solver_iterations` linearised pieces, each
+            // turning by atan(angvel * h) instead of angvel * h: ask for the rate whose pieces add
+            // up to the commanded turn.
+            let n = self.world.integration_parameters.num_solver_iterations.max(1) as f64;
+            let h = dt_s / n;
+            let rate = if (w * h).abs() < 1e-9 {
+                w
+            } else {
+                (w * h).tan() / h
+            };
+            rb.set_angvel(rate as Real, true);
         }
+        // Contacts are predicted up to this distance ahead. It must cover the most a footprint
+        // point can move in the step, so that the solver meets every wall before the robot can
+        // reach it (no tunnelling, whatever the step) and the collision event opens the contact
+        // check in time.
+        let travel_m = (v.abs() + w.abs() * self.reach_m) * dt_s;
+        self.world.integration_parameters.normalized_prediction_distance =
+            (travel_m + 0.005).max(0.02) as Real;
         self.world.integration_parameters.dt = dt_s as Real;
         self.world.step_with_events(&(), &self.contacts);
     }
@@ -223,8 +278,9 @@ impl Backend for PlanarBackend {
     }
 
     /// The collision events say whether any wall is within rapier's prediction distance (cheap,
-    /// and nothing else is looked at when none is); the contact manifolds then say whether a point
-    /// is within [`CONTACT_DISTANCE_M`].
+    /// and nothing else is looked at when none is). Then the footprint grown by
+    /// [`CONTACT_DISTANCE_M`] is tested against the walls at the pose the robot has now: the
+    /// contact manifolds date from the start of the step, which is up to a step stale.
     fn in_contact(&self) -> bool {
         let near = self
             .contacts
@@ -232,13 +288,7 @@ impl Backend for PlanarBackend {
             .lock()
             .map(|n| *n > 0)
             .unwrap_or(false);
-        near && self
-            .world
-            .narrow_phase
-            .contact_pairs_with(self.contacts.robot)
-            .flat_map(|p| p.manifolds())
-            .flat_map(|m| m.points.iter())
-            .any(|pt| f64::from(pt.dist) <= CONTACT_DISTANCE_M)
+        near && self.touches_a_wall()
     }
 
     fn cast_ray(&self, origin: &P2, dir: &V2, max_range_m: f64) -> Option<RayHit> {
@@ -246,6 +296,25 @@ impl Backend for PlanarBackend {
             self.rapier_ray(origin, dir, max_range_m)
         } else {
             self.walls.cast_ray(origin, dir, max_range_m)
+        }
+    }
+
+    fn cast_fan(
+        &self,
+        origin: &P2,
+        fan: &Fan<'_>,
+        max_range_m: f64,
+        out: &mut Vec<Option<RayHit>>,
+    ) {
+        if self.rapier_rays {
+            out.clear();
+            out.extend(
+                fan.dirs
+                    .iter()
+                    .map(|d| self.rapier_ray(origin, d, max_range_m)),
+            );
+        } else {
+            self.walls.cast_fan(origin, fan, max_range_m, out);
         }
     }
 }

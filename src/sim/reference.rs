@@ -4,6 +4,7 @@
 use super::{Backend, WheelCommand};
 use crate::geom::{OrientedBox, P2, Pose2, V2, wrap_angle};
 use crate::robot::{DiffDrive, Footprint};
+use crate::world::fan::Fan;
 use crate::world::{RayHit, World};
 
 /// Analytic differential drive among exact wall segments.
@@ -87,5 +88,15 @@ impl Backend for ReferenceBackend {
 
     fn cast_ray(&self, origin: &P2, dir: &V2, max_range_m: f64) -> Option<RayHit> {
         self.world.cast_ray(origin, dir, max_range_m)
+    }
+
+    fn cast_fan(
+        &self,
+        origin: &P2,
+        fan: &Fan<'_>,
+        max_range_m: f64,
+        out: &mut Vec<Option<RayHit>>,
+    ) {
+        self.world.cast_fan(origin, fan, max_range_m, out);
     }
 }

@@ -1,0 +1,159 @@
+//! `qnav bench` end to end: the JSON a tracker reads, the settings it echoes, and its errors.
+
+mod common;
+
+use common::{fails, ok};
+
+fn json(dir: &std::path::Path, args: &[&str]) -> serde_json::Value {
+    let out = ok(dir, args);
+    serde_json::from_str(&out).unwrap_or_else(|e| panic!("not JSON ({e}):\n{out}"))
+}
+
+#[test]
+fn json_has_every_backend_with_its_rates_and_ratios() {
+    let dir = tempfile::tempdir().unwrap();
+    let v = json(
+        dir.path(),
+        &[
+            "bench",
+            "--backend",
+            "all",
+            "--seconds",
+            "0.01",
+            "--repeats",
+            "2",
+            "--threads",
+            "2",
+            "--train-episodes",
+            "1",
+            "--lidar-rays",
+            "36",
+            "--json",
+        ],
+    );
+    for name in ["reference", "planar", "full"] {
+        let b = &v[name];
+        for key in [
+            "physics_steps_per_s",
+            "control_steps_per_s",
+            "rlpr_encodings_per_s",
+            "color_rlpr_keys_per_s",
+            "train_episodes_per_s",
+            "train_basic_actions_per_s",
+            "parallel_control_steps_per_s",
+        ] {
+            let x = b[key]
+                .as_f64()
+                .unwrap_or_else(|| panic!("{name}.{key} missing: {b}"));
+            assert!(x > 0.0, "{name}.{key} = {x}");
+            let spread = &b["spread"][key];
+            let (lo, med, hi) = (
+                spread["min"].as_f64().unwrap(),
+                spread["median"].as_f64().unwrap(),
+                spread["max"].as_f64().unwrap(),
+            );
+            assert!(lo <= med && med <= hi, "{name}.{key}: {spread}");
+            assert_eq!(med, x, "{name}.{key}: the field is the median");
+        }
+        assert_eq!(b["parallel_threads"], 2);
+        let us = b["control_step_us"].as_f64().unwrap();
+        let rate = b["control_steps_per_s"].as_f64().unwrap();
+        assert!(
+            (us * rate - 1e6).abs() < 1.0,
+            "{us} us and {rate}/s disagree"
+        );
+    }
+    // Ratios are to the reference backend of the same run, which has none itself.
+    let r = v["planar"]["ratio_to_reference"]["control_steps_per_s"]
+        .as_f64()
+        .unwrap();
+    let expect = v["planar"]["control_steps_per_s"].as_f64().unwrap()
+        / v["reference"]["control_steps_per_s"].as_f64().unwrap();
+    assert!((r - expect).abs() < 1e-9 * expect, "{r} vs {expect}");
+    assert!(v["reference"].get("ratio_to_reference").is_none());
+    // The settings that shape the cost come back, with what ran on what.
+    let s = &v["settings"];
+    assert_eq!(s["dt_s"], 0.005);
+    assert_eq!(s["substeps"], 10);
+    assert_eq!(s["landmark_rays"], 7);
+    assert_eq!(s["lidar_rays"], 36);
+    assert_eq!(s["range_m"], 4.0);
+    assert_eq!(
+        s["backends"],
+        serde_json::json!(["reference", "planar", "full"])
+    );
+    assert_eq!(
+        v["backend_order"],
+        serde_json::json!(["reference", "planar", "full"])
+    );
+    assert_eq!(
+        v["rapier_version"],
+        qnav::experiment::bench::system::RAPIER_VERSION
+    );
+    assert!(v["cpu"].as_str().is_some_and(|c| !c.is_empty()));
+}
+
+#[test]
+fn table_names_each_rate_and_backend() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = ok(
+        dir.path(),
+        &[
+            "bench",
+            "--backend",
+            "planar",
+            "--seconds",
+            "0.01",
+            "--repeats",
+            "1",
+            "--train-episodes",
+            "0",
+            "--dt",
+            "0.01",
+            "--substeps",
+            "5",
+        ],
+    );
+    for needle in [
+        "planar",
+        "physics steps/s",
+        "control steps/s",
+        "RLPR encodings/s",
+        "dt 0.01 s x 5 substeps",
+    ] {
+        assert!(out.contains(needle), "{needle:?} missing:\n{out}");
+    }
+    // Training was skipped: no row for it.
+    assert!(!out.contains("training"), "{out}");
+}
+
+#[test]
+fn bad_settings_are_usage_errors_naming_the_flag() {
+    let dir = tempfile::tempdir().unwrap();
+    for (args, flag) in [
+        (vec!["--dt", "0"], "--dt"),
+        (vec!["--substeps", "0"], "--substeps"),
+        (vec!["--lidar-rays", "2"], "--lidar-rays"),
+        (vec!["--range=-1"], "--range"),
+        (vec!["--backend", "mujoco"], "--backend"),
+        (vec!["--repeats", "0"], "--repeats"),
+        (vec!["--threads", "0"], "--threads"),
+    ] {
+        let mut all = vec!["bench"];
+        all.extend(args);
+        let err = fails(dir.path(), &all, 2);
+        assert!(err.contains(flag), "{flag}: {err}");
+    }
+    let err = fails(dir.path(), &["bench", "--world", "no-such-world"], 2);
+    assert!(err.contains("no-such-world"), "{err}");
+}
+
+#[test]
+fn pinned_rapier_version_is_the_one_reported() {
+    let toml = std::fs::read_to_string(common::repo_path("Cargo.toml")).unwrap();
+    let v = qnav::experiment::bench::system::RAPIER_VERSION;
+    for krate in ["rapier2d", "rapier3d", "rapier3d-urdf"] {
+        let pin = format!("{krate} = \"={v}\"");
+        assert!(toml.contains(&pin), "Cargo.toml does not pin {pin}");
+    }
+}
