@@ -157,3 +157,34 @@ fn pinned_rapier_version_is_the_one_reported() {
         assert!(toml.contains(&pin), "Cargo.toml does not pin {pin}");
     }
 }
+
+#[test]
+fn trained_agent_memory_is_reported_from_its_policy_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(d.join("tiny.toml"), common::TINY_WORLD).unwrap();
+    ok(
+        d,
+        &[
+            "train", "--world", "tiny.toml", "--repr", "color-rlpr", "--episodes", "30",
+            "--test-every", "30", "--out", "run", "--quiet",
+        ],
+    );
+    let v = json(
+        d,
+        &[
+            "bench", "--backend", "reference", "--seconds", "0.01", "--repeats", "1",
+            "--train-episodes", "0", "--agent", "run/policy.qnav", "--json",
+        ],
+    );
+    let a = &v["trained_agent"];
+    assert_eq!(a["repr"], "color-rlpr", "{v}");
+    assert_eq!(a["episodes"], 30);
+    let states = a["states"].as_u64().unwrap();
+    let heap = a["heap_bytes"].as_u64().unwrap();
+    assert!(states > 0, "{a}");
+    // At least one f64 per action of every state.
+    assert!(heap >= states * 3 * 8, "{a}");
+    let err = fails(d, &["bench", "--agent", "missing.qnav"], 1);
+    assert!(err.contains("missing.qnav"), "{err}");
+}

@@ -51,6 +51,9 @@ pub struct BenchArgs {
     /// Seed of the sampled poses, sensor noise stream and training run.
     #[arg(long, default_value_t = 0)]
     seed: u64,
+    /// A trained policy file (policy.qnav) whose agent's memory to report.
+    #[arg(long)]
+    agent: Option<std::path::PathBuf>,
     /// Print JSON (settings, versions, CPU and per backend its figures) instead of the table.
     #[arg(long)]
     json: bool,
@@ -92,6 +95,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
         threads: a.threads,
         train_episodes: a.train_episodes,
         seed: a.seed,
+        agent: a.agent,
         ..BenchSettings::default()
     };
     settings.validate()?;

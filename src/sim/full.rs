@@ -15,9 +15,12 @@
 //!   acceleration-based model scales its gain by the light wheel's inertia and cannot turn the
 //!   robot.
 //! - Impulse joints, not multibody joints: multibody steps cost about 2.6 times as much, and a
-//!   robot of four rigid links does not drift apart at 5 ms steps.
+//!   robot of a few rigid links does not drift apart at 5 ms steps. Links hung by fixed joints
+//!   (the caster) are folded into their parent body: 16 % fewer instructions per step.
+//! - The ground stays a box: a half-space is cheaper but its line contacts with the wheel
+//!   cylinders turn the robot 0.8 % faster than commanded on the spot.
 //! - Physics runs at its own 5 ms step whatever substep the caller asks for: wheel-ground contact
-//!   needs it, and the kinematic backends' 25 ms would be too coarse.
+//!   needs it, and the kinematic backends' 125 ms would be far too coarse.
 
 use super::wall_boxes::WallBoxes;
 use super::{Backend, WheelCommand};

@@ -51,6 +51,8 @@ pub struct BenchSettings {
     /// Body turn rate of the physics and control workloads, rad/s (the robot turns on the spot
     /// at the world's first start).
     pub turn_rate_radps: f64,
+    /// A trained policy file whose agent's memory is reported.
+    pub agent: Option<std::path::PathBuf>,
 }
 
 impl Default for BenchSettings {
@@ -74,6 +76,7 @@ impl Default for BenchSettings {
             train_episodes: 100,
             seed: 0,
             turn_rate_radps: workloads::TURN_RATE_RADPS,
+            agent: None,
         }
     }
 }
@@ -139,6 +142,11 @@ pub struct Progress {
 /// Runs the benchmark. `progress` is called before every measurement.
 pub fn run(settings: &BenchSettings, progress: &mut dyn FnMut(&Progress)) -> Result<BenchReport> {
     settings.validate()?;
+    // Bad input fails before anything is measured.
+    let trained_agent = match &settings.agent {
+        Some(path) => Some(trained_agent_memory(path)?),
+        None => None,
+    };
     let world = crate::bundled::world(&settings.world)?;
     let robot = crate::bundled::robot(&settings.robot)?;
     let config = workloads::sensor_config(settings, &robot);
@@ -293,6 +301,7 @@ pub fn run(settings: &BenchSettings, progress: &mut dyn FnMut(&Progress)) -> Res
         backends.insert(name.to_owned(), r);
     }
     let mut report = BenchReport {
+        trained_agent,
         qnav_version: env!("CARGO_PKG_VERSION").to_owned(),
         rapier_version: system::RAPIER_VERSION.to_owned(),
         optimized_build: system::optimized_build(),
@@ -305,4 +314,39 @@ pub fn run(settings: &BenchSettings, progress: &mut dyn FnMut(&Progress)) -> Res
     };
     report.compute_ratios();
     Ok(report)
+}
+
+/// The memory of a trained agent loaded from its policy file.
+#[derive(Debug, Clone, Serialize)]
+pub struct AgentMemory {
+    /// The policy file.
+    pub path: String,
+    /// Its representation.
+    pub repr: String,
+    /// Episodes it was trained for.
+    pub episodes: u64,
+    /// Distinct states (tabular) or non-zero weights (tile-coded).
+    pub states: usize,
+    /// Heap bytes its value function holds.
+    pub heap_bytes: usize,
+    /// Growth of the resident set while it was loaded and kept, bytes (includes the parser's
+    /// freed but not returned memory; `None` where the OS does not say).
+    pub resident_bytes: Option<u64>,
+}
+
+fn trained_agent_memory(path: &std::path::Path) -> Result<AgentMemory> {
+    let before = system::resident_bytes();
+    let policy = crate::experiment::policy_file::PolicyFile::load(path)?;
+    let after = system::resident_bytes();
+    Ok(AgentMemory {
+        path: path.display().to_string(),
+        repr: policy.spec.repr.kind.name().to_owned(),
+        episodes: policy.counters.episodes,
+        states: policy.value.states(),
+        heap_bytes: policy.value.heap_bytes(),
+        resident_bytes: match (before, after) {
+            (Some(b), Some(a)) => Some(a.saturating_sub(b)),
+            _ => None,
+        },
+    })
 }

@@ -149,6 +149,9 @@ pub struct BenchReport {
     pub backends: BTreeMap<String, BackendReport>,
     /// Backends in the order they were run.
     pub backend_order: Vec<String>,
+    /// The memory of the trained agent given with `--agent`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub trained_agent: Option<super::AgentMemory>,
     /// Peak resident bytes of the whole benchmark process.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub peak_resident_bytes: Option<u64>,
@@ -265,6 +268,19 @@ impl BenchReport {
             row("color-RLPR agent heap (states)", &|r: &BackendReport| {
                 format!("{} ({})", bytes(r.agent_heap_bytes as f64), r.agent_states)
             });
+        }
+        if let Some(a) = &self.trained_agent {
+            let _ = writeln!(
+                out,
+                "\ntrained agent {} ({}, {} episodes): {} states, {} heap{}",
+                a.path,
+                a.repr,
+                a.episodes,
+                a.states,
+                bytes(a.heap_bytes as f64),
+                a.resident_bytes
+                    .map_or_else(String::new, |r| format!(", {} resident", bytes(r as f64)))
+            );
         }
         if let Some(p) = self.peak_resident_bytes {
             let _ = writeln!(
