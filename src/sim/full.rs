@@ -38,6 +38,13 @@ use std::path::Path;
 const GROUND_TAG: u128 = u128::MAX - 1;
 const ROBOT_TAG: u128 = u128::MAX;
 
+/// Collision groups: the ground, the walls, the robot's parts that stand on the ground and the
+/// rest of its body.
+const GROUND: Group = Group::GROUP_1;
+const WALLS: Group = Group::GROUP_2;
+const STANDS_ON: Group = Group::GROUP_3;
+const BODY: Group = Group::GROUP_4;
+
 /// The physics step, seconds.
 pub const PHYSICS_DT_S: f64 = 0.005;
 
@@ -209,6 +216,17 @@ impl FullBackend {
                 if !wheel {
                     c.collider.set_active_events(ActiveEvents::COLLISION_EVENTS);
                 }
+                // What the robot stands on (the parts within 5 mm of the ground at rest: wheels,
+                // caster) only meets the ground, the rest only the walls. Pairs that can never
+                // matter (the chassis over the floor, a wheel beside a wall it sits inside the
+                // footprint of) are then never computed.
+                let pose = *link.body.position() * *c.collider.position();
+                let bottom = c.collider.shape().compute_aabb(&pose).mins.z - ground_z;
+                c.collider.set_collision_groups(if bottom <= 5e-3 {
+                    InteractionGroups::new(STANDS_ON, GROUND, InteractionTestMode::And)
+                } else {
+                    InteractionGroups::new(BODY, WALLS, InteractionTestMode::And)
+                });
             }
         }
         let inserted = insert_merging_fixed_links(urdf, &mut pw);
@@ -452,6 +470,11 @@ fn add_walls(pw: &mut PhysicsWorld, world: &World) {
                     Rotation::from_rotation_z(yaw),
                 ))
                 .friction(0.3)
+                .collision_groups(InteractionGroups::new(
+                    WALLS,
+                    BODY,
+                    InteractionTestMode::And,
+                ))
                 .user_data(i as u128),
         );
     }
@@ -466,6 +489,11 @@ fn add_walls(pw: &mut PhysicsWorld, world: &World) {
                 -0.5,
             )))
             .friction(1.0)
+            .collision_groups(InteractionGroups::new(
+                GROUND,
+                STANDS_ON,
+                InteractionTestMode::And,
+            ))
             .user_data(GROUND_TAG),
     );
 }
