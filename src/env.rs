@@ -11,7 +11,7 @@ use crate::geom::Pose2;
 use crate::repr::{Encoder, Encoding};
 use crate::rng::{Rng, Stream};
 use crate::sensors::{Observation, Sensors};
-use crate::sim::{BasicAction, Simulator};
+use crate::sim::{ActionOutcome, BasicAction, Simulator};
 use crate::world::World;
 use serde::{Deserialize, Serialize};
 
@@ -72,6 +72,48 @@ pub struct Step {
     pub outcome: Outcome,
     /// Basic actions this qualitative action took.
     pub basic_actions: usize,
+}
+
+/// What an [`EpisodeObserver`] sees at one instant: the simulator, the raw observation and, when a
+/// representation encoded it, what the learner saw.
+#[derive(Clone, Copy)]
+pub struct Snapshot<'a> {
+    /// The simulator (pose, robot, backend).
+    pub sim: &'a Simulator,
+    /// What the sensors read.
+    pub observation: &'a Observation,
+    /// The observation as the learner's representation encoded it (none in open-loop drives).
+    pub encoding: Option<&'a Encoding>,
+}
+
+/// Watches episodes as they run, to record them (see `crate::record`). It only looks: the
+/// episode is the same with or without one. Runs pass it explicitly
+/// ([`NavEnv::step_observed`]), so a run that records nothing pays one branch per basic action.
+pub trait EpisodeObserver {
+    /// An episode began: the robot stands at rest at its start. `episode` numbers it in its run.
+    fn begin_episode(&mut self, episode: u64, now: Snapshot<'_>);
+    /// A basic action ended; `ended` is how the episode ended with it, if it did.
+    fn basic_action(
+        &mut self,
+        action: BasicAction,
+        outcome: &ActionOutcome,
+        ended: Option<Outcome>,
+        now: Snapshot<'_>,
+    );
+    /// A qualitative action ended, after its last basic action: `action` is the learner's action
+    /// index and `q` the action values it was chosen by, if a learner chose it.
+    fn qualitative_action(&mut self, action: usize, q: Option<&[f64]>, step: &Step);
+}
+
+/// Lends an optional observer for one call. `Option::as_deref_mut` keeps the trait object's
+/// lifetime, so a loop could lend it only once; this reborrow shortens it.
+pub fn lend<'b>(
+    observer: &'b mut Option<&mut dyn EpisodeObserver>,
+) -> Option<&'b mut dyn EpisodeObserver> {
+    match observer {
+        Some(o) => Some(&mut **o),
+        None => None,
+    }
 }
 
 /// The environment.
@@ -152,6 +194,20 @@ impl NavEnv {
         &self.sim
     }
 
+    /// The sensors.
+    pub fn sensors(&self) -> &Sensors {
+        &self.sensors
+    }
+
+    /// The current instant, for an [`EpisodeObserver`].
+    pub fn snapshot(&self) -> Snapshot<'_> {
+        Snapshot {
+            sim: &self.sim,
+            observation: &self.observation,
+            encoding: Some(&self.encoding),
+        }
+    }
+
     /// The latest raw observation.
     pub fn observation(&self) -> &Observation {
         &self.observation
@@ -182,6 +238,15 @@ impl NavEnv {
 
     /// Runs one qualitative action (index into [`BasicAction::ALL`]).
     pub fn step(&mut self, action: usize) -> Step {
+        self.step_observed(action, None)
+    }
+
+    /// Runs one qualitative action and shows every basic action of it to `observer`.
+    pub fn step_observed(
+        &mut self,
+        action: usize,
+        mut observer: Option<&mut dyn EpisodeObserver>,
+    ) -> Step {
         let basic = BasicAction::ALL[action.min(BasicAction::ALL.len() - 1)];
         let before = self.encoding.encoded.clone();
         let mut taken = 0;
@@ -198,14 +263,20 @@ impl NavEnv {
             self.observation.contact |= out.contact;
             self.encoding = self.encoder.encode(&self.observation);
             // A collision ends the task even if the goal was touched in the same action.
-            if out.contact {
-                break Outcome::Collision;
+            let ended = if out.contact {
+                Some(Outcome::Collision)
+            } else if self.config.goal && self.world.goal.contains(&out.pose.position()) {
+                Some(Outcome::Goal)
+            } else if self.basic_actions >= self.config.max_basic_actions {
+                Some(Outcome::Truncated)
+            } else {
+                None
+            };
+            if let Some(o) = lend(&mut observer) {
+                o.basic_action(basic, &out, ended, self.snapshot());
             }
-            if self.config.goal && self.world.goal.contains(&out.pose.position()) {
-                break Outcome::Goal;
-            }
-            if self.basic_actions >= self.config.max_basic_actions {
-                break Outcome::Truncated;
+            if let Some(end) = ended {
+                break end;
             }
             if self.encoding.encoded != before || taken >= self.config.max_repeats {
                 break Outcome::Running;

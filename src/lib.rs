@@ -10,6 +10,7 @@ pub mod experiment;
 pub mod geom;
 pub mod learn;
 pub mod plot;
+pub mod record;
 pub mod repr;
 pub mod rng;
 pub mod robot;

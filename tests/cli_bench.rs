@@ -166,15 +166,35 @@ fn trained_agent_memory_is_reported_from_its_policy_file() {
     ok(
         d,
         &[
-            "train", "--world", "tiny.toml", "--repr", "color-rlpr", "--episodes", "30",
-            "--test-every", "30", "--out", "run", "--quiet",
+            "train",
+            "--world",
+            "tiny.toml",
+            "--repr",
+            "color-rlpr",
+            "--episodes",
+            "30",
+            "--test-every",
+            "30",
+            "--out",
+            "run",
+            "--quiet",
         ],
     );
     let v = json(
         d,
         &[
-            "bench", "--backend", "reference", "--seconds", "0.01", "--repeats", "1",
-            "--train-episodes", "0", "--agent", "run/policy.qnav", "--json",
+            "bench",
+            "--backend",
+            "reference",
+            "--seconds",
+            "0.01",
+            "--repeats",
+            "1",
+            "--train-episodes",
+            "0",
+            "--agent",
+            "run/policy.qnav",
+            "--json",
         ],
     );
     let a = &v["trained_agent"];

@@ -1,16 +1,18 @@
 //! `qnav eval`: greedy runs of a saved policy from every start of a world.
 
 use super::write_output;
+use crate::env::EpisodeObserver;
 use crate::error::Result;
-use crate::experiment::eval::{EvalConfig, evaluate};
+use crate::experiment::eval::{EvalConfig, Evaluation};
 use crate::experiment::policy_file::PolicyFile;
+use crate::record::{RecordingSetup, RunKind};
 use clap::Args;
 use std::path::PathBuf;
 
 /// Arguments of `qnav eval`.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Example: qnav eval --policy runs/grlpr/policy.qnav --world corridors --landmarks off --no-goal --svg runs.svg"
+    after_help = "Example: qnav eval --policy runs/grlpr/policy.qnav --world corridors --landmarks off --no-goal --svg runs.svg --mcap runs.mcap"
 )]
 pub struct EvalArgs {
     /// The policy file (policy.qnav of a training run).
@@ -43,6 +45,9 @@ pub struct EvalArgs {
     /// Draw the trajectories on the world as SVG.
     #[arg(long)]
     pub svg: Option<PathBuf>,
+    /// Recording (every run from every start, one after another) and live view.
+    #[command(flatten)]
+    pub record: super::sim::RecordArgs,
 }
 
 /// Runs `qnav eval`.
@@ -66,7 +71,18 @@ pub fn run(a: EvalArgs) -> Result<()> {
             "0; expected at least 1",
         ));
     }
-    let r = evaluate(&policy, &config)?;
+    let mut evaluation = Evaluation::new(&policy, &config)?;
+    let mut recorder = a.record.recorder(|| {
+        Ok(RecordingSetup::for_env(
+            evaluation.env(),
+            RunKind::Evaluation,
+        ))
+    })?;
+    let r = evaluation.run(
+        &config,
+        recorder.as_mut().map(|r| r as &mut dyn EpisodeObserver),
+    );
+    let r = super::sim::finish_recording(recorder, &a.record, r)?;
     let t = &r.test;
     if a.json {
         let runs: Vec<serde_json::Value> = t

@@ -1,8 +1,10 @@
 //! `qnav sim`: drive the robot open-loop and record what happens.
 
 use super::{parse_pose, write_output};
+use crate::env::EpisodeObserver;
 use crate::error::{Error, Result};
-use crate::experiment::drive::{DrivePolicy, OnContact, drive, summarize, to_csv};
+use crate::experiment::drive::{DrivePolicy, OnContact, drive_observed, summarize, to_csv};
+use crate::record::{McapSink, Recorder, RecordingSetup};
 use crate::sensors::{SensorConfig, Sensors};
 use crate::sim::{ActionSpec, BackendKind, Simulator};
 use crate::world::render::Shape;
@@ -34,7 +36,9 @@ impl From<BackendArg> for BackendKind {
 ///
 /// Example: qnav sim --world office --policy random --steps 400 --seed 1 --svg sim.svg --csv sim.csv
 #[derive(Debug, Args)]
-#[command(after_help = "Example: qnav sim --world office --steps 400 --seed 1 --svg sim.svg")]
+#[command(
+    after_help = "Example: qnav sim --world office --steps 400 --seed 1 --svg sim.svg --mcap sim.mcap"
+)]
 pub struct SimArgs {
     /// World file or bundled name.
     #[arg(long, default_value = "office")]
@@ -74,6 +78,100 @@ pub struct SimArgs {
     /// Draw the trajectory on the world as SVG.
     #[arg(long)]
     svg: Option<PathBuf>,
+    /// Recording and live view.
+    #[command(flatten)]
+    record: RecordArgs,
+}
+
+/// Recording options of `qnav sim` and `qnav eval`.
+#[derive(Debug, Clone, Args)]
+pub struct RecordArgs {
+    /// Record the run to an MCAP file that opens in Foxglove (with docs/foxglove-layout.json).
+    #[arg(long, value_name = "OUT.mcap")]
+    pub mcap: Option<PathBuf>,
+    /// Serve the run live to Foxglove over WebSocket at ADDR (default 127.0.0.1:8765): waits
+    /// for a viewer, then runs at --live-speed. Needs a build with `--features live`.
+    #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "127.0.0.1:8765")]
+    pub live: Option<String>,
+    /// Simulated seconds per wall-clock second in a live run (0: as fast as possible).
+    #[arg(long, default_value_t = 1.0, requires = "live")]
+    pub live_speed: f64,
+}
+
+impl RecordArgs {
+    /// A recorder for the chosen outputs, or none. The MCAP file is created at once, so that a bad
+    /// path fails before the run.
+    pub(crate) fn recorder(
+        &self,
+        setup: impl FnOnce() -> Result<RecordingSetup>,
+    ) -> Result<Option<Recorder>> {
+        if self.mcap.is_none() && self.live.is_none() {
+            return Ok(None);
+        }
+        if !(self.live_speed.is_finite() && self.live_speed >= 0.0) {
+            return Err(Error::usage(
+                "--live-speed",
+                format!("{}; expected a factor >= 0", self.live_speed),
+            ));
+        }
+        let mut recorder = Recorder::new(setup()?);
+        if let Some(path) = &self.mcap {
+            recorder.add_sink(Box::new(McapSink::create(path)?))?;
+        }
+        if let Some(addr) = &self.live {
+            match live_sink(addr, self.live_speed) {
+                Ok(sink) => recorder.add_sink(sink)?,
+                Err(e) => {
+                    recorder.abandon();
+                    return Err(e);
+                }
+            }
+        }
+        Ok(Some(recorder))
+    }
+}
+
+#[cfg(feature = "live")]
+fn live_sink(addr: &str, speed: f64) -> Result<Box<dyn crate::record::Sink>> {
+    Ok(Box::new(crate::record::live::LiveSink::start(addr, speed)?))
+}
+
+#[cfg(not(feature = "live"))]
+fn live_sink(_addr: &str, _speed: f64) -> Result<Box<dyn crate::record::Sink>> {
+    Err(Error::usage(
+        "--live",
+        "this qnav was built without the live view; build it with `cargo build --release --features live`",
+    ))
+}
+
+/// Completes a recording after a run (`run` is the run's result): says what was written, or
+/// removes the file if the run failed.
+pub(crate) fn finish_recording<T>(
+    recorder: Option<Recorder>,
+    args: &RecordArgs,
+    run: Result<T>,
+) -> Result<T> {
+    let Some(recorder) = recorder else {
+        return run;
+    };
+    let value = match run {
+        Ok(v) => v,
+        Err(e) => {
+            recorder.abandon();
+            return Err(e);
+        }
+    };
+    let stats = recorder.finish()?;
+    if let Some(path) = &args.mcap {
+        eprintln!(
+            "wrote {}: {} episodes, {} basic actions, {} messages",
+            path.display(),
+            stats.episodes,
+            stats.basic_actions,
+            stats.messages()
+        );
+    }
+    Ok(value)
 }
 
 /// Reads an action spec file.
@@ -132,6 +230,9 @@ pub fn run(a: SimArgs) -> Result<()> {
     let backend =
         BackendKind::from(a.physics.backend).build_with(&world, &robot, &dynamics.physics)?;
     let mut sim = Simulator::new(backend, robot.clone(), actions, dynamics);
+    let mut recorder = a
+        .record
+        .recorder(|| RecordingSetup::for_drive(&world, &sim, &sensors))?;
     // Restarts go through the world's starts from the chosen one on; a --pose is its own cycle.
     let starts: Vec<_> = match &a.pose {
         Some(_) => vec![start],
@@ -139,9 +240,17 @@ pub fn run(a: SimArgs) -> Result<()> {
             .map(|i| world.starts[(a.start + i) % world.starts.len()])
             .collect(),
     };
-    let records = drive(
-        &mut sim, &sensors, policy, &starts, on_contact, a.steps, a.seed,
-    )?;
+    let records = drive_observed(
+        &mut sim,
+        &sensors,
+        policy,
+        &starts,
+        on_contact,
+        a.steps,
+        a.seed,
+        recorder.as_mut().map(|r| r as &mut dyn EpisodeObserver),
+    );
+    let records = finish_recording(recorder, &a.record, records)?;
     let s = summarize(&records);
     let last = records.last().map(|r| r.pose).unwrap_or(start);
     println!(

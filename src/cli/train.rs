@@ -1,13 +1,17 @@
 //! `qnav train`: Watkins Q(lambda) on a representation, with periodic greedy tests.
 
 use crate::env::EnvConfig;
+use crate::env::NavEnv;
 use crate::error::{Error, Result};
 use crate::experiment::eval::{EvalConfig, evaluate};
 use crate::experiment::setup::AgentSpec;
-use crate::experiment::train::{Progress, TrainConfig, run_name, train};
+use crate::experiment::train::{
+    ClosingObserver, EpisodeRecorder, Progress, TrainConfig, run_name, train_recorded,
+};
 use crate::learn::QLambdaParams;
 use crate::plot::curves::{Metric, read_curve, render_curves};
 use crate::plot::trajectories::render_trajectories;
+use crate::record::{Recorder, RecordingSetup, RunKind};
 use crate::repr::{ReprConfig, ReprKind};
 use crate::sensors::SensorConfig;
 use clap::Args;
@@ -18,7 +22,7 @@ use std::path::{Path, PathBuf};
 /// Arguments of `qnav train`.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Example: qnav train --world office --repr color-grlpr --episodes 3000 --seeds 0..3 --out runs/grlpr"
+    after_help = "Example: qnav train --world office --repr color-grlpr --episodes 3000 --seeds 0..3 --out runs/grlpr --record-every 500 --mcap-dir runs/grlpr/mcap"
 )]
 pub struct TrainArgs {
     /// World file or bundled name.
@@ -85,6 +89,63 @@ pub struct TrainArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Record training episodes 0, K, 2K, ... (counted from 0) to MCAP files in --mcap-dir.
+    #[arg(long, value_name = "K", requires = "mcap_dir")]
+    pub record_every: Option<u64>,
+    /// Directory of the recordings: RUN_episode-NNNNNN.mcap, RUN being the run's name (like
+    /// office_color-grlpr_seed3) and NNNNNN the episode. Created if missing.
+    #[arg(long, value_name = "DIR", requires = "record_every")]
+    pub mcap_dir: Option<PathBuf>,
+}
+
+/// Records every K-th training episode to its own file.
+struct RecordEvery {
+    every: u64,
+    dir: PathBuf,
+}
+
+impl RecordEvery {
+    /// Checks K and makes the directory, so that a bad one fails before training.
+    fn new(every: u64, dir: &Path) -> Result<Self> {
+        if every == 0 {
+            return Err(Error::usage("--record-every", "0; expected at least 1"));
+        }
+        if dir.exists() && !dir.is_dir() {
+            return Err(Error::io(
+                dir,
+                std::io::Error::new(
+                    std::io::ErrorKind::NotADirectory,
+                    "is not a directory; --mcap-dir names a directory for the recordings",
+                ),
+            ));
+        }
+        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+        Ok(Self {
+            every,
+            dir: dir.to_path_buf(),
+        })
+    }
+
+    /// Where episode `episode` of run `run` is recorded.
+    fn path(&self, run: &str, episode: u64) -> PathBuf {
+        self.dir.join(format!("{run}_episode-{episode:06}.mcap"))
+    }
+}
+
+impl EpisodeRecorder for RecordEvery {
+    fn open(
+        &self,
+        env: &NavEnv,
+        run: &str,
+        episode: u64,
+    ) -> Result<Option<Box<dyn ClosingObserver>>> {
+        if !episode.is_multiple_of(self.every) {
+            return Ok(None);
+        }
+        let setup = RecordingSetup::for_env(env, RunKind::Training);
+        let recorder = Recorder::to_file(setup, &self.path(run, episode))?;
+        Ok(Some(Box::new(recorder)))
+    }
 }
 
 /// `on`/`off`.
@@ -216,11 +277,16 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
             }
         }
     }
+    let recording = match (a.record_every, &a.mcap_dir) {
+        (Some(every), Some(dir)) => Some(RecordEvery::new(every, dir)?),
+        _ => None,
+    };
     let results: Vec<Result<_>> = configs
         .par_iter()
         .map(|(config, dir)| {
             let pb = bar(&multi, &run_name(config), config.episodes, a.quiet);
-            let s = train(config, dir, a.resume, &on_progress(&pb));
+            let recorder = recording.as_ref().map(|r| r as &dyn EpisodeRecorder);
+            let s = train_recorded(config, dir, a.resume, &on_progress(&pb), recorder);
             pb.finish();
             s.map(|s| (s, dir.clone()))
         })

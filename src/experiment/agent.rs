@@ -1,7 +1,7 @@
 //! An agent (value function + Q(lambda)) acting in the environment: training episodes and greedy
 //! test runs.
 
-use crate::env::{NavEnv, Outcome, episode_seed};
+use crate::env::{EpisodeObserver, NavEnv, Outcome, episode_seed, lend};
 use crate::error::Result;
 use crate::geom::Pose2;
 use crate::learn::policy::greedy;
@@ -83,9 +83,26 @@ pub fn run_episode(
     start: Pose2,
     learn: bool,
 ) -> Result<EpisodeResult> {
+    run_episode_observed(env, agent, seed, episode, start, learn, None)
+}
+
+/// [`run_episode`], shown to `observer` as it runs (every basic action, and every qualitative
+/// action with the action values it was chosen by). The episode is the same with or without one.
+pub fn run_episode_observed(
+    env: &mut NavEnv,
+    agent: &mut Agent,
+    seed: u64,
+    episode: u64,
+    start: Pose2,
+    learn: bool,
+    mut observer: Option<&mut dyn EpisodeObserver>,
+) -> Result<EpisodeResult> {
     let ep_seed = episode_seed(seed, episode);
     let mut rng = stream(ep_seed, Stream::Policy);
     let mut enc = env.reset(ep_seed, start)?;
+    if let Some(o) = lend(&mut observer) {
+        o.begin_episode(episode, env.snapshot());
+    }
     agent.learner.begin_episode();
     agent.visited.clear();
     let mut s = if learn {
@@ -105,7 +122,12 @@ pub fn run_episode(
         reward: 0.0,
     };
     loop {
-        let step = env.step(a);
+        // Only an observer needs the values again, taken before the update changes them.
+        let q = observer.is_some().then(|| agent.value.q_all(&s));
+        let step = env.step_observed(a, lend(&mut observer));
+        if let Some(o) = lend(&mut observer) {
+            o.qualitative_action(a, q.as_deref(), &step);
+        }
         result.qualitative_actions += 1;
         result.basic_actions += step.basic_actions;
         result.reward += step.reward;

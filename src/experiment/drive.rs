@@ -1,10 +1,11 @@
 //! Open-loop drives: a fixed or random policy over basic actions, recorded per action. This is
 //! `qnav sim`: the way to look at a backend, a robot and a world before learning anything.
 
+use crate::env::{EpisodeObserver, Outcome, Snapshot, lend};
 use crate::error::{Error, Result};
 use crate::geom::Pose2;
 use crate::rng::{Stream, stream};
-use crate::sensors::Sensors;
+use crate::sensors::{Observation, Sensors};
 use crate::sim::{BasicAction, Simulator};
 use crate::world::LandmarkId;
 use rand::Rng;
@@ -90,34 +91,72 @@ pub fn drive(
     steps: usize,
     seed: u64,
 ) -> Result<Vec<DriveRecord>> {
+    drive_observed(sim, sensors, policy, starts, on_contact, steps, seed, None)
+}
+
+/// Salt of the seed of the lidar noise that only an observed drive draws: a drive casts landmark
+/// rays alone, and the observer's lidar scans must not shift the drive's own sensor stream.
+const OBSERVER_LIDAR_SALT: u64 = 0x6c69_6461_7273_6565;
+
+/// [`drive`], shown to `observer`: every start is an episode, every action a basic action that
+/// ends its episode on a contact that stops or restarts the drive, or when the drive is over.
+/// The observer also sees a lidar scan after every action, with noise from its own stream, so the
+/// drive's records are the same with or without one.
+#[allow(clippy::too_many_arguments)] // drive's arguments and the observer; a struct would only rename them
+pub fn drive_observed(
+    sim: &mut Simulator,
+    sensors: &Sensors,
+    policy: DrivePolicy,
+    starts: &[Pose2],
+    on_contact: OnContact,
+    steps: usize,
+    seed: u64,
+    mut observer: Option<&mut dyn EpisodeObserver>,
+) -> Result<Vec<DriveRecord>> {
     if starts.is_empty() {
         return Err(Error::usage("--start", "no start pose to drive from"));
     }
     let mut rng_policy = stream(seed, Stream::Policy);
     let mut rng_dyn = stream(seed, Stream::Dynamics);
     let mut rng_sense = stream(seed, Stream::Sensors);
+    let mut rng_lidar = stream(seed ^ OBSERVER_LIDAR_SALT, Stream::Sensors);
     let mut out = Vec::with_capacity(steps + 1);
     let mut time_s = 0.0;
     let mut episode = 0;
+    // The observer and its lidar stream travel together: only an observed drive scans.
     let begin = |sim: &mut Simulator,
                  rng: &mut crate::rng::Rng,
                  out: &mut Vec<DriveRecord>,
+                 observer: Option<(&mut dyn EpisodeObserver, &mut crate::rng::Rng)>,
                  episode: usize,
                  step: usize,
                  time_s: f64| {
         sim.reset(starts[episode % starts.len()]);
-        let (landmarks, _) = sensors.landmark_scan(sim.backend(), &sim.pose(), rng);
+        let pose = sim.pose();
+        let (landmarks, distances) = sensors.landmark_scan(sim.backend(), &pose, rng);
+        if let Some((o, rng_lidar)) = observer {
+            let obs = observation(sensors, sim, rng_lidar, &landmarks, distances, false);
+            o.begin_episode(episode as u64, snapshot(sim, &obs));
+        }
         out.push(DriveRecord {
             step,
             episode,
             time_s,
             action: None,
-            pose: sim.pose(),
+            pose,
             contact: false,
             landmarks,
         });
     };
-    begin(sim, &mut rng_sense, &mut out, episode, 0, time_s);
+    begin(
+        sim,
+        &mut rng_sense,
+        &mut out,
+        lend(&mut observer).map(|o| (o, &mut rng_lidar)),
+        episode,
+        0,
+        time_s,
+    );
     for step in 1..=steps {
         let action = match policy {
             DrivePolicy::Forward => BasicAction::Forward,
@@ -125,7 +164,28 @@ pub fn drive(
         };
         let outcome = sim.act(action, &mut rng_dyn);
         time_s += outcome.duration_s;
-        let (landmarks, _) = sensors.landmark_scan(sim.backend(), &outcome.pose, &mut rng_sense);
+        let (landmarks, distances) =
+            sensors.landmark_scan(sim.backend(), &outcome.pose, &mut rng_sense);
+        let restart = outcome.contact && on_contact == OnContact::Restart && step < steps;
+        if let Some(o) = lend(&mut observer) {
+            let stops = outcome.contact && on_contact != OnContact::Continue;
+            let ended = if stops || (outcome.contact && step == steps) {
+                Some(Outcome::Collision)
+            } else if step == steps {
+                Some(Outcome::Truncated)
+            } else {
+                None
+            };
+            let obs = observation(
+                sensors,
+                sim,
+                &mut rng_lidar,
+                &landmarks,
+                distances,
+                outcome.contact,
+            );
+            o.basic_action(action, &outcome, ended, snapshot(sim, &obs));
+        }
         out.push(DriveRecord {
             step,
             episode,
@@ -135,19 +195,50 @@ pub fn drive(
             contact: outcome.contact,
             landmarks,
         });
-        if outcome.contact {
-            match on_contact {
-                OnContact::Continue => {}
-                OnContact::Stop => break,
-                OnContact::Restart if step < steps => {
-                    episode += 1;
-                    begin(sim, &mut rng_sense, &mut out, episode, step, time_s);
-                }
-                OnContact::Restart => {}
-            }
+        if outcome.contact && on_contact == OnContact::Stop {
+            break;
+        }
+        if restart {
+            episode += 1;
+            begin(
+                sim,
+                &mut rng_sense,
+                &mut out,
+                lend(&mut observer).map(|o| (o, &mut rng_lidar)),
+                episode,
+                step,
+                time_s,
+            );
         }
     }
     Ok(out)
+}
+
+/// What an observer of a drive sees: the drive's landmark readings and a lidar scan of its own.
+fn observation(
+    sensors: &Sensors,
+    sim: &Simulator,
+    rng: &mut crate::rng::Rng,
+    landmarks: &[Option<LandmarkId>],
+    landmark_distances_m: Vec<Option<f64>>,
+    contact: bool,
+) -> Observation {
+    let pose = sim.pose();
+    Observation {
+        pose,
+        landmarks: landmarks.to_vec(),
+        landmark_distances_m,
+        scan: sensors.lidar_scan(sim.backend(), &pose, rng),
+        contact,
+    }
+}
+
+fn snapshot<'a>(sim: &'a Simulator, observation: &'a Observation) -> Snapshot<'a> {
+    Snapshot {
+        sim,
+        observation,
+        encoding: None,
+    }
 }
 
 /// The drive as CSV: one row per action, landmark readings as ids or `-` for none.

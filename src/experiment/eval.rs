@@ -1,9 +1,10 @@
 //! Evaluating a saved policy: greedy runs from every start of a world, possibly another world than
 //! the one it was trained in, with landmarks off, without a goal, on another backend.
 
-use super::agent::{Agent, TestResult, run_episode, summarize_runs};
+use super::agent::{Agent, TestResult, run_episode_observed, summarize_runs};
 use super::policy_file::PolicyFile;
 use super::setup::build_env;
+use crate::env::{EpisodeObserver, NavEnv, lend};
 use crate::error::Result;
 use crate::geom::Pose2;
 use crate::learn::QLambda;
@@ -40,39 +41,68 @@ pub struct EvalResult {
     pub trajectories: Vec<Vec<Pose2>>,
 }
 
+/// An evaluation ready to run: the environment and the agent built from a policy file.
+pub struct Evaluation {
+    env: NavEnv,
+    agent: Agent,
+}
+
+impl Evaluation {
+    /// Builds the environment the policy is evaluated in.
+    pub fn new(policy: &PolicyFile, config: &EvalConfig) -> Result<Self> {
+        let robot = crate::bundled::robot(&config.robot)?;
+        let mut spec = policy.spec.clone();
+        spec.repr.landmarks = spec.repr.landmarks && config.landmarks;
+        spec.env.goal = config.goal;
+        if let Some(n) = config.max_basic_actions {
+            spec.env.max_basic_actions = n;
+        }
+        let mut env = build_env(
+            &spec,
+            &config.world,
+            &robot,
+            config.backend,
+            &config.dynamics,
+        )?;
+        env.record_trajectory(true);
+        let agent = Agent::from_parts(policy.value.clone(), QLambda::new(policy.params.clone()));
+        Ok(Self { env, agent })
+    }
+
+    /// The environment (what a recording of the runs needs to know).
+    pub fn env(&self) -> &NavEnv {
+        &self.env
+    }
+
+    /// Runs the policy greedily from every start of the world, one run after another, each
+    /// shown to `observer` as run `i` for start `i`.
+    pub fn run(
+        &mut self,
+        config: &EvalConfig,
+        mut observer: Option<&mut dyn EpisodeObserver>,
+    ) -> Result<EvalResult> {
+        let mut runs = Vec::new();
+        let mut trajectories = Vec::new();
+        for (i, start) in config.world.starts.iter().enumerate() {
+            runs.push(run_episode_observed(
+                &mut self.env,
+                &mut self.agent,
+                config.seed,
+                i as u64,
+                *start,
+                false,
+                lend(&mut observer),
+            )?);
+            trajectories.push(self.env.trajectory().to_vec());
+        }
+        Ok(EvalResult {
+            test: summarize_runs(runs),
+            trajectories,
+        })
+    }
+}
+
 /// Runs the policy greedily from every start of the world.
 pub fn evaluate(policy: &PolicyFile, config: &EvalConfig) -> Result<EvalResult> {
-    let robot = crate::bundled::robot(&config.robot)?;
-    let mut spec = policy.spec.clone();
-    spec.repr.landmarks = spec.repr.landmarks && config.landmarks;
-    spec.env.goal = config.goal;
-    if let Some(n) = config.max_basic_actions {
-        spec.env.max_basic_actions = n;
-    }
-    let mut env = build_env(
-        &spec,
-        &config.world,
-        &robot,
-        config.backend,
-        &config.dynamics,
-    )?;
-    env.record_trajectory(true);
-    let mut agent = Agent::from_parts(policy.value.clone(), QLambda::new(policy.params.clone()));
-    let mut runs = Vec::new();
-    let mut trajectories = Vec::new();
-    for (i, start) in config.world.starts.iter().enumerate() {
-        runs.push(run_episode(
-            &mut env,
-            &mut agent,
-            config.seed,
-            i as u64,
-            *start,
-            false,
-        )?);
-        trajectories.push(env.trajectory().to_vec());
-    }
-    Ok(EvalResult {
-        test: summarize_runs(runs),
-        trajectories,
-    })
+    Evaluation::new(policy, config)?.run(config, None)
 }

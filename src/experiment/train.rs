@@ -9,10 +9,10 @@
 //! - `summary.json`: the figures so far;
 //! - `policy.qnav`: the policy at the last test (see [`super::policy_file`]).
 
-use super::agent::{Agent, EpisodeResult, run_episode, test_all};
+use super::agent::{Agent, EpisodeResult, run_episode_observed, test_all};
 use super::policy_file::{FORMAT, PolicyFile, TrainCounters, VERSION};
 use super::setup::{AgentSpec, build_env};
-use crate::env::Outcome;
+use crate::env::{EpisodeObserver, NavEnv, Outcome};
 use crate::error::{Error, Result};
 use crate::learn::QLambdaParams;
 use crate::rng::{Stream, stream};
@@ -122,12 +122,42 @@ pub fn run_name(config: &TrainConfig) -> String {
     )
 }
 
+/// An observer whose output is completed when its episode is over (a recording file).
+pub trait ClosingObserver: EpisodeObserver {
+    /// Completes the output.
+    fn close(self: Box<Self>) -> Result<()>;
+}
+
+/// Chooses training episodes to observe (`qnav train --record-every`); shared by the seeds
+/// that train in parallel.
+pub trait EpisodeRecorder: Sync {
+    /// An observer for training episode `episode` (counted from 0) of the run named `run`, or
+    /// none to leave the episode unobserved.
+    fn open(
+        &self,
+        env: &NavEnv,
+        run: &str,
+        episode: u64,
+    ) -> Result<Option<Box<dyn ClosingObserver>>>;
+}
+
 /// Trains into `dir`. With `resume`, continues the run in `dir` from its last test.
 pub fn train(
     config: &TrainConfig,
     dir: &Path,
     resume: bool,
     progress: &(dyn Fn(Progress) + Sync),
+) -> Result<Summary> {
+    train_recorded(config, dir, resume, progress, None)
+}
+
+/// [`train`], with the training episodes that `recorder` chooses shown to its observers.
+pub fn train_recorded(
+    config: &TrainConfig,
+    dir: &Path,
+    resume: bool,
+    progress: &(dyn Fn(Progress) + Sync),
+    recorder: Option<&dyn EpisodeRecorder>,
 ) -> Result<Summary> {
     config.params.validate()?;
     if config.test_every == 0 {
@@ -197,6 +227,7 @@ pub fn train(
     let free = config
         .random_starts
         .then(|| FreeSpace::new(&world, robot.radius_m() + 0.05, 0.1));
+    let name = run_name(config);
     let session_start = Instant::now();
     let wall_before = counters.wall_time_s;
     let mut pairs: HashSet<u64> = HashSet::new();
@@ -212,6 +243,10 @@ pub fn train(
             Some(f) => f.sample(&world, &mut rng).unwrap_or(world.starts[0]),
             None => world.starts[rng.random_range(0..world.starts.len())],
         };
+        let mut observer = match recorder {
+            Some(r) => r.open(&env, &name, episode)?,
+            None => None,
+        };
         let r = run_training_episode(
             &mut env,
             &mut agent,
@@ -219,7 +254,13 @@ pub fn train(
             episode,
             start,
             &mut pairs,
+            observer
+                .as_deref_mut()
+                .map(|o| o as &mut dyn EpisodeObserver),
         )?;
+        if let Some(o) = observer {
+            o.close()?;
+        }
         counters.episodes += 1;
         counters.train_collisions += u64::from(r.outcome == Outcome::Collision);
         counters.train_successes += u64::from(r.outcome == Outcome::Goal);
@@ -294,14 +335,15 @@ pub fn train(
 }
 
 fn run_training_episode(
-    env: &mut crate::env::NavEnv,
+    env: &mut NavEnv,
     agent: &mut Agent,
     seed: u64,
     episode: u64,
     start: crate::geom::Pose2,
     pairs: &mut HashSet<u64>,
+    observer: Option<&mut dyn EpisodeObserver>,
 ) -> Result<EpisodeResult> {
-    let r = run_episode(env, agent, seed, episode, start, true)?;
+    let r = run_episode_observed(env, agent, seed, episode, start, true, observer)?;
     pairs.extend(agent.last_pairs());
     Ok(r)
 }

@@ -247,7 +247,11 @@ impl Backend for PlanarBackend {
             // The solver advances the rotation in `num_solver_iterations` linearised pieces, each
             // turning by atan(angvel * h) instead of angvel * h: ask for the rate whose pieces add
             // up to the commanded turn.
-            let n = self.world.integration_parameters.num_solver_iterations.max(1) as f64;
+            let n = self
+                .world
+                .integration_parameters
+                .num_solver_iterations
+                .max(1) as f64;
             let h = dt_s / n;
             let rate = if (w * h).abs() < 1e-9 {
                 w
@@ -261,8 +265,9 @@ impl Backend for PlanarBackend {
         // reach it (no tunnelling, whatever the step) and the collision event opens the contact
         // check in time.
         let travel_m = (v.abs() + w.abs() * self.reach_m) * dt_s;
-        self.world.integration_parameters.normalized_prediction_distance =
-            (travel_m + 0.005).max(0.02) as Real;
+        self.world
+            .integration_parameters
+            .normalized_prediction_distance = (travel_m + 0.005).max(0.02) as Real;
         self.world.integration_parameters.dt = dt_s as Real;
         self.world.step_with_events(&(), &self.contacts);
     }
