@@ -190,13 +190,18 @@ pub trait Backend {
         max_range_m: f64,
         out: &mut Vec<Option<RayHit>>,
     ) {
-        out.clear();
-        out.extend(
-            fan.dirs
-                .iter()
-                .map(|d| self.cast_ray(origin, d, max_range_m)),
-        );
+        cast_each(fan, out, |d| self.cast_ray(origin, d, max_range_m));
     }
+}
+
+/// Answers a fan ray by ray with `cast`: what a backend without a batched caster does.
+pub fn cast_each(
+    fan: &Fan<'_>,
+    out: &mut Vec<Option<RayHit>>,
+    cast: impl Fn(&V2) -> Option<RayHit>,
+) {
+    out.clear();
+    out.extend(fan.dirs.iter().map(cast));
 }
 
 /// Which backend to build.

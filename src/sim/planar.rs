@@ -312,12 +312,7 @@ impl Backend for PlanarBackend {
         out: &mut Vec<Option<RayHit>>,
     ) {
         if self.rapier_rays {
-            out.clear();
-            out.extend(
-                fan.dirs
-                    .iter()
-                    .map(|d| self.rapier_ray(origin, d, max_range_m)),
-            );
+            super::cast_each(fan, out, |d| self.rapier_ray(origin, d, max_range_m));
         } else {
             self.walls.cast_fan(origin, fan, max_range_m, out);
         }
