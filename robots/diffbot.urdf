@@ -3,13 +3,14 @@
   diffbot: a small differential-drive robot written for qnav (TurtleBot3-class).
 
   Frames (REP 103/105): base_footprint is the ground projection of base_link; base_link sits
-  0.010 m above the ground with the wheel axle on its y axis at x = 0. The chassis and the centre
-  of mass are behind the axle and a ball caster holds the tail up: a centre of mass over the axle
-  would tip the robot onto its chassis edge.
+  0.010 m above the ground with the wheel axle on its y axis at x = 0. The round chassis is
+  centred on the axle; the centre of mass is behind it and a ball caster holds the tail up: a
+  centre of mass over the axle would tip the robot onto its chassis edge.
 
   Numbers qnav reads from this file (robot frame = ground point under the axle midpoint):
     wheel radius 0.033 m, wheel separation 0.160 m, axle height 0.033 m
-    footprint x -0.100 .. 0.100, y -0.100 .. 0.100 (0.20 m x 0.20 m), height 0.115 m
+    footprint x -0.100 .. 0.100, y -0.100 .. 0.100 (0.20 m x 0.20 m), round (radius 0.100 m),
+    height 0.115 m
     mass 1.32 kg (chassis 1.0, wheels 2 x 0.1, caster 0.02, scanner 0.1)
     base_scan at x -0.020, y 0, z 0.100, yaw 0; wheel speed limit 6.5 rad/s
 -->
@@ -39,39 +40,36 @@
   </joint>
 
   <link name="base_link">
-    <!-- Chassis: 0.14 x 0.14 x 0.07 m, from x -0.10 to 0.04, 0.015 m above the ground. -->
+    <!-- Chassis: a round shell 0.20 m across and 0.07 m high, centred on the axle, 0.015 m above
+         the ground. Wheels, caster and scanner lie inside its outline, so the robot is round
+         seen from above (like a TurtleBot) and turns on the spot without sweeping more room. -->
     <visual>
-      <origin xyz="-0.03 0 0.040" rpy="0 0 0"/>
+      <origin xyz="0 0 0.040" rpy="0 0 0"/>
       <geometry>
-        <box size="0.14 0.14 0.07"/>
+        <cylinder radius="0.1" length="0.07"/>
       </geometry>
       <material name="chassis_grey"/>
     </visual>
     <collision>
-      <origin xyz="-0.03 0 0.040" rpy="0 0 0"/>
+      <origin xyz="0 0 0.040" rpy="0 0 0"/>
       <geometry>
-        <box size="0.14 0.14 0.07"/>
+        <cylinder radius="0.1" length="0.07"/>
       </geometry>
     </collision>
-    <!-- Front bumper: 0.06 x 0.20 x 0.02 m, from x 0.04 to 0.10, clear of the wheels. -->
+    <!-- Front bumper strip, drawn only: the shell is what touches. -->
     <visual>
-      <origin xyz="0.07 0 0.020" rpy="0 0 0"/>
+      <origin xyz="0.085 0 0.040" rpy="0 0 0"/>
       <geometry>
-        <box size="0.06 0.20 0.02"/>
+        <box size="0.02 0.10 0.02"/>
       </geometry>
       <material name="bumper_orange"/>
     </visual>
-    <collision>
-      <origin xyz="0.07 0 0.020" rpy="0 0 0"/>
-      <geometry>
-        <box size="0.06 0.20 0.02"/>
-      </geometry>
-    </collision>
-    <!-- A 1 kg homogeneous box the size of the chassis, centred on it. -->
+    <!-- 1 kg with its centre of mass 0.03 m behind the axle (the battery sits at the back);
+         inertia of the homogeneous shell about its own axes. -->
     <inertial>
       <origin xyz="-0.03 0 0.040" rpy="0 0 0"/>
       <mass value="1.0"/>
-      <inertia ixx="0.0020417" ixy="0" ixz="0" iyy="0.0020417" iyz="0" izz="0.0032667"/>
+      <inertia ixx="0.0029083" ixy="0" ixz="0" iyy="0.0029083" iyz="0" izz="0.005"/>
     </inertial>
   </link>
 

@@ -19,7 +19,14 @@ const LATERAL_TOL_M: f64 = 3e-3;
 const HEADING_TOL_RAD: f64 = 2e-3;
 
 fn simulator(kind: BackendKind, world: &qnav::world::World) -> Simulator {
-    let robot = common::robot();
+    simulator_for(kind, world, common::robot())
+}
+
+fn simulator_for(
+    kind: BackendKind,
+    world: &qnav::world::World,
+    robot: qnav::robot::DiffDrive,
+) -> Simulator {
     Simulator::new(
         kind.build(world, &robot).unwrap(),
         robot,
@@ -212,5 +219,46 @@ fn same_seed_gives_bit_identical_trajectories() {
         let (a, b, c) = (run(3), run(3), run(4));
         assert_eq!(a, b, "{kind:?}: same seed, different trajectory");
         assert_ne!(a, c, "{kind:?}: different seeds gave the same trajectory");
+    }
+}
+
+/// A wall 0.115 m from the axle is clear of a round robot 0.2 m across whatever its heading, but
+/// inside the 0.141 m reach of the corners of a square robot of the same size: turning on the
+/// spot there, only the square one touches it, and every backend says so.
+#[test]
+fn a_round_robot_turns_on_the_spot_beside_a_wall_where_a_square_one_touches_it() {
+    let world = common::room(20.0, 20.0);
+    for kind in BACKENDS {
+        for round in [true, false] {
+            let mut robot = common::robot();
+            robot.footprint = qnav::robot::Footprint {
+                min_x_m: -0.1,
+                max_x_m: 0.1,
+                min_y_m: -0.1,
+                max_y_m: 0.1,
+                round,
+            };
+            let mut sim = simulator_for(kind, &world, robot.clone());
+            sim.reset(Pose2::new(10.0, 0.115, 0.0));
+            // Half a turn at 1 rad/s: the square's corner sweeps past the wall at 45 degrees.
+            let (l, r) = robot.wheel_speeds(0.0, 1.0);
+            let seconds = std::f64::consts::PI;
+            let substeps = (seconds / sim.actions().physics_dt_s).ceil() as usize;
+            let out = sim.run(
+                &WheelCommand {
+                    left_radps: l,
+                    right_radps: r,
+                },
+                substeps,
+            );
+            assert_eq!(out.contact, !round, "{kind:?} round {round}: {out:?}");
+            if round {
+                assert!(
+                    (out.pose.position() - Pose2::new(10.0, 0.115, 0.0).position()).norm()
+                        < POSITION_TOL_M,
+                    "{kind:?}: the round robot turned in place: {out:?}"
+                );
+            }
+        }
     }
 }

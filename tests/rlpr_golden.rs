@@ -89,6 +89,7 @@ fn golden_cases_hold_for_both_segment_sources() {
             (SegmentSource::Exact, 72),
             (SegmentSource::Lidar, 72),
             (SegmentSource::Lidar, 360),
+            (SegmentSource::LidarHits, 360),
         ] {
             let got = bits_of(case, source, rays);
             if got != want {

@@ -146,45 +146,67 @@ fn splitting_walls_into_pieces_changes_no_bit() {
     }
 }
 
-/// Measures how often lidar and exact segments give different bits, at 72 and 360 rays. Lidar hits
-/// lie on the visible walls, so the lidar can only miss what exact geometry sees, never add to it:
-/// a run's ends fall up to one ray spacing short of a wall's visible ends (5 degrees at 72 rays:
-/// 17 cm at 2 m), so a wall that just reaches into the next region may not span it, and a piece
-/// shorter than the spacing is missed.
+/// Measures how often lidar and exact segments give different bits, at 72 and 360 rays. Raw hit
+/// runs lie on the visible walls, so they can only miss what exact geometry sees, never add to
+/// it: a run's ends fall up to one ray spacing short of a wall's visible ends (5 degrees at 72
+/// rays: 17 cm at 2 m), so a wall that just reaches into the next region may not span it, and a
+/// piece shorter than the spacing is missed. Estimating the ends in the gaps (corners where two
+/// walls meet, the middle of the gap elsewhere) must at least halve the disagreements at 72 rays.
 #[test]
-fn lidar_sees_a_subset_of_the_exact_bits_and_more_with_more_rays() {
+fn estimated_ends_agree_with_exact_geometry_far_more_often_than_raw_hits() {
     let w = qnav::bundled::world("office").unwrap();
     let ps = poses(&w, 400, 3);
-    let differing = |rays: usize| {
+    let differing = |source: SegmentSource, rays: usize| {
         let mut n = 0;
         for p in &ps {
             let (l, e) = (
-                bits(&w, *p, SegmentSource::Lidar, rays),
+                bits(&w, *p, source, rays),
                 bits(&w, *p, SegmentSource::Exact, rays),
             );
-            assert_eq!(
-                l.0 & !e.0,
-                0,
-                "{p:?} at {rays} rays: lidar {l} has a bit that exact {e} lacks"
-            );
+            if source == SegmentSource::LidarHits {
+                assert_eq!(
+                    l.0 & !e.0,
+                    0,
+                    "{p:?} at {rays} rays: raw hits {l} have a bit that exact {e} lacks"
+                );
+            }
             n += usize::from(l != e);
         }
         n
     };
-    let (d72, d360) = (differing(72), differing(360));
+    let pct = |n: usize| 100.0 * n as f64 / ps.len() as f64;
+    let (h72, h360) = (
+        differing(SegmentSource::LidarHits, 72),
+        differing(SegmentSource::LidarHits, 360),
+    );
+    let (e72, e360) = (
+        differing(SegmentSource::Lidar, 72),
+        differing(SegmentSource::Lidar, 360),
+    );
     println!(
-        "lidar vs exact over {} random office poses: {d72} differ at 72 rays ({:.1} %), {d360} at 360 rays ({:.1} %)",
+        "bits differing from exact over {} random office poses: raw hits {h72} at 72 rays ({:.1} %), \
+         {h360} at 360 ({:.1} %); estimated ends {e72} at 72 ({:.1} %), {e360} at 360 ({:.1} %)",
         ps.len(),
-        100.0 * d72 as f64 / ps.len() as f64,
-        100.0 * d360 as f64 / ps.len() as f64
+        pct(h72),
+        pct(h360),
+        pct(e72),
+        pct(e360)
     );
     assert!(
-        d360 * 2 < d72,
-        "five times the rays should at least halve the disagreements ({d360} vs {d72})"
+        h360 * 2 < h72,
+        "five times the rays should at least halve the disagreements ({h360} vs {h72})"
     );
     assert!(
-        d360 * 10 < ps.len(),
-        "{d360} of {} differ at 360 rays",
+        e72 * 2 < h72,
+        "estimated ends should at least halve the disagreements at 72 rays ({e72} vs {h72})"
+    );
+    assert!(
+        e360 <= h360,
+        "estimated ends worse at 360 rays ({e360} vs {h360})"
+    );
+    assert!(
+        h360 * 10 < ps.len(),
+        "{h360} of {} differ at 360 rays",
         ps.len()
     );
 }

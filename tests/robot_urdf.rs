@@ -118,6 +118,52 @@ fn diffbot_has_the_documented_numbers() {
     near(d.sensor.y_m, 0.0, EXACT, "sensor y");
     near(d.sensor.z_m, 0.10, EXACT, "sensor z");
     near(d.sensor.yaw_rad, 0.0, EXACT, "sensor yaw");
+    assert_eq!(d.footprint.disc_radius_m(), Some(0.1), "round shell");
+    near(d.radius_m(), 0.1, EXACT, "turning radius of the outline");
+}
+
+#[test]
+fn a_robot_is_round_only_when_everything_lies_inside_its_widest_upright_cylinder() {
+    let text = std::fs::read_to_string(repo("robots/diffbot.urdf")).unwrap();
+    let round = parse(&text, Path::new("diffbot.urdf")).unwrap();
+    assert!(round.footprint.round);
+    // A bumper reaching the shell's edge at its corners sticks out of the disc: the outline is
+    // then the box around everything.
+    let bumper = r#"<collision>
+      <origin xyz="0.09 0 0.020" rpy="0 0 0"/>
+      <geometry>
+        <box size="0.02 0.20 0.02"/>
+      </geometry>
+    </collision>
+    <!-- Front bumper strip"#;
+    let boxy = parse(
+        &text.replace("<!-- Front bumper strip", bumper),
+        Path::new("bumper.urdf"),
+    )
+    .unwrap();
+    assert!(!boxy.footprint.round);
+    near(boxy.footprint.max_x_m, 0.1, EXACT, "bumper front");
+    near(boxy.radius_m(), 0.1f64.hypot(0.1), EXACT, "box corners");
+    // A shell lying on its side is no outline either.
+    let lying = parse(
+        &text.replacen(
+            r#"<origin xyz="0 0 0.040" rpy="0 0 0"/>
+      <geometry>
+        <cylinder radius="0.1" length="0.07"/>
+      </geometry>
+    </collision>"#,
+            r#"<origin xyz="0 0 0.040" rpy="1.5707963267948966 0 0"/>
+      <geometry>
+        <cylinder radius="0.1" length="0.07"/>
+      </geometry>
+    </collision>"#,
+            1,
+        ),
+        Path::new("lying.urdf"),
+    )
+    .unwrap();
+    assert!(!lying.footprint.round, "{:?}", lying.footprint);
+    assert!(!load_ok(&repo("robots/widebot.urdf")).footprint.round);
 }
 
 #[test]

@@ -134,6 +134,121 @@ fn lidar_hits_group_into_one_segment_per_visible_wall() {
     }
 }
 
+/// The scan of `world` from `pose` with `rays` noise-free rays.
+fn scan_at(world: &qnav::world::World, pose: Pose2, rays: usize) -> qnav::sensors::LidarScan {
+    let robot = common::robot();
+    let sensors = Sensors::new(
+        &SensorConfig {
+            lidar_rays: rays,
+            ..SensorConfig::default()
+        },
+        &robot,
+        world,
+        DynamicsProfile::ideal().sensor,
+    );
+    let mut b = BackendKind::Reference.build(world, &robot).unwrap();
+    b.reset(pose);
+    let mut rng = qnav::rng::stream(0, qnav::rng::Stream::Sensors);
+    sensors.lidar_scan(b.as_ref(), &b.pose(), &mut rng)
+}
+
+#[test]
+fn estimated_ends_meet_in_the_corners_of_a_room() {
+    let world = common::room(4.0, 3.0);
+    let pose = Pose2::new(1.7, 1.2, 0.3);
+    let scan = scan_at(&world, pose, 72);
+    let corners = [(0.0, 0.0), (4.0, 0.0), (4.0, 3.0), (0.0, 3.0)].map(|(x, y)| P2::new(x, y));
+    let off_corner = |p: P2| {
+        let w = pose.transform_point(&p);
+        corners
+            .iter()
+            .map(|c| (w - c).norm())
+            .fold(f64::INFINITY, f64::min)
+    };
+    let estimated = detect_segments(&scan);
+    assert_eq!(estimated.len(), 4, "{estimated:?}");
+    for s in &estimated {
+        let (a, b) = s.ends();
+        assert!(off_corner(a) < 1e-9 && off_corner(b) < 1e-9, "{s:?}");
+    }
+    // The raw runs stop short of the corners, which is what the estimate is for.
+    let raw = qnav::sensors::hit_segments(&scan);
+    let short = raw
+        .iter()
+        .flat_map(|s| [s.ends().0, s.ends().1])
+        .map(off_corner)
+        .fold(0.0, f64::max);
+    assert!(short > 0.02, "raw ends {short} m from a corner at most");
+}
+
+#[test]
+fn an_occluded_wall_ends_in_the_middle_of_the_gap_to_the_next_ray() {
+    // A pillar in front of the right wall: the wall is seen on both sides of it, and the pieces'
+    // ends next to the pillar are unknown within one ray spacing.
+    let mut world = common::room(10.0, 10.0);
+    world
+        .walls
+        .extend(common::walls(&[((8.0, 4.8), (8.0, 5.2), Some(99))]));
+    let pose = Pose2::new(6.5, 5.0, 0.0);
+    let scan = scan_at(&world, pose, 72);
+    let segs = detect_segments(&scan);
+    let right: Vec<_> = segs.iter().filter(|s| s.wall == 1).collect();
+    assert_eq!(right.len(), 2, "{segs:?}");
+    let origin = P2::new(scan.origin_in_robot[0], scan.origin_in_robot[1]);
+    let n = scan.hits.len();
+    let step = std::f64::consts::TAU / n as f64;
+    for s in right {
+        let (a, b) = s.ends();
+        // The end toward the pillar: after the last ray of the piece below it, before the first
+        // ray of the piece above it.
+        let (end, ray, toward) = if a.y < 0.0 {
+            (b, s.last_ray, 1.0)
+        } else {
+            (a, s.first_ray, -1.0)
+        };
+        let v = end - origin;
+        let want = scan.angles_rad[ray] + toward * 0.5 * step;
+        assert!(
+            qnav::geom::wrap_angle(v.y.atan2(v.x) - want).abs() < 1e-9,
+            "{s:?}"
+        );
+        let w = pose.transform_point(&end);
+        assert!((w.x - 10.0).abs() < 1e-9, "end on the wall's line: {w:?}");
+    }
+}
+
+#[test]
+fn estimated_ends_stay_on_their_wall_within_range_and_one_ray_spacing() {
+    let world = qnav::bundled::world("office").unwrap();
+    let mut rng = qnav::rng::stream(5, qnav::rng::Stream::Sensors);
+    let free = qnav::world::free_space::FreeSpace::new(&world, 0.15, 0.05);
+    for _ in 0..200 {
+        let pose = free.sample(&world, &mut rng).unwrap();
+        let scan = scan_at(&world, pose, 72);
+        let origin = P2::new(scan.origin_in_robot[0], scan.origin_in_robot[1]);
+        let step = std::f64::consts::TAU / 72.0;
+        for s in detect_segments(&scan) {
+            let wall = &world.walls[s.wall].segment;
+            let dir = (wall.b - wall.a).normalize();
+            for (end, ray) in [(s.ends().0, s.first_ray), (s.ends().1, s.last_ray)] {
+                let w = pose.transform_point(&end);
+                let off_line = qnav::geom::cross(&dir, &(w - wall.a)).abs();
+                assert!(
+                    off_line < 1e-6,
+                    "{pose:?} {s:?}: {off_line} m off the wall's line"
+                );
+                let v = end - origin;
+                assert!(
+                    v.norm() <= scan.range_m + 1e-9,
+                    "{pose:?} {s:?} beyond range"
+                );
+                let gap = qnav::geom::wrap_angle(v.y.atan2(v.x) - scan.angles_rad[ray]).abs();
+                assert!(gap <= step + 1e-9, "{pose:?} {s:?}: {gap} rad from its ray");
+            }
+        }
+    }
+}
+
 #[test]
 fn occlusion_splits_a_wall_into_two_segments() {
     // A long wall behind a short pillar wall: the far wall (3.5 m away, inside the 4 m range) is
@@ -142,20 +257,7 @@ fn occlusion_splits_a_wall_into_two_segments() {
     world
         .walls
         .extend(common::walls(&[((8.0, 4.8), (8.0, 5.2), Some(99))]));
-    let robot = common::robot();
-    let sensors = Sensors::new(
-        &SensorConfig {
-            lidar_rays: 360,
-            ..SensorConfig::default()
-        },
-        &robot,
-        &world,
-        DynamicsProfile::ideal().sensor,
-    );
-    let mut b = BackendKind::Reference.build(&world, &robot).unwrap();
-    b.reset(Pose2::new(6.5, 5.0, 0.0));
-    let mut rng = qnav::rng::stream(0, qnav::rng::Stream::Sensors);
-    let scan = sensors.lidar_scan(b.as_ref(), &b.pose(), &mut rng);
+    let scan = scan_at(&world, Pose2::new(6.5, 5.0, 0.0), 360);
     let segs = detect_segments(&scan);
     let right: Vec<_> = segs.iter().filter(|s| s.wall == 1).collect();
     let pillar: Vec<_> = segs.iter().filter(|s| s.wall == 4).collect();

@@ -11,8 +11,10 @@ use clap::{Args, ValueEnum};
 /// Segment sources on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum SegmentsArg {
-    /// Consecutive lidar hits on one wall.
+    /// Consecutive lidar hits on one wall, ends estimated in the gaps to the next rays.
     Lidar,
+    /// Consecutive lidar hits on one wall, from the first hit to the last.
+    LidarHits,
     /// The walls' visible parts, exactly.
     Exact,
 }
@@ -21,6 +23,7 @@ impl From<SegmentsArg> for SegmentSource {
     fn from(s: SegmentsArg) -> Self {
         match s {
             SegmentsArg::Lidar => SegmentSource::Lidar,
+            SegmentsArg::LidarHits => SegmentSource::LidarHits,
             SegmentsArg::Exact => SegmentSource::Exact,
         }
     }

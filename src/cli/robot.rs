@@ -49,6 +49,10 @@ pub fn run(cmd: RobotCommand) -> Result<()> {
                     r.size_m(),
                     r.radius_m()
                 );
+                match f.disc_radius_m() {
+                    Some(d) => println!("  outline: round, a disc of radius {d:.4} m"),
+                    None => println!("  outline: the footprint's rectangle"),
+                }
                 println!("  height {:.3} m, mass {:.3} kg", r.height_m, r.mass_kg);
                 match r.max_wheel_speed_radps {
                     Some(v) => println!("  wheel speed limit {v:.2} rad/s"),

@@ -111,12 +111,18 @@ pub fn goal(world: &World, now_ns: u64) -> SceneUpdate {
     }
 }
 
-/// The robot's footprint as a box of its height, with an arrow along its heading. Locked to
+/// The robot's outline (a box, or a cylinder for a round robot) as tall as the robot, with an
+/// arrow along its heading. Locked to
 /// `base_link`, so it is written once and follows the transforms.
 pub fn robot(robot: &DiffDrive, now_ns: u64) -> SceneUpdate {
     let f = &robot.footprint;
     let c = f.center_in_robot();
     let h = robot.height_m.max(0.01);
+    let body = Vector3 {
+        x: f.length_m(),
+        y: f.width_m(),
+        z: h,
+    };
     SceneUpdate {
         entities: vec![SceneEntity {
             timestamp: Some(timestamp(now_ns)),
@@ -127,15 +133,26 @@ pub fn robot(robot: &DiffDrive, now_ns: u64) -> SceneUpdate {
                 key: "robot".into(),
                 value: robot.name.clone(),
             }],
-            cubes: vec![CubePrimitive {
-                pose: Some(pose(c.x, c.y, 0.5 * h, 0.0)),
-                size: Some(Vector3 {
-                    x: f.length_m(),
-                    y: f.width_m(),
-                    z: h,
-                }),
-                color: Some(rgba(0.12, 0.47, 0.71, 0.8)),
-            }],
+            cubes: if f.round {
+                Vec::new()
+            } else {
+                vec![CubePrimitive {
+                    pose: Some(pose(c.x, c.y, 0.5 * h, 0.0)),
+                    size: Some(body),
+                    color: Some(rgba(0.12, 0.47, 0.71, 0.8)),
+                }]
+            },
+            cylinders: if f.round {
+                vec![CylinderPrimitive {
+                    pose: Some(pose(c.x, c.y, 0.5 * h, 0.0)),
+                    size: Some(body),
+                    bottom_scale: 1.0,
+                    top_scale: 1.0,
+                    color: Some(rgba(0.12, 0.47, 0.71, 0.8)),
+                }]
+            } else {
+                Vec::new()
+            },
             arrows: vec![ArrowPrimitive {
                 pose: Some(pose(0.0, 0.0, h + 0.02, 0.0)),
                 shaft_length: 0.7 * f.max_x_m.max(0.05),

@@ -339,17 +339,29 @@ impl Encoder {
     /// The segments RLPR sees for an observation, in the robot frame.
     pub fn segments(&self, obs: &Observation) -> Vec<Segment2> {
         match self.config.segments {
-            SegmentSource::Lidar => segments::lidar_segments(&obs.scan),
+            SegmentSource::Lidar | SegmentSource::LidarHits => {
+                let mut found = crate::sensors::hit_segments(&obs.scan);
+                if self.config.segments == SegmentSource::Lidar {
+                    crate::sensors::estimate_ends(&obs.scan, &mut found);
+                }
+                found
+                    .iter()
+                    .map(|s| {
+                        let (a, b) = s.ends();
+                        Segment2::new(a, b)
+                    })
+                    .collect()
+            }
             SegmentSource::Exact => segments::exact_segments(
                 &self.world,
                 &obs.pose,
                 &self.sensors.origin_in_world(&obs.pose),
                 self.sensors.lidar_range_m(),
-            ),
+            )
+            .into_iter()
+            .map(|(_, s)| s)
+            .collect(),
         }
-        .into_iter()
-        .map(|(_, s)| s)
-        .collect()
     }
 
     /// RLPR counts of an observation.

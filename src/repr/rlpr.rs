@@ -263,6 +263,7 @@ mod tests {
             max_x_m: 0.1,
             min_y_m: -0.1,
             max_y_m: 0.1,
+            round: false,
         }
     }
 

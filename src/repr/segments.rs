@@ -1,8 +1,8 @@
-//! Where RLPR's line segments come from: the lidar's grouped hits (what a robot can know), or the
-//! true walls clipped to what the sensor can see (what it would know with perfect resolution).
+//! Where RLPR's line segments come from: the lidar's grouped hits with their ends estimated (what
+//! a robot can know), the grouped hits as they are, or the true walls clipped to what the sensor
+//! can see (what it would know with perfect resolution).
 
 use crate::geom::{P2, Pose2, Segment2, ray_segment};
-use crate::sensors::{LidarScan, detect_segments};
 use crate::world::{WallIndex, World};
 use serde::{Deserialize, Serialize};
 
@@ -10,9 +10,12 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum SegmentSource {
-    /// Consecutive lidar hits on one wall.
+    /// Consecutive lidar hits on one wall, their ends moved to where the wall most likely ends
+    /// (the corner two walls meet in, or the middle of the gap to the next ray).
     #[default]
     Lidar,
+    /// Consecutive lidar hits on one wall, from the first hit to the last.
+    LidarHits,
     /// The walls' visible parts within sensor range, by exact geometry.
     Exact,
 }
@@ -22,20 +25,10 @@ impl SegmentSource {
     pub fn name(self) -> &'static str {
         match self {
             SegmentSource::Lidar => "lidar",
+            SegmentSource::LidarHits => "lidar-hits",
             SegmentSource::Exact => "exact",
         }
     }
-}
-
-/// The lidar's segments in the robot frame.
-pub fn lidar_segments(scan: &LidarScan) -> Vec<(WallIndex, Segment2)> {
-    detect_segments(scan)
-        .into_iter()
-        .map(|s| {
-            let (a, b) = s.ends();
-            (s.wall, Segment2::new(a, b))
-        })
-        .collect()
 }
 
 /// The parts of the walls visible from `origin` (world frame) within `range_m`, in the world frame.

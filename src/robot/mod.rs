@@ -11,7 +11,8 @@ use crate::geom::{OrientedBox, P2, Pose2};
 use serde::Serialize;
 
 /// Axis-aligned rectangle in the robot frame that covers the robot's collision geometry seen from
-/// above. It is the robot's box in RLPR and its collider in the planar backend.
+/// above: the robot's box in RLPR. The robot's outline (its collider in the planar and reference
+/// backends) is the rectangle itself, or for a round robot the disc inscribed in it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Footprint {
     /// Rearmost x, metres (negative behind the axle).
@@ -22,6 +23,8 @@ pub struct Footprint {
     pub min_y_m: f64,
     /// Leftmost y, metres.
     pub max_y_m: f64,
+    /// Whether the robot is round: its outline is the disc inscribed in this rectangle (a square).
+    pub round: bool,
 }
 
 impl Footprint {
@@ -43,9 +46,18 @@ impl Footprint {
         )
     }
 
-    /// Distance from the robot origin to the farthest corner: the radius of the smallest circle
-    /// about the turning point that holds the robot, whatever its heading.
+    /// Radius of a round robot's outline.
+    pub fn disc_radius_m(&self) -> Option<f64> {
+        self.round
+            .then(|| 0.5 * self.length_m().min(self.width_m()))
+    }
+
+    /// Distance from the robot origin to the farthest point of the outline: the radius of the
+    /// smallest circle about the turning point that holds the robot, whatever its heading.
     pub fn circumradius_m(&self) -> f64 {
+        if let Some(r) = self.disc_radius_m() {
+            return self.center_in_robot().coords.norm() + r;
+        }
         let dx = self.min_x_m.abs().max(self.max_x_m.abs());
         let dy = self.min_y_m.abs().max(self.max_y_m.abs());
         dx.hypot(dy)

@@ -104,6 +104,35 @@ fn extents(pose: &Isometry3<f64>, geometry: &Geometry) -> Option<(Point3<f64>, V
     Some((centre, half))
 }
 
+/// The top view of a round robot: the disc (centre, radius) of its widest upright cylinder, when
+/// every other collision primitive's box lies inside it (wheels and casters tucked in, as on a
+/// TurtleBot). `None` when something sticks out: the robot's outline is then its box.
+fn round_outline(prims: &[(Isometry3<f64>, Geometry)]) -> Option<(Point3<f64>, f64)> {
+    let upright = |pose: &Isometry3<f64>| {
+        pose.rotation.to_rotation_matrix().matrix()[(2, 2)].abs() > 1.0 - 1e-9
+    };
+    let (k, (pose, radius)) = prims
+        .iter()
+        .enumerate()
+        .filter_map(|(k, (pose, g))| match g {
+            Geometry::Cylinder { radius, .. } if upright(pose) => Some((k, (pose, *radius))),
+            _ => None,
+        })
+        .max_by(|a, b| a.1.1.total_cmp(&b.1.1))?;
+    let c = Point3::from(pose.translation.vector);
+    let inside = prims.iter().enumerate().all(|(j, (p, g))| {
+        j == k
+            || extents(p, g).is_some_and(|(e, h)| {
+                [(-1.0, -1.0), (-1.0, 1.0), (1.0, -1.0), (1.0, 1.0)]
+                    .iter()
+                    .all(|(sx, sy)| {
+                        (e.x + sx * h.x - c.x).hypot(e.y + sy * h.y - c.y) <= radius + 1e-9
+                    })
+            })
+    });
+    inside.then_some((c, radius))
+}
+
 /// Checks a primitive's sizes; urdf-rs accepts negative and zero radii.
 fn check_geometry(geometry: &Geometry) -> std::result::Result<(), String> {
     let ok = |v: f64| v.is_finite() && v >= 0.0;
@@ -759,15 +788,9 @@ impl<'a> Model<'a> {
     /// duplicate); a wheel with only mesh collision uses the primitive its radius came from; any
     /// other mesh-only link is an error, since leaving it out would give a footprint smaller than
     /// the robot.
-    fn collision_box(&self, wheels: [&Wheel; 2]) -> Result<(Point3<f64>, Point3<f64>)> {
-        let mut lo = Point3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY);
-        let mut hi = Point3::new(f64::NEG_INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
-        let mut add = |pose: &Isometry3<f64>, geometry: &Geometry| {
-            if let Some((c, h)) = extents(pose, geometry) {
-                lo = lo.inf(&(c - h));
-                hi = hi.sup(&(c + h));
-            }
-        };
+    /// Every collision primitive placed in the base frame, wheels included.
+    fn collision_primitives(&self, wheels: [&Wheel; 2]) -> Result<Vec<(Isometry3<f64>, Geometry)>> {
+        let mut out = Vec::new();
         for (i, link) in self.robot.links.iter().enumerate() {
             let pose = &self.in_base[i];
             let primitives = link
@@ -781,7 +804,7 @@ impl<'a> Model<'a> {
                         continue;
                     }
                     if let Some(w) = wheels.iter().find(|w| w.link == i) {
-                        add(&w.shape.0, &w.shape.1);
+                        out.push((w.shape.0, w.shape.1.clone()));
                         continue;
                     }
                     return Err(self.err(
@@ -797,14 +820,27 @@ impl<'a> Model<'a> {
                 check_geometry(&col.geometry).map_err(|m| {
                     self.err(format!("link[{}].collision[{k}].geometry", link.name), m)
                 })?;
-                add(&(pose * isometry(&col.origin)), &col.geometry);
+                out.push((pose * isometry(&col.origin), col.geometry.clone()));
             }
         }
         // Wheels whose radius came from a visual still take up room.
         for w in wheels {
-            add(&w.shape.0, &w.shape.1);
+            out.push((w.shape.0, w.shape.1.clone()));
         }
-        Ok((lo, hi))
+        Ok(out)
+    }
+
+    /// The axis-aligned box around the collision primitives.
+    fn collision_box(prims: &[(Isometry3<f64>, Geometry)]) -> (Point3<f64>, Point3<f64>) {
+        let mut lo = Point3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY);
+        let mut hi = Point3::new(f64::NEG_INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
+        for (pose, geometry) in prims {
+            if let Some((c, h)) = extents(pose, geometry) {
+                lo = lo.inf(&(c - h));
+                hi = hi.sup(&(c + h));
+            }
+        }
+        (lo, hi)
     }
 
     /// The sensor link: exact names first (`base_scan`, `laser`, `scan`, `lidar`), then names
@@ -849,12 +885,23 @@ impl<'a> Model<'a> {
             lowest,
         );
 
-        let (lo, hi) = self.collision_box([&left, &right])?;
-        let footprint = Footprint {
-            min_x_m: lo.x - origin.x,
-            max_x_m: hi.x - origin.x,
-            min_y_m: lo.y - origin.y,
-            max_y_m: hi.y - origin.y,
+        let prims = self.collision_primitives([&left, &right])?;
+        let (lo, hi) = Self::collision_box(&prims);
+        let footprint = match round_outline(&prims) {
+            Some((c, r)) => Footprint {
+                min_x_m: c.x - r - origin.x,
+                max_x_m: c.x + r - origin.x,
+                min_y_m: c.y - r - origin.y,
+                max_y_m: c.y + r - origin.y,
+                round: true,
+            },
+            None => Footprint {
+                min_x_m: lo.x - origin.x,
+                max_x_m: hi.x - origin.x,
+                min_y_m: lo.y - origin.y,
+                max_y_m: hi.y - origin.y,
+                round: false,
+            },
         };
         let height_m = hi.z - origin.z;
 

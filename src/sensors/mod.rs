@@ -9,11 +9,12 @@ use crate::geom::{P2, Pose2, V2};
 use crate::robot::DiffDrive;
 use crate::sim::{Backend, SensorNoise};
 use crate::world::fan::Fan;
-use crate::world::{LandmarkId, WallIndex, World};
+use crate::world::{LandmarkId, RayHit, WallIndex, World};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
-pub use lines::{DetectedSegment, detect_segments};
+pub use lines::{DetectedSegment, detect_segments, estimate_ends, hit_segments};
 
 /// Sensor layout, in the paper's units (robot sizes d) where lengths are concerned.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -103,16 +104,22 @@ pub struct LidarScan {
     pub origin_in_robot: [f64; 2],
     /// Maximum range, metres.
     pub range_m: f64,
+    /// Unit vector of each ray in the robot frame (the sensor's, shared by every scan).
+    #[serde(skip)]
+    pub dirs_in_robot: Arc<[V2]>,
 }
 
 impl LidarScan {
     /// The hit point of ray `i` in the robot frame.
     pub fn point_in_robot(&self, i: usize) -> Option<P2> {
         let h = self.hits.get(i).copied().flatten()?;
-        let a = self.angles_rad[i];
+        let u = self.dirs_in_robot.get(i).copied().unwrap_or_else(|| {
+            let a = self.angles_rad[i];
+            V2::new(a.cos(), a.sin())
+        });
         Some(P2::new(
-            self.origin_in_robot[0] + h.distance_m * a.cos(),
-            self.origin_in_robot[1] + h.distance_m * a.sin(),
+            self.origin_in_robot[0] + h.distance_m * u.x,
+            self.origin_in_robot[1] + h.distance_m * u.y,
         ))
     }
 }
@@ -142,12 +149,18 @@ fn rotate(rot: &(f64, f64), u: &V2) -> V2 {
 pub struct Sensors {
     landmark_angles_rad: Vec<f64>,
     landmark_range_m: f64,
-    lidar_angles_rad: Vec<f64>,
     lidar_range_m: f64,
     /// Unit vectors of the landmark and lidar rays in the sensor frame: a scan rotates them by
     /// the sensor's heading (one sine and cosine per scan, not per ray).
     landmark_units: Vec<V2>,
     lidar_units: Vec<V2>,
+    /// The lidar ray each landmark ray coincides with (same direction and range), if any: a
+    /// coinciding landmark ray reads the lidar's hit instead of being cast again.
+    landmark_lidar_ray: Vec<Option<usize>>,
+    /// Lidar ray angles in the robot frame (the mount's yaw added), as every scan reports them,
+    /// and their unit vectors.
+    lidar_angles_in_robot: Vec<f64>,
+    lidar_dirs_in_robot: Arc<[V2]>,
     /// The sensor frame in the robot frame.
     mount: Pose2,
     /// Landmark of each wall, by wall index.
@@ -168,7 +181,32 @@ impl Sensors {
         let d = robot.size_m();
         let n = config.lidar_rays;
         let unit = |a: f64| V2::new(a.cos(), a.sin());
+        let lidar_angles_rad: Vec<f64> = (0..n)
+            .map(|i| crate::geom::wrap_angle(2.0 * std::f64::consts::PI * i as f64 / n as f64))
+            .collect();
+        let mount = Pose2::new(robot.sensor.x_m, robot.sensor.y_m, robot.sensor.yaw_rad);
+        let same_range = config.landmark_range_d == config.lidar_range_d;
+        let landmark_lidar_ray = config
+            .landmark_angles_deg
+            .iter()
+            .map(|deg| {
+                let a = deg.to_radians();
+                lidar_angles_rad
+                    .iter()
+                    .position(|l| crate::geom::wrap_angle(a - l).abs() < 1e-9)
+                    .filter(|_| same_range)
+            })
+            .collect();
         Self {
+            landmark_lidar_ray,
+            lidar_angles_in_robot: lidar_angles_rad
+                .iter()
+                .map(|a| crate::geom::wrap_angle(a + mount.heading_rad))
+                .collect(),
+            lidar_dirs_in_robot: lidar_angles_rad
+                .iter()
+                .map(|a| unit(crate::geom::wrap_angle(a + mount.heading_rad)))
+                .collect(),
             landmark_units: config
                 .landmark_angles_deg
                 .iter()
@@ -181,11 +219,8 @@ impl Sensors {
                 .map(|a| a.to_radians())
                 .collect(),
             landmark_range_m: config.landmark_range_d * d,
-            lidar_angles_rad: (0..n)
-                .map(|i| crate::geom::wrap_angle(2.0 * std::f64::consts::PI * i as f64 / n as f64))
-                .collect(),
             lidar_range_m: config.lidar_range_d * d,
-            mount: Pose2::new(robot.sensor.x_m, robot.sensor.y_m, robot.sensor.yaw_rad),
+            mount,
             wall_landmarks: world.walls.iter().map(|w| w.landmark).collect(),
             landmark_ids: world.landmarks(),
             noise,
@@ -227,10 +262,24 @@ impl Sensors {
     ) -> (Vec<Option<LandmarkId>>, Vec<Option<f64>>) {
         let origin = self.origin_in_world(pose);
         let rot = self.sensor_rotation(pose);
-        let mut ids = Vec::with_capacity(self.landmark_units.len());
-        let mut dists = Vec::with_capacity(self.landmark_units.len());
-        for u in &self.landmark_units {
-            let hit = backend.cast_ray(&origin, &rotate(&rot, u), self.landmark_range_m);
+        let hits: Vec<Option<RayHit>> = self
+            .landmark_units
+            .iter()
+            .map(|u| backend.cast_ray(&origin, &rotate(&rot, u), self.landmark_range_m))
+            .collect();
+        self.read_landmarks(&hits, rng)
+    }
+
+    /// What the landmark rays report for their first hits: the wall's landmark (sometimes
+    /// misread) and the distance.
+    fn read_landmarks<R: Rng + ?Sized>(
+        &self,
+        hits: &[Option<RayHit>],
+        rng: &mut R,
+    ) -> (Vec<Option<LandmarkId>>, Vec<Option<f64>>) {
+        let mut ids = Vec::with_capacity(hits.len());
+        let mut dists = Vec::with_capacity(hits.len());
+        for hit in hits {
             let mut id = hit.and_then(|h| self.wall_landmarks.get(h.wall).copied().flatten());
             if id.is_some()
                 && self.noise.misread_prob > 0.0
@@ -252,6 +301,12 @@ impl Sensors {
         pose: &Pose2,
         rng: &mut R,
     ) -> LidarScan {
+        let raw = self.cast_lidar(backend, pose);
+        self.read_lidar(&raw, rng)
+    }
+
+    /// The first wall on each lidar ray, before sensor noise.
+    fn cast_lidar(&self, backend: &dyn Backend, pose: &Pose2) -> Vec<Option<RayHit>> {
         let origin = self.origin_in_world(pose);
         let rot = self.sensor_rotation(pose);
         let dirs: Vec<V2> = self.lidar_units.iter().map(|u| rotate(&rot, u)).collect();
@@ -261,10 +316,15 @@ impl Sensors {
         };
         let mut raw = Vec::with_capacity(dirs.len());
         backend.cast_fan(&origin, &fan, self.lidar_range_m, &mut raw);
+        raw
+    }
+
+    /// The scan the lidar reports for its rays' first hits (with dropouts and range noise).
+    fn read_lidar<R: Rng + ?Sized>(&self, raw: &[Option<RayHit>], rng: &mut R) -> LidarScan {
         let hits = raw
-            .into_iter()
+            .iter()
             .map(|hit| {
-                let hit = hit?;
+                let hit = (*hit)?;
                 if self.noise.dropout_prob > 0.0 && rng.random_bool(self.noise.dropout_prob) {
                     return None;
                 }
@@ -280,11 +340,8 @@ impl Sensors {
             })
             .collect();
         LidarScan {
-            angles_rad: self
-                .lidar_angles_rad
-                .iter()
-                .map(|a| crate::geom::wrap_angle(a + self.mount.heading_rad))
-                .collect(),
+            angles_rad: self.lidar_angles_in_robot.clone(),
+            dirs_in_robot: Arc::clone(&self.lidar_dirs_in_robot),
             hits,
             origin_in_robot: [self.mount.x_m, self.mount.y_m],
             range_m: self.lidar_range_m,
@@ -294,8 +351,21 @@ impl Sensors {
     /// Everything the robot senses at its current pose.
     pub fn observe<R: Rng + ?Sized>(&self, backend: &dyn Backend, rng: &mut R) -> Observation {
         let pose = backend.pose();
-        let (landmarks, landmark_distances_m) = self.landmark_scan(backend, &pose, rng);
-        let scan = self.lidar_scan(backend, &pose, rng);
+        // The landmark rays that coincide with lidar rays read the lidar's hits: the same ray
+        // cast once. Noise is drawn in the same order as scanning one sensor after the other.
+        let raw = self.cast_lidar(backend, &pose);
+        let (landmarks, landmark_distances_m) =
+            if self.landmark_lidar_ray.iter().all(Option::is_some) {
+                let hits: Vec<Option<RayHit>> = self
+                    .landmark_lidar_ray
+                    .iter()
+                    .map(|i| i.and_then(|i| raw[i]))
+                    .collect();
+                self.read_landmarks(&hits, rng)
+            } else {
+                self.landmark_scan(backend, &pose, rng)
+            };
+        let scan = self.read_lidar(&raw, rng);
         Observation {
             pose,
             landmarks,

@@ -62,11 +62,23 @@ pub fn robot_overlay(
 
 /// The robot's footprint and a heading mark at `pose`.
 pub fn footprint_shape(robot: &DiffDrive, pose: &crate::geom::Pose2, color: &str) -> Vec<Shape> {
-    let corners = robot.footprint.at(pose).corners();
+    let fp = &robot.footprint;
+    let corners: Vec<P2> = match fp.disc_radius_m() {
+        Some(r) => {
+            let c = pose.transform_point(&fp.center_in_robot());
+            (0..32)
+                .map(|i| {
+                    let a = std::f64::consts::TAU * i as f64 / 32.0;
+                    P2::new(c.x + r * a.cos(), c.y + r * a.sin())
+                })
+                .collect()
+        }
+        None => fp.at(pose).corners().to_vec(),
+    };
     let nose = pose.transform_point(&P2::new(robot.footprint.max_x_m, 0.0));
     vec![
         Shape::Polygon {
-            points: corners.to_vec(),
+            points: corners,
             fill: color.to_owned(),
             fill_opacity: 0.35,
             stroke: color.to_owned(),

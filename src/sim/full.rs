@@ -20,7 +20,7 @@
 //! - The ground stays a box: a half-space is cheaper but its line contacts with the wheel
 //!   cylinders turn the robot 0.8 % faster than commanded on the spot.
 //! - Physics runs at its own 5 ms step whatever substep the caller asks for: wheel-ground contact
-//!   needs it, and the kinematic backends' 125 ms would be far too coarse.
+//!   needs it, and the kinematic backends' 250 ms would be far too coarse.
 
 use super::wall_boxes::WallBoxes;
 use super::{Backend, WheelCommand};

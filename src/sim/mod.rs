@@ -59,7 +59,7 @@ pub struct WheelCommand {
 
 /// What the basic actions do, in the paper's units of robot size d. Defaults from the paper's
 /// description: a forward action moves 0.25 d, a turn rotates 10 degrees and moves 0.1 d forward,
-/// each within a control period of 0.25 s, in two physics substeps of 125 ms.
+/// each within a control period of 0.25 s, in one physics step of 0.25 s.
 ///
 /// The substep does not change where an action takes the robot: the kinematic backends move along
 /// the exact arc at any step, motor lag drives with its exact mean over each step, and contact is
@@ -89,7 +89,7 @@ impl Default for ActionSpec {
             turn_deg: 10.0,
             turn_forward_d: 0.1,
             control_period_s: 0.25,
-            physics_dt_s: 0.125,
+            physics_dt_s: 0.25,
         }
     }
 }

@@ -75,6 +75,9 @@ pub struct PlanarBackend {
     reach_m: f64,
 }
 
+/// Rapier solver iterations per step.
+const SOLVER_ITERATIONS: usize = 1;
+
 impl PlanarBackend {
     /// Builds the rapier2d scene for a world and robot, with the robot at the world's first start.
     pub fn new(world: &World, robot: &DiffDrive) -> Self {
@@ -82,6 +85,11 @@ impl PlanarBackend {
         // With contact recycling, manifold distances go stale while bodies touch; contact is
         // judged by those distances, so they must be fresh every step.
         pw.integration_parameters.contact_recycling = false;
+        // One body among fixed walls: there is no stack or chain for more iterations to converge,
+        // only the robot held off at most two walls at a corner, which one pass resolves (the
+        // contact tests hold at 1 as at rapier's default 4, for 11% fewer instructions per
+        // training step). The spin-rate correction in `step` follows this number.
+        pw.integration_parameters.num_solver_iterations = SOLVER_ITERATIONS;
         // Seen from above: no gravity.
         pw.gravity = Vector::ZERO;
         for (i, w) in world.walls.iter().enumerate() {
@@ -110,12 +118,15 @@ impl PlanarBackend {
             ))
             .build();
         let robot_body = pw.bodies.insert(body);
-        let collider = ColliderBuilder::cuboid((0.5 * l) as Real, (0.5 * wd) as Real)
-            .translation(Vector::new(c.x as Real, c.y as Real))
-            .density(0.0)
-            .friction(0.0)
-            .user_data(ROBOT_TAG)
-            .active_events(ActiveEvents::COLLISION_EVENTS);
+        let collider = match fp.disc_radius_m() {
+            Some(r) => ColliderBuilder::ball(r as Real),
+            None => ColliderBuilder::cuboid((0.5 * l) as Real, (0.5 * wd) as Real),
+        }
+        .translation(Vector::new(c.x as Real, c.y as Real))
+        .density(0.0)
+        .friction(0.0)
+        .user_data(ROBOT_TAG)
+        .active_events(ActiveEvents::COLLISION_EVENTS);
         let robot_collider = pw
             .colliders
             .insert_with_parent(collider, robot_body, &mut pw.bodies);
@@ -129,11 +140,14 @@ impl PlanarBackend {
             robot: robot.clone(),
             walls: world.clone(),
             rapier_rays: false,
-            probe: SharedShape::round_cuboid(
-                (0.5 * l) as Real,
-                (0.5 * wd) as Real,
-                CONTACT_DISTANCE_M as Real,
-            ),
+            probe: match fp.disc_radius_m() {
+                Some(r) => SharedShape::ball((r + CONTACT_DISTANCE_M) as Real),
+                None => SharedShape::round_cuboid(
+                    (0.5 * l) as Real,
+                    (0.5 * wd) as Real,
+                    CONTACT_DISTANCE_M as Real,
+                ),
+            },
             probe_center: Vector::new(c.x as Real, c.y as Real),
             reach_m: fp.circumradius_m(),
         };

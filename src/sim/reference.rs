@@ -28,6 +28,14 @@ impl ReferenceBackend {
     }
 
     fn touches_wall(&self, footprint: &Footprint, pose: &Pose2) -> bool {
+        if let Some(r) = footprint.disc_radius_m() {
+            let c = pose.transform_point(&footprint.center_in_robot());
+            return self
+                .world
+                .walls
+                .iter()
+                .any(|w| w.segment.distance_to_point(&c) <= r);
+        }
         let b: OrientedBox = footprint.at(pose);
         self.world
             .walls

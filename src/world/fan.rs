@@ -59,8 +59,17 @@ impl World {
             match index_run(origin, seg.a, seg.b, fan.first_rad, step_rad, near) {
                 // Each ray at most once, even when the widened run covers the whole circle.
                 Some((lo, hi)) if hi - lo + 1 < n as i64 => {
+                    // lo >= -1 and hi < lo + n, so one wrap each way is enough.
+                    let n = n as i64;
                     for k in lo..=hi {
-                        test(k.rem_euclid(n as i64) as usize);
+                        let k = if k < 0 {
+                            k + n
+                        } else if k >= n {
+                            k - n
+                        } else {
+                            k
+                        };
+                        test(k as usize);
                     }
                 }
                 _ => (0..n).for_each(&mut test),

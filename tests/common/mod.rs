@@ -21,6 +21,7 @@ pub fn robot() -> DiffDrive {
             max_x_m: 0.07,
             min_y_m: -0.1,
             max_y_m: 0.1,
+            round: false,
         },
         height_m: 0.15,
         mass_kg: 1.3,
