@@ -1,5 +1,5 @@
 //! The paper's Sec. 5.1 results, as long checks: run with
-//! `cargo test --release --test learning_long -- --ignored --nocapture` (about 10 minutes on two
+//! `cargo test --release --test learning_long -- --ignored --nocapture` (about 2 minutes on two
 //! cores). Each trains in the office world with the defaults of `qnav train`.
 
 mod common;
@@ -71,5 +71,11 @@ fn color_rlpr_reaches_and_keeps_20_of_20_and_grlpr_is_earlier_and_safer() {
         "GRLPR collided more in training: {} vs {}",
         grlpr["train_collisions"],
         rlpr["train_collisions"]
+    );
+    assert!(
+        grlpr["test_collisions"].as_u64() < rlpr["test_collisions"].as_u64(),
+        "GRLPR collided more in tests: {} vs {}",
+        grlpr["test_collisions"],
+        rlpr["test_collisions"]
     );
 }
