@@ -64,9 +64,10 @@ pub struct WheelCommand {
 /// The substep does not change where an action takes the robot: the kinematic backends move along
 /// the exact arc at any step, motor lag drives with its exact mean over each step, and contact is
 /// judged at the pose reached, with rapier predicting contacts over the whole step. It decides
-/// how early within an action a wall can stop it (at most one substep's travel, 2.5 cm, is slid
-/// along the wall before the contact ends the action) and what a step costs: two substeps train
-/// 2.4 times as fast as ten. The full backend steps its own physics at 5 ms whatever this is.
+/// how early within an action a wall can stop it (at most one substep's travel, 5 cm at the
+/// default, is slid along the wall before the contact ends the action) and what an action costs:
+/// one step of 0.25 s takes 14 % fewer instructions per training action than two of 125 ms.
+/// The full backend steps its own physics at 5 ms whatever this is.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ActionSpec {
