@@ -269,6 +269,17 @@ pub struct Encoding {
     pub landmarks: Vec<Option<LandmarkId>>,
 }
 
+/// Detected segments as plain segments.
+fn lines(found: Vec<crate::sensors::DetectedSegment>) -> Vec<Segment2> {
+    found
+        .iter()
+        .map(|s| {
+            let (a, b) = s.ends();
+            Segment2::new(a, b)
+        })
+        .collect()
+}
+
 /// Encodes observations for one robot in one world.
 #[derive(Debug, Clone)]
 pub struct Encoder {
@@ -339,19 +350,8 @@ impl Encoder {
     /// The segments RLPR sees for an observation, in the robot frame.
     pub fn segments(&self, obs: &Observation) -> Vec<Segment2> {
         match self.config.segments {
-            SegmentSource::Lidar | SegmentSource::LidarHits => {
-                let mut found = crate::sensors::hit_segments(&obs.scan);
-                if self.config.segments == SegmentSource::Lidar {
-                    crate::sensors::estimate_ends(&obs.scan, &mut found);
-                }
-                found
-                    .iter()
-                    .map(|s| {
-                        let (a, b) = s.ends();
-                        Segment2::new(a, b)
-                    })
-                    .collect()
-            }
+            SegmentSource::Lidar => lines(crate::sensors::detect_segments(&obs.scan)),
+            SegmentSource::LidarHits => lines(crate::sensors::hit_segments(&obs.scan)),
             SegmentSource::Exact => segments::exact_segments(
                 &self.world,
                 &obs.pose,

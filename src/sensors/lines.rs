@@ -177,8 +177,7 @@ pub fn estimate_ends(scan: &LidarScan, segs: &mut [DetectedSegment]) {
         .collect();
     let mut owner = vec![usize::MAX; n];
     for (k, s) in segs.iter().enumerate() {
-        let count = (s.last_ray + n - s.first_ray) % n + 1;
-        for r in 0..count {
+        for r in 0..s.rays.min(n) {
             owner[(s.first_ray + r) % n] = k;
         }
     }

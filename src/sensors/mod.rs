@@ -197,16 +197,14 @@ impl Sensors {
                     .filter(|_| same_range)
             })
             .collect();
+        let lidar_angles_in_robot: Vec<f64> = lidar_angles_rad
+            .iter()
+            .map(|a| crate::geom::wrap_angle(a + mount.heading_rad))
+            .collect();
         Self {
             landmark_lidar_ray,
-            lidar_angles_in_robot: lidar_angles_rad
-                .iter()
-                .map(|a| crate::geom::wrap_angle(a + mount.heading_rad))
-                .collect(),
-            lidar_dirs_in_robot: lidar_angles_rad
-                .iter()
-                .map(|a| unit(crate::geom::wrap_angle(a + mount.heading_rad)))
-                .collect(),
+            lidar_dirs_in_robot: lidar_angles_in_robot.iter().map(|a| unit(*a)).collect(),
+            lidar_angles_in_robot,
             landmark_units: config
                 .landmark_angles_deg
                 .iter()
