@@ -8,7 +8,7 @@ use crate::world::World;
 use std::path::Path;
 
 /// Bundled worlds: (name, path in the repository, TOML text).
-pub const WORLDS: [(&str, &str, &str); 6] = [
+pub const WORLDS: [(&str, &str, &str); 7] = [
     (
         "office",
         "worlds/office.toml",
@@ -28,6 +28,11 @@ pub const WORLDS: [(&str, &str, &str); 6] = [
         "office-transfer-skewed",
         "worlds/office-transfer-skewed.toml",
         include_str!("../worlds/office-transfer-skewed.toml"),
+    ),
+    (
+        "office-transfer-skewed-mild",
+        "worlds/office-transfer-skewed-mild.toml",
+        include_str!("../worlds/office-transfer-skewed-mild.toml"),
     ),
     (
         "corridors",

@@ -1,19 +1,28 @@
 //! Tile coding in the manner of Sutton's `tiles3`: each of `n` tilings quantises the (pre-scaled)
-//! inputs into tiles, offset from the others; the active tile of each tiling is hashed into a
-//! fixed-size table. Hashing is a fixed function of the coordinates (no per-process seed), so the
-//! same inputs give the same indices on every run and in every saved policy.
+//! inputs into tiles, offset from the others. A tile is named by a 64-bit hash of its coordinates
+//! (tiling index included), and the value function keeps an exact index of the tiles it has
+//! trained (tiles3's index hash table, `IHT`), so a tile never trained has no weight. A table of
+//! hashes reduced modulo its size, the other tiles3 mode, would let untrained tiles read other
+//! tiles' weights; where a policy runs on observations it never saw (landmarks off, another world)
+//! most of its tiles are untrained, and those borrowed weights would decide. The hash is a fixed
+//! function of the coordinates (no per-process seed), so the same inputs give the same tiles on
+//! every run and in every saved policy; two different tiles share a hash with probability about
+//! 2^-64 per pair.
 //!
 //! It lives beside `geom` rather than in `learn`: the representations (`repr`) produce active
-//! tiles, and `learn` only sees their indices.
+//! tiles, and `learn` indexes them.
 
 /// How the tilings are displaced against each other.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Displacement {
-    /// tiles3's asymmetric offsets: tiling t shifts dimension k by t (2k + 1) / n of a tile
-    /// (displacement vector 1, 3, 5, ...; Sutton & Barto 2nd ed., Sec. 9.5.4).
+    /// The offsets of Sutton's tile-coding software (tiles.C, tiles3): tiling t shifts dimension k
+    /// by t (2k + 1) / n of a tile (displacement vector 1, 3, 5, ...; Sutton & Barto 2nd ed.,
+    /// Sec. 9.5.4).
     Asymmetric,
-    /// Every dimension shifted by t / n of a tile in tiling t: the paper's GRLPR (Sec. 4.3), where
-    /// tiling 0 puts every colour in the same tile.
+    /// Every dimension shifted by t / n of a tile in tiling t, so that all dimensions share their
+    /// tile boundaries (qnav's GRLPR before the offsets were a setting). A vector of one colour
+    /// then shares tiles with every vector whose colours all lie above a common threshold.
     Uniform,
 }
 
@@ -21,16 +30,17 @@ pub enum Displacement {
 #[derive(Debug, Clone, PartialEq)]
 pub struct TileCoder {
     tilings: usize,
-    size: usize,
     displacement: Displacement,
 }
 
+/// A tile: the hash of its coordinates (see [`hash_coords`]).
+pub type Tile = u64;
+
 impl TileCoder {
-    /// `tilings` tilings hashed into a table of `size` entries.
-    pub fn new(tilings: usize, size: usize, displacement: Displacement) -> Self {
+    /// `tilings` tilings displaced by `displacement`.
+    pub fn new(tilings: usize, displacement: Displacement) -> Self {
         Self {
             tilings: tilings.max(1),
-            size: size.max(1),
             displacement,
         }
     }
@@ -38,11 +48,6 @@ impl TileCoder {
     /// Number of tilings (active tiles per input).
     pub fn tilings(&self) -> usize {
         self.tilings
-    }
-
-    /// Size of the index table.
-    pub fn size(&self) -> usize {
-        self.size
     }
 
     /// The tile coordinates of every tiling, as tiles3 computes them before hashing:
@@ -77,11 +82,11 @@ impl TileCoder {
             .collect()
     }
 
-    /// The active tile of each tiling, hashed into `0..size`.
-    pub fn tiles(&self, floats: &[f64], wrap: &[i64], ints: &[i64]) -> Vec<u32> {
+    /// The active tile of each tiling, in tiling order.
+    pub fn tiles(&self, floats: &[f64], wrap: &[i64], ints: &[i64]) -> Vec<Tile> {
         self.coords(floats, wrap, ints)
             .iter()
-            .map(|c| (hash_coords(c) % self.size as u64) as u32)
+            .map(|c| hash_coords(c))
             .collect()
     }
 }
@@ -111,7 +116,7 @@ mod tests {
     /// tiling t: b = t, then b += 2t: coords [t, (5 + t) // 4, (2 + 3t) // 4].
     #[test]
     fn coords_match_tiles3() {
-        let tc = TileCoder::new(4, 1 << 16, Displacement::Asymmetric);
+        let tc = TileCoder::new(4, Displacement::Asymmetric);
         let c = tc.coords(&[1.3, 0.6], &[], &[7]);
         assert_eq!(
             c,
@@ -128,7 +133,7 @@ mod tests {
     /// tiling t: (-2 + t) // 4 = -1, -1, 0, 0.
     #[test]
     fn negative_inputs_floor() {
-        let tc = TileCoder::new(4, 1 << 16, Displacement::Asymmetric);
+        let tc = TileCoder::new(4, Displacement::Asymmetric);
         let c: Vec<i64> = tc.coords(&[-0.3], &[], &[]).iter().map(|v| v[1]).collect();
         assert_eq!(c, vec![-1, -1, 0, 0]);
     }
@@ -137,7 +142,7 @@ mod tests {
     /// t = 0: (7 + 0) // 2 = 3 -> 3 mod 4 = 3; t = 1: (7 + 1) // 2 = 4 -> 0 (wrapped).
     #[test]
     fn wrap_matches_tileswrap() {
-        let tc = TileCoder::new(2, 1 << 16, Displacement::Asymmetric);
+        let tc = TileCoder::new(2, Displacement::Asymmetric);
         let c: Vec<i64> = tc.coords(&[3.9], &[4], &[]).iter().map(|v| v[1]).collect();
         assert_eq!(c, vec![3, 0]);
     }
@@ -146,7 +151,7 @@ mod tests {
     /// tile floor(((i - 1) + t) / 4): tiling 0 has every colour in tile 0.
     #[test]
     fn uniform_displacement_for_grlpr() {
-        let tc = TileCoder::new(4, 1 << 16, Displacement::Uniform);
+        let tc = TileCoder::new(4, Displacement::Uniform);
         let per_colour: Vec<Vec<i64>> = (0..4)
             .map(|i| {
                 tc.coords(&[i as f64 / 4.0], &[], &[])
@@ -173,11 +178,14 @@ mod tests {
     }
 
     #[test]
-    fn tiles_are_in_range_and_deterministic() {
-        let tc = TileCoder::new(8, 1000, Displacement::Asymmetric);
+    fn tiles_are_the_hashes_of_their_coordinates_and_deterministic() {
+        let tc = TileCoder::new(8, Displacement::Asymmetric);
         let a = tc.tiles(&[0.3, 4.2, -1.0], &[0, 0, 8], &[2]);
         assert_eq!(a.len(), 8);
-        assert!(a.iter().all(|&i| i < 1000));
+        let coords = tc.coords(&[0.3, 4.2, -1.0], &[0, 0, 8], &[2]);
+        assert!(a.iter().zip(&coords).all(|(t, c)| *t == hash_coords(c)));
         assert_eq!(a, tc.tiles(&[0.3, 4.2, -1.0], &[0, 0, 8], &[2]));
+        let distinct: std::collections::BTreeSet<_> = a.iter().collect();
+        assert_eq!(distinct.len(), 8, "every tiling has its own tile");
     }
 }

@@ -315,3 +315,175 @@ fn an_action_spec_file_sets_the_basic_actions() {
     );
     assert!(String::from_utf8_lossy(&out.stderr).contains("turn_degrees"));
 }
+
+/// The best test's policy is kept beside the last one, and `--checkpoint-every` keeps the policy
+/// of every K-th episode: each file is the policy as it was at that test.
+#[test]
+fn best_policy_and_checkpoints_are_kept() {
+    let dir = setup();
+    let d = dir.path();
+    train(d, "r", "300", &["--checkpoint-every", "100"]);
+    let read = |p: &str| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(d.join(p)).unwrap()).unwrap()
+    };
+    for e in [100, 200, 300] {
+        let ck = read(&format!("r/checkpoints/policy-{e:07}.qnav"));
+        assert_eq!(ck["counters"]["episodes"], e);
+    }
+    assert!(!d.join("r/checkpoints/policy-0000050.qnav").exists());
+    // The best test: the most successes, then the fewest basic actions, the earliest among equals.
+    let curve = std::fs::read_to_string(d.join("r/curve.csv")).unwrap();
+    let rows: Vec<(u64, u64, f64)> = curve
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            (
+                f[0].parse().unwrap(),
+                f[3].parse().unwrap(),
+                f[8].parse().unwrap(),
+            )
+        })
+        .collect();
+    let mut best = rows[0];
+    for r in &rows[1..] {
+        if r.1 > best.1 || (r.1 == best.1 && r.2 < best.2) {
+            best = *r;
+        }
+    }
+    let s = read("r/summary.json");
+    assert_eq!(s["best_test"]["episode"], best.0, "{curve}");
+    assert_eq!(s["best_test"]["successes"], best.1);
+    let b = read("r/best-policy.qnav");
+    assert_eq!(b["counters"]["episodes"], best.0);
+    assert_eq!(b["format"], "qnav-policy");
+    ok(d, &["eval", "--policy", "r/best-policy.qnav"]);
+    // Checkpoints only at tests.
+    let out = qnav(
+        d,
+        &[
+            "train",
+            "--quiet",
+            "--world",
+            "tiny.toml",
+            "--episodes",
+            "100",
+            "--test-every",
+            "50",
+            "--checkpoint-every",
+            "70",
+            "--out",
+            "bad",
+        ],
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--checkpoint-every"));
+}
+
+/// With landmarks off, GRLPR's decisions rest on the tilings that group the unknown colour with
+/// trained colours. `qnav inspect` shows them: with N = 25 and uniform offsets the upper tilings
+/// (19..24 for the tiny world's six landmarks) join tiling 0; with Sutton's offsets, only tiling 0,
+/// the one that holds every colour in one tile. By default N comes from the world: 8 here.
+#[test]
+fn inspect_shows_which_tilings_decide_with_landmarks_off() {
+    let dir = setup();
+    let d = dir.path();
+    let trained = |offsets: &str| -> Vec<usize> {
+        let out = format!("g-{offsets}");
+        ok(
+            d,
+            &[
+                "train",
+                "--quiet",
+                "--world",
+                "tiny.toml",
+                "--repr",
+                "color-grlpr",
+                "--episodes",
+                "200",
+                "--test-every",
+                "100",
+                "--grlpr-offsets",
+                offsets,
+                "--grlpr-colors",
+                "25",
+                "--out",
+                &out,
+            ],
+        );
+        let policy = format!("{out}/policy.qnav");
+        let v: serde_json::Value = serde_json::from_str(&ok(
+            d,
+            &[
+                "inspect",
+                "--policy",
+                &policy,
+                "--landmarks",
+                "off",
+                "--no-goal",
+                "--max-actions",
+                "300",
+                "--json",
+            ],
+        ))
+        .unwrap();
+        assert_eq!(v["runs"], 2);
+        assert!(v["decisions"].as_u64().unwrap() > 0);
+        v["tilings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|t| t["trained"].as_f64().unwrap() > 0.0)
+            .map(|t| t["tiling"].as_u64().unwrap() as usize)
+            .collect()
+    };
+    let uniform = trained("uniform");
+    assert!(uniform.contains(&0), "{uniform:?}");
+    assert!(uniform.iter().all(|t| *t == 0 || *t >= 19), "{uniform:?}");
+    assert!(uniform.iter().any(|t| *t >= 19), "{uniform:?}");
+    assert_eq!(trained("asymmetric"), vec![0]);
+    let config = |run: &str| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(d.join(run).join("config.json")).unwrap())
+            .unwrap()
+    };
+    assert_eq!(config("g-uniform")["spec"]["repr"]["grlpr_colors"], 25);
+    ok(
+        d,
+        &[
+            "train",
+            "--quiet",
+            "--world",
+            "tiny.toml",
+            "--repr",
+            "color-grlpr",
+            "--episodes",
+            "10",
+            "--out",
+            "auto",
+        ],
+    );
+    assert_eq!(
+        config("auto")["spec"]["repr"]["grlpr_colors"],
+        8,
+        "none, six landmark colours and the unknown colour"
+    );
+    // A tabular policy reports the observations it never saw.
+    train(d, "r", "50", &[]);
+    let v: serde_json::Value = serde_json::from_str(&ok(
+        d,
+        &[
+            "inspect",
+            "--policy",
+            "r/policy.qnav",
+            "--landmarks",
+            "off",
+            "--no-goal",
+            "--max-actions",
+            "100",
+            "--json",
+        ],
+    ))
+    .unwrap();
+    assert_eq!(v["unseen"], 1.0, "every landmark-off key is new to it: {v}");
+    assert_eq!(v["tilings"].as_array().unwrap().len(), 0);
+}

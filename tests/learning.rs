@@ -23,6 +23,7 @@ fn chain_mdp_converges_to_the_optimal_values() {
         lambda: 0.8,
         epsilon: 0.3,
         trace_min: 1e-6,
+        ..QLambdaParams::default()
     };
     let g = params.gamma;
     let mut v = ValueFunction::tabular(3);
@@ -133,7 +134,8 @@ fn traces_decay_after_greedy_actions_and_are_cut_after_exploration() {
 #[test]
 fn tile_coded_updates_move_q_by_alpha_delta() {
     let mut v = ValueFunction::tile_coded(3, 1024, 8);
-    let f = Features((0..8).map(|i| i * 17).collect());
+    let f = v.features(&Encoded::Tiles((0..8).map(|i| i * 17).collect()));
+    assert_eq!(f.0.len(), 8);
     let mut ql = QLambda::new(QLambdaParams {
         alpha: 0.2,
         ..QLambdaParams::default()
@@ -154,11 +156,45 @@ fn value_functions_round_trip_through_json() {
     let back: ValueFunction = serde_json::from_str(&serde_json::to_string(&v).unwrap()).unwrap();
     assert_eq!(v, back);
     let mut t = ValueFunction::tile_coded(3, 64, 4);
-    t.add(5, -0.5);
+    let f = t.features(&Encoded::Tiles(vec![u64::MAX, 3, 1 << 40, 9]));
+    t.add(t.weight_index(f.0[2], 1), -0.5);
     let back: ValueFunction = serde_json::from_str(&serde_json::to_string(&t).unwrap()).unwrap();
     assert_eq!(t, back);
+    assert_eq!(
+        back.q(&f, 1),
+        -0.5,
+        "64-bit tile names survive JSON exactly"
+    );
     let bad = r#"{"kind":"tabular","actions":3,"keys":[[1]],"q":[[0.0,0.0]]}"#;
     assert!(serde_json::from_str::<ValueFunction>(bad).is_err());
+}
+
+/// A tile that was never trained has no weight, however many others were: its values are exactly
+/// 0 (a hashed table would lend it another tile's). The index refuses tiles beyond its capacity and
+/// says so; a policy file with the old hashed table is refused by name.
+#[test]
+fn untrained_tiles_are_exactly_zero_and_capacity_is_enforced() {
+    let mut v = ValueFunction::tile_coded(3, 1000, 1);
+    for t in 0..1000u64 {
+        let f = v.features(&Encoded::Tiles(vec![t.wrapping_mul(0x9e37_79b9_7f4a_7c15)]));
+        v.add(v.weight_index(f.0[0], 0), 1.0);
+    }
+    assert_eq!(v.states(), 1000);
+    assert!(!v.overflowed());
+    let unseen = Encoded::Tiles(vec![12345]);
+    assert!(v.features_readonly(&unseen).0.is_empty());
+    assert_eq!(v.q_all(&v.features_readonly(&unseen)), vec![0.0; 3]);
+    assert!(v.features(&unseen).0.is_empty(), "the index is full");
+    assert!(v.overflowed());
+    let legacy =
+        r#"{"kind":"tile-coded","actions":3,"table_size":16,"tilings":2,"weights":[[4,0.5]]}"#;
+    let err = serde_json::from_str::<ValueFunction>(legacy)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("older qnav") && err.contains("train the policy again"),
+        "{err}"
+    );
 }
 
 #[test]

@@ -54,7 +54,7 @@ fn key(e: &Encoded) -> Vec<u32> {
     }
 }
 
-fn tiles(e: &Encoded) -> Vec<u32> {
+fn tiles(e: &Encoded) -> Vec<u64> {
     match e {
         Encoded::Tiles(t) => t.clone(),
         Encoded::Key(_) => panic!("expected tiles"),
@@ -131,7 +131,7 @@ fn grlpr_shares_tiling_zero_across_landmarks_but_never_across_rlpr() {
         "tiling 0 holds every colour in one tile: same RLPR, same tile"
     );
     assert_ne!(ta, tb, "different landmarks are still told apart");
-    let sa: BTreeSet<u32> = ta.iter().copied().collect();
+    let sa: BTreeSet<u64> = ta.iter().copied().collect();
     assert!(
         tc.iter().all(|t| !sa.contains(t)),
         "a different RLPR part shares no tile"
@@ -153,7 +153,7 @@ fn coordinates_tile_nearby_poses_together_and_wrap_heading() {
                 .encoded,
         )
     };
-    let shared = |a: &[u32], b: &[u32]| a.iter().zip(b).filter(|(x, y)| x == y).count();
+    let shared = |a: &[u64], b: &[u64]| a.iter().zip(b).filter(|(x, y)| x == y).count();
     let base = t(3.0, 0.6, 0.0);
     assert_eq!(base.len(), 8);
     assert!(
@@ -234,4 +234,63 @@ fn a_long_random_drive_in_the_office() {
         "200000 random actions in office: {rlpr} RLPR values, {keys} color-RLPR keys, {pairs} state-action pairs"
     );
     assert!(rlpr <= 2048);
+}
+
+/// The tilings in which the landmarks-off vector (every reading the unknown colour, N - 1) lands
+/// in a tile that a vector of known colours can also occupy, for a world with `landmarks`
+/// landmarks (colours 0 = none and 1..=landmarks). A tile is shared only if every dimension is.
+fn tilings_shared_with_unknown(offsets: qnav::tiles::Displacement, landmarks: usize) -> Vec<usize> {
+    let n = 25;
+    let tc = qnav::tiles::TileCoder::new(n, offsets);
+    let scale = |c: usize| vec![c as f64 / n as f64; 7];
+    let unknown = tc.coords(&scale(n - 1), &[], &[]);
+    let known: Vec<Vec<Vec<i64>>> = (0..=landmarks)
+        .map(|c| tc.coords(&scale(c), &[], &[]))
+        .collect();
+    (0..n)
+        .filter(|&t| (1..=7).all(|k| known.iter().any(|coords| coords[t][k] == unknown[t][k])))
+        .collect()
+}
+
+/// Worked out by hand (Sec. 4.3's colour scale (i - 1) / N with N = 25, tile size 1): with uniform
+/// offsets tiling t splits every colour at 25 - t, so the all-unknown vector joins every known
+/// vector whose colours all lie at or above that split, in the twelve tilings 13..24 of a world
+/// with 12 landmarks (`corridors`): a coherent, often visited part of the training world. With
+/// Sutton's offsets (colour k split at 25 - (t (2k + 1) mod 25)) the seven splits differ, and only
+/// tiling 0 (all colours in one tile) and tiling 13 (splits 12, 11, ..., 6: every ray on a
+/// high-numbered wall at once) can be shared.
+#[test]
+fn with_sutton_offsets_the_unknown_colour_shares_almost_only_tiling_zero() {
+    use qnav::tiles::Displacement;
+    assert_eq!(
+        tilings_shared_with_unknown(Displacement::Uniform, 12),
+        [vec![0], (13..25).collect()].concat()
+    );
+    assert_eq!(
+        tilings_shared_with_unknown(Displacement::Asymmetric, 12),
+        vec![0, 13]
+    );
+    // The default encodes with Sutton's offsets.
+    assert_eq!(
+        ReprConfig::new(ReprKind::ColorGrlpr).grlpr_offsets,
+        Displacement::Asymmetric
+    );
+}
+
+/// Policy files written before the offsets and the tie rule were settings keep what they were
+/// trained with: uniform offsets, the lowest index among ties.
+#[test]
+fn settings_missing_from_old_files_keep_their_old_meaning() {
+    let mut repr = serde_json::to_value(ReprConfig::new(ReprKind::ColorGrlpr)).unwrap();
+    repr.as_object_mut().unwrap().remove("grlpr_offsets");
+    let repr: ReprConfig = serde_json::from_value(repr).unwrap();
+    assert_eq!(repr.grlpr_offsets, qnav::tiles::Displacement::Uniform);
+    let params: qnav::learn::QLambdaParams =
+        serde_json::from_str(r#"{"alpha": 0.2, "gamma": 0.98, "lambda": 0.9, "epsilon": 0.15}"#)
+            .unwrap();
+    assert_eq!(params.ties, qnav::learn::policy::TieBreak::Lowest);
+    assert_eq!(
+        qnav::learn::QLambdaParams::default().ties,
+        qnav::learn::policy::TieBreak::Random
+    );
 }

@@ -9,13 +9,10 @@ use crate::record::{RecordingSetup, RunKind};
 use clap::Args;
 use std::path::PathBuf;
 
-/// Arguments of `qnav eval`.
+/// A saved policy and where and how to run it: shared by `qnav eval` and `qnav inspect`.
 #[derive(Debug, Args)]
-#[command(
-    after_help = "Example: qnav eval --policy runs/grlpr/policy.qnav --world corridors --landmarks off --no-goal --svg runs.svg --mcap runs.mcap"
-)]
-pub struct EvalArgs {
-    /// The policy file (policy.qnav of a training run).
+pub struct PolicyRunArgs {
+    /// The policy file (policy.qnav or best-policy.qnav of a training run).
     #[arg(long)]
     pub policy: PathBuf,
     /// World file or bundled name (default: the one it was trained in).
@@ -39,6 +36,42 @@ pub struct EvalArgs {
     /// Seed for the runs' noise.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+}
+
+impl PolicyRunArgs {
+    /// The policy, the world's name and the evaluation's configuration.
+    pub fn load(&self) -> Result<(PolicyFile, String, EvalConfig)> {
+        let policy = PolicyFile::load(&self.policy)?;
+        let world_name = self.world.clone().unwrap_or_else(|| policy.world.clone());
+        if self.max_actions == Some(0) {
+            return Err(crate::Error::usage(
+                "--max-actions",
+                "0; expected at least 1",
+            ));
+        }
+        let config = EvalConfig {
+            world: crate::bundled::world(&world_name)?,
+            robot: self.robot.clone().unwrap_or_else(|| policy.robot.clone()),
+            backend: self.physics.backend.into(),
+            dynamics: self.physics.profile()?,
+            landmarks: super::train::parse_on_off("--landmarks", &self.landmarks)?,
+            goal: !self.no_goal,
+            max_basic_actions: self.max_actions,
+            seed: self.seed,
+        };
+        Ok((policy, world_name, config))
+    }
+}
+
+/// Arguments of `qnav eval`.
+#[derive(Debug, Args)]
+#[command(
+    after_help = "Example: qnav eval --policy runs/grlpr/policy.qnav --world corridors --landmarks off --no-goal --svg runs.svg --mcap runs.mcap"
+)]
+pub struct EvalArgs {
+    /// The policy and where to run it.
+    #[command(flatten)]
+    pub run: PolicyRunArgs,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
@@ -52,25 +85,8 @@ pub struct EvalArgs {
 
 /// Runs `qnav eval`.
 pub fn run(a: EvalArgs) -> Result<()> {
-    let policy = PolicyFile::load(&a.policy)?;
-    let world_name = a.world.clone().unwrap_or_else(|| policy.world.clone());
-    let world = crate::bundled::world(&world_name)?;
-    let config = EvalConfig {
-        world: world.clone(),
-        robot: a.robot.clone().unwrap_or_else(|| policy.robot.clone()),
-        backend: a.physics.backend.into(),
-        dynamics: a.physics.profile()?,
-        landmarks: super::train::parse_on_off("--landmarks", &a.landmarks)?,
-        goal: !a.no_goal,
-        max_basic_actions: a.max_actions,
-        seed: a.seed,
-    };
-    if a.max_actions == Some(0) {
-        return Err(crate::Error::usage(
-            "--max-actions",
-            "0; expected at least 1",
-        ));
-    }
+    let (policy, _, config) = a.run.load()?;
+    let world = config.world.clone();
     let mut evaluation = Evaluation::new(&policy, &config)?;
     let mut recorder = a.record.recorder(|| {
         Ok(RecordingSetup::for_env(
@@ -101,7 +117,7 @@ pub fn run(a: EvalArgs) -> Result<()> {
             })
             .collect();
         let v = serde_json::json!({
-            "policy": a.policy.display().to_string(),
+            "policy": a.run.policy.display().to_string(),
             "repr": policy.spec.repr.kind.name(),
             "world": world.name,
             "landmarks": config.landmarks,
@@ -127,7 +143,7 @@ pub fn run(a: EvalArgs) -> Result<()> {
         }
         println!(
             "{} ({}) in {}: {}/{} reached the goal, {} collisions, {} truncated; mean {:.1} qualitative / {:.1} basic actions",
-            a.policy.display(),
+            a.run.policy.display(),
             policy.spec.repr.kind.name(),
             world.name,
             t.successes,

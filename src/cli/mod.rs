@@ -3,6 +3,7 @@
 
 mod bench;
 mod eval;
+mod inspect;
 pub(crate) mod observe;
 mod plot;
 mod robot;
@@ -40,6 +41,8 @@ pub enum Command {
     Train(train::TrainArgs),
     /// Run a saved policy greedily from every start of a world.
     Eval(eval::EvalArgs),
+    /// What a policy's decisions are made of: unseen observations, and each tiling's share.
+    Inspect(inspect::InspectArgs),
     /// Draw learning curves of runs.
     Plot(plot::PlotArgs),
     /// Measure simulation steps per second per backend, side by side.
@@ -55,6 +58,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Observe(a) => observe::run(a),
         Command::Train(a) => train::run(a).map(|_| ()),
         Command::Eval(a) => eval::run(a),
+        Command::Inspect(a) => inspect::run(a),
         Command::Plot(a) => plot::run(a),
         Command::Bench(a) => bench::run(a),
     }

@@ -64,6 +64,21 @@ pub struct TrainArgs {
     /// Where RLPR's segments come from.
     #[arg(long, value_enum, default_value_t = super::observe::SegmentsArg::Lidar)]
     pub segments: super::observe::SegmentsArg,
+    /// Depth of the near regions R9..R13 beyond the robot's box, robot sizes d (the paper: "a
+    /// property of the agent [that] depends on its size and system dynamics").
+    #[arg(long, default_value_t = 1.0)]
+    pub near_depth: f64,
+    /// GRLPR: the number N of colours expected; the colour scale is i / N and there are N tilings
+    /// (Sec. 4.3). Default: the training world's none, landmark colours and the unknown colour
+    /// (24 for office, 14 for corridors; the paper used 25).
+    #[arg(long)]
+    pub grlpr_colors: Option<usize>,
+    /// GRLPR: how its colour tilings are displaced against each other.
+    #[arg(long, value_enum, default_value_t = OffsetsArg::Asymmetric)]
+    pub grlpr_offsets: OffsetsArg,
+    /// How ties between equal action values are broken, in training and in greedy tests.
+    #[arg(long, value_enum, default_value_t = TiesArg::Random)]
+    pub ties: TiesArg,
     /// Step size alpha.
     #[arg(long, default_value_t = 0.2)]
     pub alpha: f64,
@@ -86,6 +101,10 @@ pub struct TrainArgs {
     /// Basic actions per qualitative action at most.
     #[arg(long, default_value_t = 50)]
     pub max_repeats: usize,
+    /// Keep the policy after every K episodes in OUT/checkpoints/policy-EEEEEEE.qnav (K a
+    /// multiple of --test-every).
+    #[arg(long, value_name = "K")]
+    pub checkpoint_every: Option<u64>,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -96,6 +115,42 @@ pub struct TrainArgs {
     /// office_color-grlpr_seed3) and NNNNNN the episode. Created if missing.
     #[arg(long, value_name = "DIR", requires = "record_every")]
     pub mcap_dir: Option<PathBuf>,
+}
+
+/// Tile offsets on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum OffsetsArg {
+    /// Tiling t shifts colour k by t (2k + 1) / N of a tile: Sutton's tile-coding software.
+    Asymmetric,
+    /// Tiling t shifts every colour by t / N of a tile.
+    Uniform,
+}
+
+impl From<OffsetsArg> for crate::tiles::Displacement {
+    fn from(o: OffsetsArg) -> Self {
+        match o {
+            OffsetsArg::Asymmetric => crate::tiles::Displacement::Asymmetric,
+            OffsetsArg::Uniform => crate::tiles::Displacement::Uniform,
+        }
+    }
+}
+
+/// Tie-breaking on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum TiesArg {
+    /// Uniformly at random among the best actions (seeded).
+    Random,
+    /// The lowest action index (forward first).
+    Lowest,
+}
+
+impl From<TiesArg> for crate::learn::policy::TieBreak {
+    fn from(t: TiesArg) -> Self {
+        match t {
+            TiesArg::Random => crate::learn::policy::TieBreak::Random,
+            TiesArg::Lowest => crate::learn::policy::TieBreak::Lowest,
+        }
+    }
 }
 
 /// Records every K-th training episode to its own file.
@@ -183,6 +238,12 @@ impl TrainArgs {
         let mut repr = ReprConfig::new(kind);
         repr.landmarks = parse_on_off("--landmarks", &self.landmarks)?;
         repr.segments = self.segments.into();
+        repr.grlpr_offsets = self.grlpr_offsets.into();
+        repr.near_depth_d = self.near_depth;
+        repr.grlpr_colors = match self.grlpr_colors {
+            Some(n) => n,
+            None => crate::repr::colors_expected(&crate::bundled::world(&self.world)?),
+        };
         if self.max_actions == 0 || self.max_repeats == 0 {
             return Err(Error::usage(
                 "--max-actions/--max-repeats",
@@ -194,6 +255,7 @@ impl TrainArgs {
             gamma: self.gamma,
             lambda: self.lambda,
             epsilon: self.epsilon,
+            ties: self.ties.into(),
             ..QLambdaParams::default()
         };
         params.validate()?;
@@ -217,6 +279,7 @@ impl TrainArgs {
             test_every: self.test_every,
             seed,
             random_starts: self.random_starts,
+            checkpoint_every: self.checkpoint_every,
         })
     }
 }

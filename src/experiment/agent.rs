@@ -4,7 +4,6 @@
 use crate::env::{EpisodeObserver, NavEnv, Outcome, episode_seed, lend};
 use crate::error::Result;
 use crate::geom::Pose2;
-use crate::learn::policy::greedy;
 use crate::learn::{QLambda, QLambdaParams, ValueFunction};
 use crate::repr::ReprKind;
 use crate::rng::{Stream, stream};
@@ -113,7 +112,7 @@ pub fn run_episode_observed(
     let mut a = if learn {
         agent.learner.choose(&agent.value, &s, &mut rng).0
     } else {
-        greedy(&agent.value.q_all(&s))
+        agent.learner.greedy(&agent.value, &s, &mut rng)
     };
     let mut result = EpisodeResult {
         outcome: Outcome::Running,
@@ -138,7 +137,7 @@ pub fn run_episode_observed(
                 return Ok(result);
             }
             s = agent.value.features_readonly(&enc.encoded);
-            a = greedy(&agent.value.q_all(&s));
+            a = agent.learner.greedy(&agent.value, &s, &mut rng);
             continue;
         }
         agent.visit(&s, a);

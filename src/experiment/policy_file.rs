@@ -35,6 +35,34 @@ pub struct TrainCounters {
     pub first_full_success: Option<u64>,
     /// Episode since which every test has been fully successful.
     pub full_success_since: Option<u64>,
+    /// The best test so far (the policy kept as `best-policy.qnav`).
+    #[serde(default)]
+    pub best: Option<BestTest>,
+}
+
+/// The best greedy test of a run: the most successes, then the fewest basic actions per run (the
+/// paper's "strategy that took the least number of steps to the goal", Sec. 5.2); the earliest
+/// among equals.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BestTest {
+    /// Training episodes done at the test.
+    pub episode: u64,
+    /// Runs that reached the goal.
+    pub successes: usize,
+    /// Runs (starts).
+    pub runs: usize,
+    /// Mean basic actions per run.
+    pub mean_basic_actions: f64,
+}
+
+impl BestTest {
+    /// Whether `self` is strictly better than `other`.
+    pub fn beats(&self, other: &BestTest) -> bool {
+        self.successes > other.successes
+            || (self.successes == other.successes
+                && self.mean_basic_actions < other.mean_basic_actions)
+    }
 }
 
 /// A policy as stored.

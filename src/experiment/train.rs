@@ -7,10 +7,15 @@
 //! - `config.json`: the run's configuration;
 //! - `curve.csv`: one row per test;
 //! - `summary.json`: the figures so far;
-//! - `policy.qnav`: the policy at the last test (see [`super::policy_file`]).
+//! - `policy.qnav`: the policy at the last test (see [`super::policy_file`]);
+//! - `best-policy.qnav`: the policy at the best test so far: the most successes, then the fewest
+//!   basic actions per run (the paper evaluates "the strategy that took the least number of steps
+//!   to the goal in the training environment", Sec. 5.2);
+//! - `checkpoints/policy-EEEEEEE.qnav` with `checkpoint_every`: the policy after every K-th
+//!   episode, to study how what is learnt changes with training time.
 
 use super::agent::{Agent, EpisodeResult, run_episode_observed, test_all};
-use super::policy_file::{FORMAT, PolicyFile, TrainCounters, VERSION};
+use super::policy_file::{BestTest, FORMAT, PolicyFile, TrainCounters, VERSION};
 use super::setup::{AgentSpec, build_env};
 use crate::env::{EpisodeObserver, NavEnv, Outcome};
 use crate::error::{Error, Result};
@@ -49,6 +54,10 @@ pub struct TrainConfig {
     pub seed: u64,
     /// Start training episodes from random free poses instead of the world's starts.
     pub random_starts: bool,
+    /// Keep the policy after every this many episodes in `checkpoints/` (a multiple of
+    /// `test_every`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub checkpoint_every: Option<u64>,
 }
 
 /// The header of `curve.csv`.
@@ -91,6 +100,8 @@ pub struct Summary {
     pub first_full_success: Option<u64>,
     /// Episode since which every test has been fully successful.
     pub full_success_since: Option<u64>,
+    /// The best test (its policy is `best-policy.qnav`).
+    pub best_test: Option<BestTest>,
 }
 
 /// Progress reported after each episode.
@@ -120,6 +131,15 @@ pub fn run_name(config: &TrainConfig) -> String {
         config.spec.repr.kind.name(),
         config.seed
     )
+}
+
+/// The file name of a run's best policy.
+pub const BEST_POLICY: &str = "best-policy.qnav";
+
+/// Where the checkpoint after `episodes` episodes of the run in `dir` is kept.
+pub fn checkpoint_path(dir: &Path, episodes: u64) -> std::path::PathBuf {
+    dir.join("checkpoints")
+        .join(format!("policy-{episodes:07}.qnav"))
 }
 
 /// An observer whose output is completed when its episode is over (a recording file).
@@ -162,6 +182,17 @@ pub fn train_recorded(
     config.params.validate()?;
     if config.test_every == 0 {
         return Err(Error::usage("--test-every", "0; expected at least 1"));
+    }
+    if let Some(k) = config.checkpoint_every
+        && (k == 0 || !k.is_multiple_of(config.test_every))
+    {
+        return Err(Error::usage(
+            "--checkpoint-every",
+            format!(
+                "{k}; expected a positive multiple of --test-every ({})",
+                config.test_every
+            ),
+        ));
     }
     let world = crate::bundled::world(&config.world)?;
     let robot = crate::bundled::robot(&config.robot)?;
@@ -261,6 +292,17 @@ pub fn train_recorded(
         if let Some(o) = observer {
             o.close()?;
         }
+        if agent.value.overflowed() {
+            return Err(Error::invalid(
+                dir,
+                "spec.repr.table_size",
+                format!(
+                    "the value function holds its capacity of {} tiles and cannot learn more \
+                     (episode {episode}); train with a larger table_size",
+                    config.spec.repr.table_size
+                ),
+            ));
+        }
         counters.episodes += 1;
         counters.train_collisions += u64::from(r.outcome == Outcome::Collision);
         counters.train_successes += u64::from(r.outcome == Outcome::Goal);
@@ -277,8 +319,18 @@ pub fn train_recorded(
             } else {
                 counters.full_success_since = None;
             }
+            let this = BestTest {
+                episode: counters.episodes,
+                successes: test.successes,
+                runs: test.runs,
+                mean_basic_actions: test.mean_basic_actions,
+            };
+            let improved = counters.best.is_none_or(|b| this.beats(&b));
+            if improved {
+                counters.best = Some(this);
+            }
             counters.wall_time_s = wall_before + session_start.elapsed().as_secs_f64();
-            PolicyFile {
+            let file = PolicyFile {
                 format: FORMAT.into(),
                 version: VERSION,
                 world: config.world.clone(),
@@ -288,8 +340,21 @@ pub fn train_recorded(
                 params: config.params.clone(),
                 counters: counters.clone(),
                 value: agent.value.clone(),
+            };
+            // The best policy and any checkpoint before `policy.qnav`: a run killed in between
+            // resumes from the previous test and writes them again, identically.
+            if improved {
+                file.save(&dir.join(BEST_POLICY))?;
             }
-            .save(&policy_path)?;
+            if config
+                .checkpoint_every
+                .is_some_and(|k| counters.episodes.is_multiple_of(k))
+            {
+                let ck = dir.join("checkpoints");
+                std::fs::create_dir_all(&ck).map_err(|e| Error::io(&ck, e))?;
+                file.save(&checkpoint_path(dir, counters.episodes))?;
+            }
+            file.save(&policy_path)?;
             append_line(
                 &curve_path,
                 &format!(
@@ -375,6 +440,7 @@ fn make_summary(
         state_action_pairs: pairs,
         first_full_success: c.first_full_success,
         full_success_since: c.full_success_since,
+        best_test: c.best,
     }
 }
 

@@ -15,7 +15,7 @@
 //! Traces are sparse: only the non-zero ones are kept, and those that decay below `trace_min` are
 //! dropped, so an update costs what the episode touched, not the size of the table.
 
-use super::policy::{epsilon_greedy, greedy};
+use super::policy::{TieBreak, epsilon_greedy, greedy};
 use super::value::{Features, ValueFunction};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
@@ -35,6 +35,10 @@ pub struct QLambdaParams {
     pub epsilon: f64,
     /// Traces below this are dropped.
     pub trace_min: f64,
+    /// How ties between equal action values are broken, in training and in greedy runs. Policy
+    /// files without the field break them by the lowest index, as qnav did before.
+    #[serde(default = "TieBreak::legacy")]
+    pub ties: TieBreak,
 }
 
 impl Default for QLambdaParams {
@@ -45,6 +49,7 @@ impl Default for QLambdaParams {
             lambda: 0.9,
             epsilon: 0.15,
             trace_min: 1e-4,
+            ties: TieBreak::Random,
         }
     }
 }
@@ -105,6 +110,11 @@ impl QLambda {
         self.traces.len()
     }
 
+    /// The greedy action in `s`, ties broken by the learner's rule (a test run's choice).
+    pub fn greedy<R: Rng + ?Sized>(&self, v: &ValueFunction, s: &Features, rng: &mut R) -> usize {
+        super::policy::greedy_by(&v.q_all(s), self.params.ties, rng)
+    }
+
     /// Chooses an action epsilon-greedily; returns it and whether it is greedy (ties count).
     pub fn choose<R: Rng + ?Sized>(
         &self,
@@ -113,7 +123,7 @@ impl QLambda {
         rng: &mut R,
     ) -> (usize, bool) {
         let q = v.q_all(s);
-        let a = epsilon_greedy(&q, self.params.epsilon, rng);
+        let a = epsilon_greedy(&q, self.params.epsilon, self.params.ties, rng);
         (a, q[a] == q[greedy(&q)])
     }
 

@@ -1,17 +1,40 @@
 //! Action values as sums of weights over active features: Q(s, a) = sum over i in F(s) of
-//! w[i][a]. A tabular value function has one feature per distinct state (assigned in order of first
-//! appearance); a tile-coded one has one per tiling, hashed into a fixed table. Both share the
-//! update, so Watkins Q(lambda) is written once.
+//! w[i][a]. A tabular value function has one feature per distinct state, a tile-coded one one per
+//! distinct tile; both number their features in order of first appearance (tiles3's index hash
+//! table), so a state or tile never trained has no feature and its values are exactly 0. Both
+//! share the update, so Watkins Q(lambda) is written once.
 
 use crate::repr::{Encoded, ObsKey};
+use crate::tiles::Tile;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+
+/// Tiles are already well-mixed 64-bit hashes: the index uses them as they are.
+#[derive(Debug, Clone, Copy, Default)]
+struct TileHasher(u64);
+
+impl Hasher for TileHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for b in bytes {
+            self.0 = self.0.rotate_left(8) ^ u64::from(*b);
+        }
+    }
+    fn write_u64(&mut self, v: u64) {
+        self.0 = v;
+    }
+}
+
+type TileIndex = HashMap<Tile, u32, BuildHasherDefault<TileHasher>>;
 
 /// The active features of a state: indices into the weight table, each with weight 1.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
 pub struct Features(pub Vec<u32>);
 
-/// Tabular (hash map from observation to a state index) or tile-coded (fixed table) action values.
+/// Tabular (observation -> feature) or tile-coded (tile -> feature) action values.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(into = "ValueFile", try_from = "ValueFile")]
 pub struct ValueFunction {
@@ -21,10 +44,42 @@ pub struct ValueFunction {
     weights: Vec<f64>,
 }
 
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 enum Storage {
-    Tabular { index: HashMap<ObsKey, u32> },
-    TileCoded { table_size: usize, tilings: usize },
+    Tabular {
+        index: HashMap<ObsKey, u32>,
+    },
+    TileCoded {
+        index: TileIndex,
+        tilings: usize,
+        /// The most tiles it may hold.
+        capacity: usize,
+        /// A tile was refused because the index was full.
+        overflowed: bool,
+    },
+}
+
+impl PartialEq for Storage {
+    fn eq(&self, other: &Self) -> bool {
+        match (self, other) {
+            (Storage::Tabular { index: a }, Storage::Tabular { index: b }) => a == b,
+            (
+                Storage::TileCoded {
+                    index: a,
+                    tilings: ta,
+                    capacity: ca,
+                    ..
+                },
+                Storage::TileCoded {
+                    index: b,
+                    tilings: tb,
+                    capacity: cb,
+                    ..
+                },
+            ) => a == b && ta == tb && ca == cb,
+            _ => false,
+        }
+    }
 }
 
 impl ValueFunction {
@@ -39,15 +94,37 @@ impl ValueFunction {
         }
     }
 
-    /// A zeroed weight table for `tilings` active tiles out of `table_size`.
-    pub fn tile_coded(actions: usize, table_size: usize, tilings: usize) -> Self {
+    /// An empty tile index for `tilings` active tiles per state, holding at most `capacity` tiles.
+    pub fn tile_coded(actions: usize, capacity: usize, tilings: usize) -> Self {
         Self {
             actions,
             kind: Storage::TileCoded {
-                table_size,
+                index: TileIndex::default(),
                 tilings,
+                capacity,
+                overflowed: false,
             },
-            weights: vec![0.0; table_size * actions],
+            weights: Vec::new(),
+        }
+    }
+
+    /// Whether a tile had to be refused because the index held `capacity` tiles already: the
+    /// learner could not learn it (training reports this as an error).
+    pub fn overflowed(&self) -> bool {
+        matches!(
+            self.kind,
+            Storage::TileCoded {
+                overflowed: true,
+                ..
+            }
+        )
+    }
+
+    /// The most tiles a tile-coded function may hold (none for tabular ones).
+    pub fn capacity(&self) -> Option<usize> {
+        match &self.kind {
+            Storage::Tabular { .. } => None,
+            Storage::TileCoded { capacity, .. } => Some(*capacity),
         }
     }
 
@@ -70,15 +147,11 @@ impl ValueFunction {
         }
     }
 
-    /// Distinct states seen (tabular) or weights that are non-zero for some action (tile-coded).
+    /// Distinct states (tabular) or tiles (tile-coded) trained.
     pub fn states(&self) -> usize {
         match &self.kind {
             Storage::Tabular { index } => index.len(),
-            Storage::TileCoded { .. } => self
-                .weights
-                .chunks(self.actions)
-                .filter(|w| w.iter().any(|x| *x != 0.0))
-                .count(),
+            Storage::TileCoded { index, .. } => index.len(),
         }
     }
 
@@ -93,7 +166,30 @@ impl ValueFunction {
                 }
                 Features(vec![i])
             }
-            (Storage::TileCoded { .. }, Encoded::Tiles(t)) => Features(t.clone()),
+            (
+                Storage::TileCoded {
+                    index,
+                    capacity,
+                    overflowed,
+                    ..
+                },
+                Encoded::Tiles(tiles),
+            ) => {
+                let mut f = Vec::with_capacity(tiles.len());
+                for tile in tiles {
+                    if let Some(i) = index.get(tile) {
+                        f.push(*i);
+                    } else if index.len() < *capacity {
+                        let i = index.len() as u32;
+                        index.insert(*tile, i);
+                        self.weights.extend(std::iter::repeat_n(0.0, self.actions));
+                        f.push(i);
+                    } else {
+                        *overflowed = true;
+                    }
+                }
+                Features(f)
+            }
             // A representation and a value function that do not match is a programming error
             // caught by construction (`Agent::new`); an unseen state has no features.
             _ => Features(Vec::new()),
@@ -106,7 +202,9 @@ impl ValueFunction {
             (Storage::Tabular { index }, Encoded::Key(k)) => {
                 Features(index.get(k).map(|i| vec![*i]).unwrap_or_default())
             }
-            (Storage::TileCoded { .. }, Encoded::Tiles(t)) => Features(t.clone()),
+            (Storage::TileCoded { index, .. }, Encoded::Tiles(tiles)) => {
+                Features(tiles.iter().filter_map(|t| index.get(t).copied()).collect())
+            }
             _ => Features(Vec::new()),
         }
     }
@@ -123,7 +221,9 @@ impl ValueFunction {
                         .map(|k| k.0.capacity() * std::mem::size_of::<u32>())
                         .sum::<usize>()
             }
-            Storage::TileCoded { .. } => 0,
+            Storage::TileCoded { index, .. } => {
+                index.capacity() * (std::mem::size_of::<(Tile, u32)>() + 1)
+            }
         };
         weights + index
     }
@@ -171,7 +271,20 @@ impl ValueFunction {
                 }
                 index.len()
             }
-            Storage::TileCoded { table_size, .. } => *table_size,
+            Storage::TileCoded {
+                index, capacity, ..
+            } => {
+                if index.values().any(|i| *i as usize >= index.len()) {
+                    return Err("a tile index is out of range".into());
+                }
+                if index.len() > *capacity {
+                    return Err(format!(
+                        "{} tiles, more than its capacity of {capacity}",
+                        index.len()
+                    ));
+                }
+                index.len()
+            }
         };
         if self.weights.len() != features * self.actions {
             return Err(format!(
@@ -187,8 +300,8 @@ impl ValueFunction {
     }
 }
 
-/// A value function as stored in a policy file: tabular keys in index order (a `HashMap`'s order
-/// never reaches a file) with dense values; tile-coded weights sparse, only the non-zero ones.
+/// A value function as stored in a policy file: keys or tiles in feature order (a `HashMap`'s order
+/// never reaches a file), each with its row of action values.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 enum ValueFile {
@@ -197,47 +310,71 @@ enum ValueFile {
         keys: Vec<ObsKey>,
         q: Vec<Vec<f64>>,
     },
+    /// Tiles as their 64-bit names, in feature order.
+    TileIndex {
+        actions: usize,
+        tilings: usize,
+        capacity: usize,
+        tiles: Vec<Tile>,
+        q: Vec<Vec<f64>>,
+    },
+    /// The hashed tile table of qnav before tiles were indexed exactly: read only to say so.
     TileCoded {
         actions: usize,
         table_size: usize,
         tilings: usize,
-        /// (weight index, value) for every non-zero weight, in index order.
         weights: Vec<(usize, f64)>,
     },
 }
 
+/// Keys in feature order from an index of feature numbers.
+fn in_feature_order<K: Clone>(index: impl Iterator<Item = (K, u32)>) -> Vec<K> {
+    let mut keys: Vec<(K, u32)> = index.collect();
+    keys.sort_by_key(|(_, i)| *i);
+    keys.into_iter().map(|(k, _)| k).collect()
+}
+
 impl From<ValueFunction> for ValueFile {
     fn from(v: ValueFunction) -> Self {
+        let q = v
+            .weights
+            .chunks(v.actions.max(1))
+            .map(<[f64]>::to_vec)
+            .collect();
         match v.kind {
-            Storage::Tabular { index } => {
-                let mut keys: Vec<(ObsKey, u32)> = index.into_iter().collect();
-                keys.sort_by_key(|(_, i)| *i);
-                ValueFile::Tabular {
-                    actions: v.actions,
-                    keys: keys.into_iter().map(|(k, _)| k).collect(),
-                    q: v.weights
-                        .chunks(v.actions.max(1))
-                        .map(<[f64]>::to_vec)
-                        .collect(),
-                }
-            }
-            Storage::TileCoded {
-                table_size,
-                tilings,
-            } => ValueFile::TileCoded {
+            Storage::Tabular { index } => ValueFile::Tabular {
                 actions: v.actions,
-                table_size,
+                keys: in_feature_order(index.into_iter()),
+                q,
+            },
+            Storage::TileCoded {
+                index,
                 tilings,
-                weights: v
-                    .weights
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, w)| **w != 0.0)
-                    .map(|(i, w)| (i, *w))
-                    .collect(),
+                capacity,
+                ..
+            } => ValueFile::TileIndex {
+                actions: v.actions,
+                tilings,
+                capacity,
+                tiles: in_feature_order(index.into_iter()),
+                q,
             },
         }
     }
+}
+
+/// Checks that there is one row of `actions` values per key.
+fn check_rows(keys: usize, q: &[Vec<f64>], actions: usize) -> Result<(), String> {
+    if actions == 0 {
+        return Err("0 actions".into());
+    }
+    if q.len() != keys || q.iter().any(|r| r.len() != actions) {
+        return Err(format!(
+            "{keys} keys but {} rows of q; expected one row of {actions} values per key",
+            q.len()
+        ));
+    }
+    Ok(())
 }
 
 impl TryFrom<ValueFile> for ValueFunction {
@@ -245,13 +382,7 @@ impl TryFrom<ValueFile> for ValueFunction {
     fn try_from(f: ValueFile) -> Result<Self, String> {
         let v = match f {
             ValueFile::Tabular { actions, keys, q } => {
-                if q.len() != keys.len() || q.iter().any(|r| r.len() != actions) {
-                    return Err(format!(
-                        "{} keys but {} rows of q; expected one row of {actions} values per key",
-                        keys.len(),
-                        q.len()
-                    ));
-                }
+                check_rows(keys.len(), &q, actions)?;
                 let n = keys.len();
                 let index: HashMap<ObsKey, u32> = keys
                     .into_iter()
@@ -267,25 +398,40 @@ impl TryFrom<ValueFile> for ValueFunction {
                     weights: q.into_iter().flatten().collect(),
                 }
             }
-            ValueFile::TileCoded {
+            ValueFile::TileIndex {
                 actions,
-                table_size,
                 tilings,
-                weights,
+                capacity,
+                tiles,
+                q,
             } => {
-                if table_size == 0 || table_size > 1 << 28 || actions == 0 {
-                    return Err(format!(
-                        "table_size {table_size} x {actions} actions is not a table"
-                    ));
+                check_rows(tiles.len(), &q, actions)?;
+                let n = tiles.len();
+                let index: TileIndex = tiles
+                    .into_iter()
+                    .enumerate()
+                    .map(|(i, t)| (t, i as u32))
+                    .collect();
+                if index.len() != n {
+                    return Err("a tile appears twice".into());
                 }
-                let mut v = ValueFunction::tile_coded(actions, table_size, tilings);
-                for (i, w) in weights {
-                    if i >= v.weights.len() {
-                        return Err(format!("weight index {i} is beyond the table"));
-                    }
-                    v.weights[i] = w;
+                ValueFunction {
+                    actions,
+                    kind: Storage::TileCoded {
+                        index,
+                        tilings,
+                        capacity,
+                        overflowed: false,
+                    },
+                    weights: q.into_iter().flatten().collect(),
                 }
-                v
+            }
+            ValueFile::TileCoded { .. } => {
+                return Err(
+                    "a hashed tile table (kind \"tile-coded\") from an older qnav, which \
+                            cannot be read exactly; train the policy again"
+                        .into(),
+                );
             }
         };
         v.validate()?;

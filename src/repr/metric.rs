@@ -3,10 +3,10 @@
 use super::{CoordinateTiling, DistanceTiling};
 use crate::geom::Pose2;
 use crate::sensors::Observation;
-use crate::tiles::TileCoder;
+use crate::tiles::{Tile, TileCoder};
 
 /// Active tiles of (x, y, heading); heading wraps around.
-pub fn coordinate_tiles(tc: &TileCoder, c: &CoordinateTiling, pose: &Pose2) -> Vec<u32> {
+pub fn coordinate_tiles(tc: &TileCoder, c: &CoordinateTiling, pose: &Pose2) -> Vec<Tile> {
     let heading_deg = pose.heading_rad.to_degrees().rem_euclid(360.0);
     let wrap = (360.0 / c.tile_heading_deg).round() as i64;
     tc.tiles(
@@ -45,7 +45,7 @@ pub fn distance_tiles(
     d: &DistanceTiling,
     dist_m: &[f64],
     codes: &[i64],
-) -> Vec<u32> {
+) -> Vec<Tile> {
     let floats: Vec<f64> = dist_m.iter().map(|x| x / d.tile_m).collect();
     tc.tiles(&floats, &[], codes)
 }

@@ -7,7 +7,7 @@
 //! | `color-only` | Sec. 4.1, psi_a | key: the 7 landmark readings |
 //! | `color-distance` | Sec. 5.1 (ii) | psi_a exact, ray distances tile-coded |
 //! | `color-rlpr` | Eq. 6 | key: (psi_a, psi'_b) |
-//! | `color-grlpr` | Sec. 4.3 | psi_a tile-coded with N uniform tilings, psi'_b exact |
+//! | `color-grlpr` | Sec. 4.3 | psi_a tile-coded with N tilings, psi'_b exact |
 //! | `near-rlpr` | Sec. 5.2 ablation | key: (psi_a, tau(R9..R13)) |
 //!
 //! With landmarks off every landmark reading becomes one "unknown" colour that no world uses, so a
@@ -25,7 +25,7 @@ use crate::error::{Error, Result};
 use crate::geom::Segment2;
 use crate::robot::DiffDrive;
 use crate::sensors::{Observation, Sensors};
-use crate::tiles::{Displacement, TileCoder};
+use crate::tiles::{Displacement, Tile, TileCoder};
 use crate::world::{LandmarkId, World};
 use serde::{Deserialize, Serialize};
 
@@ -167,12 +167,22 @@ pub struct ReprConfig {
     pub landmarks: bool,
     /// GRLPR: number of colours N expected (tilings and colour scale, Sec. 4.3). Colour index 0 is
     /// "none", landmark id L is L + 1, and N - 1 is the unknown colour; ids beyond are unknown.
+    /// `qnav train` sets it from the training world ([`colors_expected`]); the paper used 25.
     pub grlpr_colors: usize,
+    /// GRLPR: how its tilings are displaced against each other. The paper does not say; the
+    /// default is the displacement of Sutton's tile-coding software of the time (tiles.C, tiles3:
+    /// colour k shifted by t (2k + 1) / N of a tile in tiling t). With it, an unknown colour
+    /// vector shares a trained tile with the known ones almost only in tiling 0, the tiling that
+    /// puts every colour in one tile, as Sec. 4.3 intends. Policy files without the field were
+    /// trained with uniform offsets and keep them.
+    #[serde(default = "legacy_offsets")]
+    pub grlpr_offsets: Displacement,
     /// Coordinates tiling.
     pub coordinates: CoordinateTiling,
     /// Color-distance tiling.
     pub distance: DistanceTiling,
-    /// Size of the hashed tile table.
+    /// Tile-coded kinds: the most distinct tiles the value function may hold (training stops with
+    /// an error when it is full). Memory grows with the tiles actually trained, not with this.
     pub table_size: usize,
 }
 
@@ -185,9 +195,10 @@ impl ReprConfig {
             segments: SegmentSource::Lidar,
             landmarks: true,
             grlpr_colors: 25,
+            grlpr_offsets: Displacement::Asymmetric,
             coordinates: CoordinateTiling::default(),
             distance: DistanceTiling::default(),
-            table_size: 1 << 20,
+            table_size: 1 << 22,
         }
     }
 
@@ -243,6 +254,25 @@ impl ReprConfig {
     }
 }
 
+/// The GRLPR offsets of policy files written before the offsets were a setting.
+fn legacy_offsets() -> Displacement {
+    Displacement::Uniform
+}
+
+/// GRLPR's N for a training world (Sec. 4.3: "the number of different colors we expect to
+/// perceive"): none, the colours of its landmarks (landmark L is colour L + 1, so up to the largest
+/// id) and the unknown colour of landmarks-off runs and unknown worlds. 24 for `office`, 14 for
+/// `corridors`. Fewer colours make each of the N tilings, and tiling 0 that holds every colour in
+/// one tile, a larger share of every value.
+pub fn colors_expected(world: &World) -> usize {
+    world
+        .walls
+        .iter()
+        .filter_map(|w| w.landmark)
+        .max()
+        .map_or(3, |max| max as usize + 3)
+}
+
 /// A discrete observation: landmark codes, then (for RLPR kinds) the bits.
 #[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 pub struct ObsKey(pub Vec<u32>);
@@ -252,8 +282,8 @@ pub struct ObsKey(pub Vec<u32>);
 pub enum Encoded {
     /// A discrete key for tabular learning.
     Key(ObsKey),
-    /// Active tiles (one per tiling), indices into a table of `table_size`.
-    Tiles(Vec<u32>),
+    /// Active tiles, one per tiling, in tiling order.
+    Tiles(Vec<Tile>),
 }
 
 /// An observation seen through a representation, with its RLPR part when it has one.
@@ -302,21 +332,13 @@ impl Encoder {
         config.validate()?;
         let regions = Regions::new(&robot.footprint, config.near_depth_d * robot.size_m());
         let tiles = match config.kind {
-            ReprKind::Coordinates => TileCoder::new(
-                config.coordinates.tilings,
-                config.table_size,
-                Displacement::Asymmetric,
-            ),
-            ReprKind::ColorDistance => TileCoder::new(
-                config.distance.tilings,
-                config.table_size,
-                Displacement::Asymmetric,
-            ),
-            _ => TileCoder::new(
-                config.grlpr_colors,
-                config.table_size,
-                Displacement::Uniform,
-            ),
+            ReprKind::Coordinates => {
+                TileCoder::new(config.coordinates.tilings, Displacement::Asymmetric)
+            }
+            ReprKind::ColorDistance => {
+                TileCoder::new(config.distance.tilings, Displacement::Asymmetric)
+            }
+            _ => TileCoder::new(config.grlpr_colors, config.grlpr_offsets),
         };
         Ok(Self {
             config,

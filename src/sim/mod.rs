@@ -57,9 +57,14 @@ pub struct WheelCommand {
     pub right_radps: f64,
 }
 
-/// What the basic actions do, in the paper's units of robot size d. Defaults from the paper's
-/// description: a forward action moves 0.25 d, a turn rotates 10 degrees and moves 0.1 d forward,
-/// each within a control period of 0.25 s, in one physics step of 0.25 s.
+/// What the basic actions do, in the paper's units of robot size d. The paper says only that the
+/// robot moves forward or turns "a few degrees" with "a small forward movement"; qnav's defaults:
+/// a forward action moves 0.25 d, a turn rotates 10 degrees and moves 0.05 d forward, each within
+/// a control period of 0.25 s, in one physics step of 0.25 s. A turn's forward movement sets the
+/// turning radius (0.057 m for the diffbot) and how far a left-right alternation between two
+/// observations creeps; with 0.1 d (radius 0.115 m) a robot that first sees a wall ahead at the edge
+/// of its immediate surroundings (1 d beyond its box) had 3.5-8.5 cm to spare for a 90-degree turn,
+/// and landmark-free runs crept into corners (see the README's results).
 ///
 /// The substep does not change where an action takes the robot: the kinematic backends move along
 /// the exact arc at any step, motor lag drives with its exact mean over each step, and contact is
@@ -88,7 +93,7 @@ impl Default for ActionSpec {
         Self {
             forward_d: 0.25,
             turn_deg: 10.0,
-            turn_forward_d: 0.1,
+            turn_forward_d: 0.05,
             control_period_s: 0.25,
             physics_dt_s: 0.25,
         }
