@@ -25,6 +25,16 @@ pub enum Error {
         /// What is wrong and what was expected.
         message: String,
     },
+    /// A configuration value given to the library is not acceptable. `field` is its path in the
+    /// config structs (`repr.near_depth_d`, `physics.mass_scale`), the same name a run's
+    /// `summary.json` and a policy file's `spec` use; the command line maps it to its flag.
+    #[error("{field}: {message}")]
+    Config {
+        /// The field, like `train.test_every`.
+        field: String,
+        /// What is wrong and what was expected.
+        message: String,
+    },
     /// A command-line value is not acceptable.
     #[error("{option}: {message}")]
     Usage {
@@ -45,6 +55,14 @@ impl Error {
         Error::Invalid {
             path: path.into(),
             location: location.into(),
+            message: message.into(),
+        }
+    }
+
+    /// Builds an [`Error::Config`].
+    pub fn config(field: impl Into<String>, message: impl Into<String>) -> Self {
+        Error::Config {
+            field: field.into(),
             message: message.into(),
         }
     }
