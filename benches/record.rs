@@ -8,7 +8,7 @@
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use qnav::env::{EnvConfig, NavEnv};
-use qnav::experiment::agent::{Agent, run_episode, run_episode_observed};
+use qnav::experiment::agent::{Agent, run_episode, test_episode};
 use qnav::experiment::drive::{DrivePolicy, OnContact, drive, drive_observed};
 use qnav::experiment::setup::{AgentSpec, build_env};
 use qnav::learn::QLambdaParams;
@@ -83,7 +83,7 @@ impl Evaluation {
         for (i, start) in self.world.starts.iter().enumerate() {
             let (env, agent, e) = (&mut self.env, &mut self.agent, i as u64);
             let r = match recorder.as_mut() {
-                Some((rec, _)) => run_episode_observed(env, agent, 0, e, *start, false, Some(rec)),
+                Some((rec, _)) => test_episode(env, agent, 0, e, *start, rec),
                 None => run_episode(env, agent, 0, e, *start, false),
             };
             steps += r.expect("run").basic_actions;
@@ -139,7 +139,7 @@ impl Drive {
             c,
             DRIVE_STEPS,
             1,
-            Some(&mut rec),
+            &mut rec,
         )
         .expect("drive");
         let stats = rec.finish().expect("recording");

@@ -72,7 +72,7 @@ pub fn world(name_or_path: &str) -> Result<World> {
     {
         Some((_, p, text)) => crate::world::file::parse(text, Path::new(p)),
         None => Err(not_found(
-            "--world",
+            "world",
             name_or_path,
             WORLDS.map(|w| w.0).as_slice(),
         )),
@@ -91,16 +91,16 @@ pub fn robot(name_or_path: &str) -> Result<DiffDrive> {
     {
         Some((_, p, text)) => crate::robot::urdf::parse(text, Path::new(p)),
         None => Err(not_found(
-            "--robot",
+            "robot",
             name_or_path,
             ROBOTS.map(|r| r.0).as_slice(),
         )),
     }
 }
 
-fn not_found(option: &str, given: &str, names: &[&str]) -> Error {
-    Error::usage(
-        option,
+fn not_found(field: &str, given: &str, names: &[&str]) -> Error {
+    Error::config(
+        field,
         format!(
             "{given:?} is neither a file nor a bundled name; expected a path or one of {}",
             names.join(", ")

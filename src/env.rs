@@ -90,6 +90,11 @@ pub struct Snapshot<'a> {
 /// episode is the same with or without one. Runs pass it explicitly
 /// ([`NavEnv::step_observed`]), so a run that records nothing pays one branch per basic action.
 pub trait EpisodeObserver {
+    /// Whether it looks at all: runs skip the work only an observer needs (the action values
+    /// again, an extra lidar scan) when it does not.
+    fn active(&self) -> bool {
+        true
+    }
     /// An episode began: the robot stands at rest at its start. `episode` numbers it in its run.
     fn begin_episode(&mut self, episode: u64, now: Snapshot<'_>);
     /// A basic action ended; `ended` is how the episode ended with it, if it did.
@@ -105,15 +110,23 @@ pub trait EpisodeObserver {
     fn qualitative_action(&mut self, action: usize, q: Option<&[f64]>, step: &Step);
 }
 
-/// Lends an optional observer for one call. `Option::as_deref_mut` keeps the trait object's
-/// lifetime, so a loop could lend it only once; this reborrow shortens it.
-pub fn lend<'b>(
-    observer: &'b mut Option<&mut dyn EpisodeObserver>,
-) -> Option<&'b mut dyn EpisodeObserver> {
-    match observer {
-        Some(o) => Some(&mut **o),
-        None => None,
+/// An observer that looks at nothing: what a run without a recording passes.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NullObserver;
+
+impl EpisodeObserver for NullObserver {
+    fn active(&self) -> bool {
+        false
     }
+    fn begin_episode(&mut self, _: u64, _: Snapshot<'_>) {}
+    fn basic_action(&mut self, _: BasicAction, _: &ActionOutcome, _: Option<Outcome>, _: Snapshot<'_>) {}
+    fn qualitative_action(&mut self, _: usize, _: Option<&[f64]>, _: &Step) {}
+}
+
+/// An observer whose output is completed when its episode is over (a recording file).
+pub trait ClosingObserver: EpisodeObserver {
+    /// Completes the output.
+    fn close(self: Box<Self>) -> Result<()>;
 }
 
 /// The environment.
@@ -238,16 +251,23 @@ impl NavEnv {
 
     /// Runs one qualitative action (index into [`BasicAction::ALL`]).
     pub fn step(&mut self, action: usize) -> Step {
-        self.step_observed(action, None)
+        self.step_observed(action, &mut NullObserver)
     }
 
     /// Runs one qualitative action and shows every basic action of it to `observer`.
     pub fn step_observed(
         &mut self,
         action: usize,
-        mut observer: Option<&mut dyn EpisodeObserver>,
+        observer: &mut dyn EpisodeObserver,
     ) -> Step {
-        let basic = BasicAction::ALL[action.min(BasicAction::ALL.len() - 1)];
+        // An index past the actions is the caller's bug (a learner with another action count),
+        // never an input to guess at.
+        assert!(
+            action < BasicAction::ALL.len(),
+            "action index {action}; expected below {}",
+            BasicAction::ALL.len()
+        );
+        let basic = BasicAction::ALL[action];
         let before = self.encoding.encoded.clone();
         let mut taken = 0;
         let outcome = loop {
@@ -272,9 +292,7 @@ impl NavEnv {
             } else {
                 None
             };
-            if let Some(o) = lend(&mut observer) {
-                o.basic_action(basic, &out, ended, self.snapshot());
-            }
+            observer.basic_action(basic, &out, ended, self.snapshot());
             if let Some(end) = ended {
                 break end;
             }

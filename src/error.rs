@@ -75,6 +75,32 @@ impl Error {
         }
     }
 
+    /// The error as one about the file `path` in which the checked values were found under
+    /// `prefix` (`spec`): a field error becomes `path: spec.repr.near_depth_d: ...`.
+    pub fn in_file(self, path: &std::path::Path, prefix: &str) -> Self {
+        let join = |inner: &str| match (prefix, inner) {
+            (p, "" | "-") => p.to_owned(),
+            ("" | "-", i) => i.to_owned(),
+            (p, i) => format!("{p}.{i}"),
+        };
+        match self {
+            Error::Config { field, message } => Error::invalid(path, join(&field), message),
+            // Sensor and action specs checked on their own name their part as the "file".
+            Error::Invalid {
+                path: part,
+                location,
+                message,
+            } if SPEC_PARTS.iter().any(|p| part == std::path::Path::new(p)) => {
+                Error::invalid(
+                    path,
+                    join(&format!("{}.{location}", part.display())),
+                    message,
+                )
+            }
+            e => e,
+        }
+    }
+
     /// Builds an [`Error::Io`].
     pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
         Error::Io {
@@ -83,6 +109,9 @@ impl Error {
         }
     }
 }
+
+/// The names that the spec's parts give as their source when checked on their own.
+const SPEC_PARTS: [&str; 2] = ["sensors", "actions"];
 
 /// The library's result type.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
@@ -102,7 +131,7 @@ pub fn write_atomic(path: &std::path::Path, content: &[u8]) -> Result<()> {
     };
     let file_name = path
         .file_name()
-        .ok_or_else(|| Error::usage(path.display().to_string(), "expected a file path"))?;
+        .ok_or_else(|| Error::invalid(path, "-", "expected a file path, not a directory"))?;
     let tmp = dir.join(format!(
         ".{}.tmp{}",
         file_name.to_string_lossy(),

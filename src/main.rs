@@ -7,7 +7,7 @@ fn main() {
     if let Err(e) = qnav::cli::run(args) {
         eprintln!("qnav: error: {e}");
         std::process::exit(match e {
-            qnav::Error::Usage { .. } => 2,
+            qnav::Error::Usage { .. } | qnav::Error::Config { .. } => 2,
             _ => 1,
         });
     }

@@ -6,7 +6,7 @@
 mod common;
 
 use qnav::env::{EnvConfig, NavEnv};
-use qnav::experiment::agent::{Agent, EpisodeResult, run_episode, run_episode_observed};
+use qnav::experiment::agent::{Agent, EpisodeResult, run_episode, test_episode, train_episode};
 use qnav::experiment::drive::{DrivePolicy, OnContact, drive, drive_observed};
 use qnav::experiment::setup::{AgentSpec, build_env};
 use qnav::learn::QLambdaParams;
@@ -62,7 +62,7 @@ fn run(episodes: u64, record: bool) -> (Vec<EpisodeResult>, Option<(Vec<u8>, Rec
     });
     let results = (0..episodes)
         .map(|e| match recorder.as_mut() {
-            Some(r) => run_episode_observed(&mut env, &mut agent, 5, e, start, true, Some(r)),
+            Some(r) => train_episode(&mut env, &mut agent, 5, e, start, r),
             None => run_episode(&mut env, &mut agent, 5, e, start, true),
         })
         .collect::<qnav::Result<Vec<_>>>()
@@ -348,7 +348,7 @@ fn a_recorder_dropped_mid_run_leaves_a_complete_file() {
         r.add_sink(Box::new(McapSink::new(file.clone(), "memory").unwrap()))
             .unwrap();
         let start = env.world().starts[1];
-        run_episode_observed(&mut env, &mut agent, 1, 0, start, false, Some(&mut r)).unwrap();
+        test_episode(&mut env, &mut agent, 1, 0, start, &mut r).unwrap();
         // Dropped without finish: the writer completes the file on the way out.
     }
     let bytes = file.bytes();
@@ -398,7 +398,7 @@ fn an_observed_drive_is_the_same_drive_and_records_every_action() {
         OnContact::Restart,
         300,
         4,
-        Some(&mut r),
+        &mut r,
     )
     .unwrap();
     let stats = r.finish().unwrap();
@@ -473,7 +473,7 @@ fn the_full_backend_adds_its_spinning_wheels_to_the_transforms() {
         OnContact::Stop,
         4,
         1,
-        Some(&mut r),
+        &mut r,
     )
     .unwrap();
     r.finish().unwrap();

@@ -1,7 +1,7 @@
 //! `qnav eval`: greedy runs of a saved policy from every start of a world.
 
 use super::write_output;
-use crate::env::EpisodeObserver;
+use crate::env::NullObserver;
 use crate::error::Result;
 use crate::experiment::eval::{EvalConfig, Evaluation};
 use crate::experiment::policy_file::PolicyFile;
@@ -94,9 +94,13 @@ pub fn run(a: EvalArgs) -> Result<()> {
             RunKind::Evaluation,
         ))
     })?;
+    let mut null = NullObserver;
     let r = evaluation.run(
         &config,
-        recorder.as_mut().map(|r| r as &mut dyn EpisodeObserver),
+        match recorder.as_mut() {
+            Some(r) => r,
+            None => &mut null,
+        },
     );
     let r = super::sim::finish_recording(recorder, &a.record, r)?;
     let t = &r.test;

@@ -49,8 +49,58 @@ pub enum Command {
     Bench(bench::BenchArgs),
 }
 
+/// The library's config fields that a flag sets, for errors that name what the user typed.
+/// Fields without a flag (a dynamics field set with `--set FIELD=...`) keep their name.
+const FLAGS: &[(&str, &str)] = &[
+    ("world", "--world"),
+    ("robot", "--robot"),
+    ("repr.kind", "--repr"),
+    ("repr.near_depth_d", "--near-depth"),
+    ("repr.grlpr_colors", "--grlpr-colors"),
+    ("params.alpha", "--alpha"),
+    ("params.gamma", "--gamma"),
+    ("params.lambda", "--lambda"),
+    ("params.epsilon", "--epsilon"),
+    ("env.max_basic_actions", "--max-actions"),
+    ("env.max_repeats", "--max-repeats"),
+    ("test_every", "--test-every"),
+    ("checkpoint_every", "--checkpoint-every"),
+    ("resume", "--resume"),
+    ("transform.matrix", "--scale/--shear"),
+    ("transform.relabel_offset", "--relabel-landmarks"),
+    ("drive.policy", "--policy"),
+    ("drive.on_contact", "--on-contact"),
+    ("drive.starts", "--start"),
+    ("bench.dt_s", "--dt"),
+    ("bench.substeps", "--substeps"),
+    ("bench.landmark_rays", "--landmark-rays"),
+    ("bench.lidar_rays", "--lidar-rays"),
+    ("bench.range_m", "--range"),
+    ("bench.seconds", "--seconds"),
+    ("bench.repeats", "--repeats"),
+    ("bench.threads", "--threads"),
+    ("bench.backends", "--backend"),
+    ("plot.metric", "--metric"),
+    ("live.address", "--live"),
+];
+
+/// A library error about a config field, as an error about the flag that set it.
+fn as_flag_error(e: Error) -> Error {
+    match e {
+        Error::Config { field, message } => match FLAGS.iter().find(|(f, _)| *f == field) {
+            Some((_, flag)) => Error::usage(*flag, message),
+            None => Error::Config { field, message },
+        },
+        e => e,
+    }
+}
+
 /// Runs a parsed command line.
 pub fn run(cli: Cli) -> Result<()> {
+    dispatch(cli).map_err(as_flag_error)
+}
+
+fn dispatch(cli: Cli) -> Result<()> {
     match cli.command {
         Command::World(c) => world::run(c),
         Command::Robot(c) => robot::run(c),

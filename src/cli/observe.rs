@@ -3,9 +3,9 @@
 use super::parse_pose;
 use crate::error::{Error, Result};
 use crate::repr::rlpr::BIT_NAMES;
-use crate::repr::{Encoder, REGION_NAMES, ReprConfig, ReprKind, SegmentSource};
-use crate::sensors::{SensorConfig, Sensors};
-use crate::sim::{BackendKind, DynamicsProfile};
+use crate::experiment::observe::{ObserveConfig, Observed, observe_at};
+use crate::repr::{REGION_NAMES, SegmentSource};
+use crate::sensors::SensorConfig;
 use clap::{Args, ValueEnum};
 
 /// Segment sources on the command line.
@@ -64,36 +64,36 @@ pub fn run(a: ObserveArgs) -> Result<()> {
     let world = crate::bundled::world(&a.world)?;
     let robot = crate::bundled::robot(&a.robot)?;
     let pose = parse_pose("--pose", &a.pose)?;
-    let sensor_config = SensorConfig {
-        lidar_rays: a.lidar_rays,
-        ..SensorConfig::default()
+    let mut config = ObserveConfig {
+        sensors: SensorConfig {
+            lidar_rays: a.lidar_rays,
+            ..SensorConfig::default()
+        },
+        backend: a.backend.into(),
+        ..ObserveConfig::default()
     };
-    sensor_config
+    config.repr.segments = a.segments.into();
+    config.repr.near_depth_d = a.near_depth;
+    config
+        .sensors
         .validate("--lidar-rays")
         .map_err(|e| Error::usage("--lidar-rays", e.to_string()))?;
-    let sensors = Sensors::new(
-        &sensor_config,
-        &robot,
-        &world,
-        DynamicsProfile::ideal().sensor,
-    );
-    let mut config = ReprConfig::new(ReprKind::ColorRlpr);
-    config.segments = a.segments.into();
-    config.near_depth_d = a.near_depth;
-    let encoder = Encoder::new(config, &robot, &world, &sensors)?;
-    let mut backend = BackendKind::from(a.backend).build(&world, &robot)?;
-    backend.reset(pose);
-    let mut rng = crate::rng::stream(0, crate::rng::Stream::Sensors);
-    let obs = sensors.observe(backend.as_ref(), &mut rng);
-    let enc = encoder.encode(&obs);
-    let segments = encoder.segments(&obs);
+    let Observed {
+        observation: obs,
+        encoding: enc,
+        segments,
+        sensors,
+        encoder,
+        backend,
+        ..
+    } = observe_at(&world, &robot, pose, &config)?;
     let psi_b = enc.counts.psi_b();
     if a.json {
         let v = serde_json::json!({
             "world": world.name,
             "pose": {"x_m": pose.x_m, "y_m": pose.y_m, "heading_deg": pose.heading_rad.to_degrees()},
             "segments_source": encoder.config().segments.name(),
-            "backend": backend.name(),
+            "backend": backend,
             "landmark_angles_deg": sensors.landmark_angles_rad().iter().map(|a| a.to_degrees()).collect::<Vec<_>>(),
             "landmarks": obs.landmarks,
             "landmark_distances_m": obs.landmark_distances_m,

@@ -2,7 +2,8 @@
 
 use super::write_output;
 use crate::error::Result;
-use crate::plot::curves::{Metric, mean_curve, read_curve, render_curves, run_dirs};
+use crate::experiment::curve::{read_curve, run_dirs};
+use crate::plot::curves::{Metric, mean_curve, render_curves};
 use clap::Args;
 use std::path::PathBuf;
 

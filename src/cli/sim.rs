@@ -1,7 +1,7 @@
 //! `qnav sim`: drive the robot open-loop and record what happens.
 
 use super::{parse_pose, write_output};
-use crate::env::EpisodeObserver;
+use crate::env::NullObserver;
 use crate::error::{Error, Result};
 use crate::experiment::drive::{DrivePolicy, OnContact, drive_observed, summarize, to_csv};
 use crate::record::{McapSink, Recorder, RecordingSetup};
@@ -240,6 +240,7 @@ pub fn run(a: SimArgs) -> Result<()> {
             .map(|i| world.starts[(a.start + i) % world.starts.len()])
             .collect(),
     };
+    let mut null = NullObserver;
     let records = drive_observed(
         &mut sim,
         &sensors,
@@ -248,7 +249,10 @@ pub fn run(a: SimArgs) -> Result<()> {
         on_contact,
         a.steps,
         a.seed,
-        recorder.as_mut().map(|r| r as &mut dyn EpisodeObserver),
+        match recorder.as_mut() {
+            Some(r) => r,
+            None => &mut null,
+        },
     );
     let records = finish_recording(recorder, &a.record, records)?;
     let s = summarize(&records);

@@ -1,22 +1,17 @@
 //! `qnav train`: Watkins Q(lambda) on a representation, with periodic greedy tests.
 
 use crate::env::EnvConfig;
-use crate::env::NavEnv;
 use crate::error::{Error, Result};
-use crate::experiment::eval::{EvalConfig, evaluate};
+use crate::experiment::figures::{draw_run, draw_seeds};
+use crate::experiment::record_every::RecordEvery;
+use crate::experiment::seeds::{SeedRun, SeedsOptions, guard_fresh, seed_runs, train_seeds};
 use crate::experiment::setup::AgentSpec;
-use crate::experiment::train::{
-    ClosingObserver, EpisodeRecorder, Progress, TrainConfig, run_name, train_recorded,
-};
+use crate::experiment::train::{EpisodeRecorder, Progress, TrainConfig, run_name};
 use crate::learn::QLambdaParams;
-use crate::plot::curves::{Metric, read_curve, render_curves};
-use crate::plot::trajectories::render_trajectories;
-use crate::record::{Recorder, RecordingSetup, RunKind};
 use crate::repr::{ReprConfig, ReprKind};
 use crate::sensors::SensorConfig;
 use clap::Args;
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
-use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
 /// Arguments of `qnav train`.
@@ -153,56 +148,6 @@ impl From<TiesArg> for crate::learn::policy::TieBreak {
     }
 }
 
-/// Records every K-th training episode to its own file.
-struct RecordEvery {
-    every: u64,
-    dir: PathBuf,
-}
-
-impl RecordEvery {
-    /// Checks K and makes the directory, so that a bad one fails before training.
-    fn new(every: u64, dir: &Path) -> Result<Self> {
-        if every == 0 {
-            return Err(Error::usage("--record-every", "0; expected at least 1"));
-        }
-        if dir.exists() && !dir.is_dir() {
-            return Err(Error::io(
-                dir,
-                std::io::Error::new(
-                    std::io::ErrorKind::NotADirectory,
-                    "is not a directory; --mcap-dir names a directory for the recordings",
-                ),
-            ));
-        }
-        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-        Ok(Self {
-            every,
-            dir: dir.to_path_buf(),
-        })
-    }
-
-    /// Where episode `episode` of run `run` is recorded.
-    fn path(&self, run: &str, episode: u64) -> PathBuf {
-        self.dir.join(format!("{run}_episode-{episode:06}.mcap"))
-    }
-}
-
-impl EpisodeRecorder for RecordEvery {
-    fn open(
-        &self,
-        env: &NavEnv,
-        run: &str,
-        episode: u64,
-    ) -> Result<Option<Box<dyn ClosingObserver>>> {
-        if !episode.is_multiple_of(self.every) {
-            return Ok(None);
-        }
-        let setup = RecordingSetup::for_env(env, RunKind::Training);
-        let recorder = Recorder::to_file(setup, &self.path(run, episode))?;
-        Ok(Some(Box::new(recorder)))
-    }
-}
-
 /// `on`/`off`.
 pub(crate) fn parse_on_off(option: &str, s: &str) -> Result<bool> {
     match s {
@@ -244,12 +189,6 @@ impl TrainArgs {
             Some(n) => n,
             None => crate::repr::colors_expected(&crate::bundled::world(&self.world)?),
         };
-        if self.max_actions == 0 || self.max_repeats == 0 {
-            return Err(Error::usage(
-                "--max-actions/--max-repeats",
-                "expected at least 1",
-            ));
-        }
         let params = QLambdaParams {
             alpha: self.alpha,
             gamma: self.gamma,
@@ -300,64 +239,49 @@ fn bar(multi: &MultiProgress, name: &str, episodes: u64, quiet: bool) -> Progres
     pb
 }
 
-fn on_progress(pb: &ProgressBar) -> impl Fn(Progress) + Sync + '_ {
-    move |p: Progress| {
-        pb.set_position(p.episode);
-        if let Some((s, n)) = p.last_test {
-            pb.set_message(format!("test {s}/{n}"));
-        }
+fn on_progress(pb: &ProgressBar, p: Progress) {
+    pb.set_position(p.episode);
+    if let Some((s, n)) = p.last_test {
+        pb.set_message(format!("test {s}/{n}"));
     }
 }
 
 /// Runs `qnav train`; returns the run directories.
 pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
     let multi = MultiProgress::new();
-    let seeds = match &a.seeds {
-        Some(s) => parse_seeds(s)?,
-        None => vec![a.seed],
+    let runs: Vec<SeedRun> = match &a.seeds {
+        Some(s) => seed_runs(&a.config(0)?, &parse_seeds(s)?, &a.out),
+        None => vec![SeedRun {
+            config: a.config(a.seed)?,
+            dir: a.out.clone(),
+        }],
     };
-    let configs: Vec<(TrainConfig, PathBuf)> = seeds
-        .iter()
-        .map(|&seed| {
-            let dir = if a.seeds.is_some() {
-                a.out.join(format!("seed-{seed}"))
-            } else {
-                a.out.clone()
-            };
-            a.config(seed).map(|c| (c, dir))
-        })
-        .collect::<Result<_>>()?;
-    if !a.resume {
-        for (_, dir) in &configs {
-            if dir.join("policy.qnav").exists() {
-                return Err(Error::usage(
-                    "--out",
-                    format!(
-                        "{} already holds a run; use --resume to continue it or another --out",
-                        dir.display()
-                    ),
-                ));
-            }
-        }
-    }
     let recording = match (a.record_every, &a.mcap_dir) {
         (Some(every), Some(dir)) => Some(RecordEvery::new(every, dir)?),
         _ => None,
     };
-    let results: Vec<Result<_>> = configs
-        .par_iter()
-        .map(|(config, dir)| {
-            let pb = bar(&multi, &run_name(config), config.episodes, a.quiet);
-            let recorder = recording.as_ref().map(|r| r as &dyn EpisodeRecorder);
-            let s = train_recorded(config, dir, a.resume, &on_progress(&pb), recorder);
-            pb.finish();
-            s.map(|s| (s, dir.clone()))
-        })
+    guard_fresh(&runs, a.resume).map_err(|e| match e {
+        Error::Config { message, .. } => Error::usage(
+            "--out",
+            format!("{message}: use --resume to continue it, or another --out"),
+        ),
+        e => e,
+    })?;
+    let bars: Vec<ProgressBar> = runs
+        .iter()
+        .map(|r| bar(&multi, &run_name(&r.config), r.config.episodes, a.quiet))
         .collect();
+    let options = SeedsOptions {
+        resume: a.resume,
+        parallelism: None,
+        recorder: recording.as_ref().map(|r| r as &dyn EpisodeRecorder),
+    };
+    let summaries = train_seeds(&runs, &options, &|i, p| on_progress(&bars[i], p));
+    bars.iter().for_each(ProgressBar::finish);
     let mut dirs = Vec::new();
-    for r in results {
-        let (s, dir) = r?;
-        let figures = figures(&s, &dir)?;
+    for (s, run) in summaries?.iter().zip(&runs) {
+        let dir = &run.dir;
+        let figures = draw_run(s, dir)?;
         println!(
             "{}: {} episodes in {:.1} s ({:.0} episodes/s, {:.0} basic actions/s); final test {}/{}; collisions: {} training, {} test; {} states, {} state-action pairs -> {}",
             s.name,
@@ -371,7 +295,7 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
             s.test_collisions,
             s.states,
             s.state_action_pairs,
-            display(&dir)
+            display(dir)
         );
         println!(
             "  figures: {}",
@@ -381,63 +305,15 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
                 .collect::<Vec<_>>()
                 .join(", ")
         );
-        dirs.push(dir);
+        dirs.push(dir.clone());
     }
     if dirs.len() > 1 {
-        let curves: Vec<_> = dirs
-            .iter()
-            .map(|d| read_curve(d, Metric::Successes))
-            .collect::<Result<_>>()?;
         let path = a.out.join("curves.svg");
         let title = format!("{} in {}: test runs reaching the goal", a.repr, a.world);
-        crate::error::write_atomic(
-            &path,
-            render_curves(&curves, Metric::Successes, &title).as_bytes(),
-        )?;
+        draw_seeds(&dirs, &path, &title)?;
         println!("all seeds: {}", display(&path));
     }
     Ok(dirs)
-}
-
-/// Draws a finished run: its learning curve, and its final policy's greedy runs from every start.
-fn figures(s: &crate::experiment::train::Summary, dir: &Path) -> Result<Vec<PathBuf>> {
-    let curve = read_curve(dir, Metric::Successes)?;
-    let curve_path = dir.join("curve.svg");
-    let title = format!("{}: test runs reaching the goal", s.name);
-    crate::error::write_atomic(
-        &curve_path,
-        render_curves(&[curve], Metric::Successes, &title).as_bytes(),
-    )?;
-    let policy = crate::experiment::policy_file::PolicyFile::load(&dir.join("policy.qnav"))?;
-    let world = crate::bundled::world(&s.config.world)?;
-    let r = evaluate(
-        &policy,
-        &EvalConfig {
-            world: world.clone(),
-            robot: s.config.robot.clone(),
-            backend: s.config.backend,
-            dynamics: s.config.dynamics.clone(),
-            landmarks: true,
-            goal: true,
-            max_basic_actions: None,
-            seed: s.config.seed,
-        },
-    )?;
-    let runs: Vec<_> = r
-        .trajectories
-        .into_iter()
-        .zip(r.test.per_run.iter().map(|x| x.outcome))
-        .collect();
-    let caption = format!(
-        "{} after {} episodes: {}/{} reach the goal (green), {} collide (red)",
-        s.name, s.episodes, r.test.successes, r.test.runs, r.test.collisions
-    );
-    let traj_path = dir.join("trajectories.svg");
-    crate::error::write_atomic(
-        &traj_path,
-        render_trajectories(&world, &runs, &caption).as_bytes(),
-    )?;
-    Ok(vec![curve_path, traj_path])
 }
 
 fn display(p: &Path) -> String {

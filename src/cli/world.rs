@@ -2,8 +2,8 @@
 
 use super::{parse_pose, write_output};
 use crate::error::{Error, Result};
-use crate::sensors::{SensorConfig, Sensors};
-use crate::sim::{BackendKind, DynamicsProfile};
+use crate::experiment::observe::{ObserveConfig, Observed, observe_at};
+use crate::sim::BackendKind;
 use crate::world::transform::WorldTransform;
 use crate::world::{Goal, World};
 use clap::{Args, Subcommand};
@@ -216,20 +216,19 @@ fn render(
     if let Some(p) = pose {
         let pose = parse_pose("--pose", p)?;
         let robot = crate::bundled::robot(robot)?;
-        let sensors = Sensors::new(
-            &SensorConfig::default(),
-            &robot,
-            &w,
-            DynamicsProfile::ideal().sensor,
-        );
-        let mut backend = BackendKind::Reference.build(&w, &robot)?;
-        backend.reset(pose);
-        let mut rng = crate::rng::stream(0, crate::rng::Stream::Sensors);
-        let obs = sensors.observe(backend.as_ref(), &mut rng);
-        let mut config = crate::repr::ReprConfig::new(crate::repr::ReprKind::ColorRlpr);
-        config.segments = segments;
-        let encoder = crate::repr::Encoder::new(config, &robot, &w, &sensors)?;
-        let enc = encoder.encode(&obs);
+        let mut config = ObserveConfig {
+            backend: BackendKind::Reference,
+            ..ObserveConfig::default()
+        };
+        config.repr.segments = segments;
+        let Observed {
+            observation: obs,
+            encoding: enc,
+            segments: seen,
+            sensors,
+            encoder,
+            ..
+        } = observe_at(&w, &robot, pose, &config)?;
         shapes = crate::repr::overlay::region_shapes(
             encoder.regions(),
             &pose,
@@ -239,10 +238,7 @@ fn render(
         shapes.extend(crate::sensors::overlay::robot_overlay(
             &robot, &sensors, &obs, &w,
         ));
-        shapes.extend(crate::repr::overlay::segment_shapes(
-            &encoder.segments(&obs),
-            &pose,
-        ));
+        shapes.extend(crate::repr::overlay::segment_shapes(&seen, &pose));
         let _ = std::fmt::Write::write_fmt(
             &mut caption,
             format_args!(

@@ -1,7 +1,7 @@
 //! An agent (value function + Q(lambda)) acting in the environment: training episodes and greedy
 //! test runs.
 
-use crate::env::{EpisodeObserver, NavEnv, Outcome, episode_seed, lend};
+use crate::env::{EpisodeObserver, NavEnv, NullObserver, Outcome, episode_seed};
 use crate::error::Result;
 use crate::geom::Pose2;
 use crate::learn::{QLambda, QLambdaParams, ValueFunction};
@@ -71,9 +71,8 @@ pub struct EpisodeResult {
     pub reward: f64,
 }
 
-/// Runs one episode from `start`. With `learn`, the agent explores epsilon-greedily and updates
-/// with Watkins Q(lambda); without, it acts greedily and changes nothing (a test run). All of the
-/// episode's randomness comes from (`seed`, `episode`).
+/// Runs one episode from `start`: a training episode with `learn` ([`train_episode`]), a greedy
+/// test run without ([`test_episode`]).
 pub fn run_episode(
     env: &mut NavEnv,
     agent: &mut Agent,
@@ -82,66 +81,42 @@ pub fn run_episode(
     start: Pose2,
     learn: bool,
 ) -> Result<EpisodeResult> {
-    run_episode_observed(env, agent, seed, episode, start, learn, None)
+    if learn {
+        train_episode(env, agent, seed, episode, start, &mut NullObserver)
+    } else {
+        test_episode(env, agent, seed, episode, start, &mut NullObserver)
+    }
 }
 
-/// [`run_episode`], shown to `observer` as it runs (every basic action, and every qualitative
-/// action with the action values it was chosen by). The episode is the same with or without one.
-pub fn run_episode_observed(
+/// One training episode from `start`: the agent explores epsilon-greedily and updates with
+/// Watkins Q(lambda). All of its randomness comes from (`seed`, `episode`); `observer` sees every
+/// basic action, and every qualitative action with the values it was chosen by, and changes
+/// nothing.
+pub fn train_episode(
     env: &mut NavEnv,
     agent: &mut Agent,
     seed: u64,
     episode: u64,
     start: Pose2,
-    learn: bool,
-    mut observer: Option<&mut dyn EpisodeObserver>,
+    observer: &mut dyn EpisodeObserver,
 ) -> Result<EpisodeResult> {
     let ep_seed = episode_seed(seed, episode);
     let mut rng = stream(ep_seed, Stream::Policy);
-    let mut enc = env.reset(ep_seed, start)?;
-    if let Some(o) = lend(&mut observer) {
-        o.begin_episode(episode, env.snapshot());
-    }
+    let enc = env.reset(ep_seed, start)?;
+    observer.begin_episode(episode, env.snapshot());
     agent.learner.begin_episode();
     agent.visited.clear();
-    let mut s = if learn {
-        agent.value.features(&enc.encoded)
-    } else {
-        agent.value.features_readonly(&enc.encoded)
-    };
-    let mut a = if learn {
-        agent.learner.choose(&agent.value, &s, &mut rng).0
-    } else {
-        agent.learner.greedy(&agent.value, &s, &mut rng)
-    };
-    let mut result = EpisodeResult {
-        outcome: Outcome::Running,
-        qualitative_actions: 0,
-        basic_actions: 0,
-        reward: 0.0,
-    };
+    let mut s = agent.value.features(&enc.encoded);
+    let mut a = agent.learner.choose(&agent.value, &s, &mut rng).0;
+    let mut result = EpisodeResult::new();
     loop {
         // Only an observer needs the values again, taken before the update changes them.
-        let q = observer.is_some().then(|| agent.value.q_all(&s));
-        let step = env.step_observed(a, lend(&mut observer));
-        if let Some(o) = lend(&mut observer) {
-            o.qualitative_action(a, q.as_deref(), &step);
-        }
-        result.qualitative_actions += 1;
-        result.basic_actions += step.basic_actions;
-        result.reward += step.reward;
-        enc = step.encoding;
-        if !learn {
-            if step.terminated || step.truncated {
-                result.outcome = step.outcome;
-                return Ok(result);
-            }
-            s = agent.value.features_readonly(&enc.encoded);
-            a = agent.learner.greedy(&agent.value, &s, &mut rng);
-            continue;
-        }
+        let q = observer.active().then(|| agent.value.q_all(&s));
+        let step = env.step_observed(a, observer);
+        observer.qualitative_action(a, q.as_deref(), &step);
+        result.add(&step);
         agent.visit(&s, a);
-        let next = agent.value.features(&enc.encoded);
+        let next = agent.value.features(&step.encoding.encoded);
         agent.learner.update(
             &mut agent.value,
             &s,
@@ -157,6 +132,56 @@ pub fn run_episode_observed(
         agent.learner.after_choice(was_greedy);
         s = next;
         a = next_a;
+    }
+}
+
+/// One greedy test run from `start`: no exploration, no learning (ties between equal values are
+/// broken as the learner's parameters say, from the episode's own stream).
+pub fn test_episode(
+    env: &mut NavEnv,
+    agent: &mut Agent,
+    seed: u64,
+    episode: u64,
+    start: Pose2,
+    observer: &mut dyn EpisodeObserver,
+) -> Result<EpisodeResult> {
+    let ep_seed = episode_seed(seed, episode);
+    let mut rng = stream(ep_seed, Stream::Policy);
+    let enc = env.reset(ep_seed, start)?;
+    observer.begin_episode(episode, env.snapshot());
+    agent.learner.begin_episode();
+    agent.visited.clear();
+    let mut s = agent.value.features_readonly(&enc.encoded);
+    let mut a = agent.learner.greedy(&agent.value, &s, &mut rng);
+    let mut result = EpisodeResult::new();
+    loop {
+        let q = observer.active().then(|| agent.value.q_all(&s));
+        let step = env.step_observed(a, observer);
+        observer.qualitative_action(a, q.as_deref(), &step);
+        result.add(&step);
+        if step.terminated || step.truncated {
+            result.outcome = step.outcome;
+            return Ok(result);
+        }
+        s = agent.value.features_readonly(&step.encoding.encoded);
+        a = agent.learner.greedy(&agent.value, &s, &mut rng);
+    }
+}
+
+impl EpisodeResult {
+    fn new() -> Self {
+        Self {
+            outcome: Outcome::Running,
+            qualitative_actions: 0,
+            basic_actions: 0,
+            reward: 0.0,
+        }
+    }
+
+    fn add(&mut self, step: &crate::env::Step) {
+        self.qualitative_actions += 1;
+        self.basic_actions += step.basic_actions;
+        self.reward += step.reward;
     }
 }
 
@@ -188,13 +213,13 @@ pub fn test_all(
 ) -> Result<TestResult> {
     let mut per_run = Vec::with_capacity(starts.len());
     for (i, start) in starts.iter().enumerate() {
-        per_run.push(run_episode(
+        per_run.push(test_episode(
             env,
             agent,
             seed ^ 0x7e57_7e57,
             i as u64,
             *start,
-            false,
+            &mut NullObserver,
         )?);
     }
     Ok(summarize_runs(per_run))

@@ -1,7 +1,7 @@
 //! Open-loop drives: a fixed or random policy over basic actions, recorded per action. This is
 //! `qnav sim`: the way to look at a backend, a robot and a world before learning anything.
 
-use crate::env::{EpisodeObserver, Outcome, Snapshot, lend};
+use crate::env::{EpisodeObserver, NullObserver, Outcome, Snapshot};
 use crate::error::{Error, Result};
 use crate::geom::Pose2;
 use crate::rng::{Stream, stream};
@@ -26,8 +26,8 @@ impl std::str::FromStr for DrivePolicy {
         match s {
             "random" => Ok(DrivePolicy::Random),
             "forward" => Ok(DrivePolicy::Forward),
-            _ => Err(Error::usage(
-                "--policy",
+            _ => Err(Error::config(
+                "drive.policy",
                 format!("{s:?}; expected random or forward"),
             )),
         }
@@ -52,8 +52,8 @@ impl std::str::FromStr for OnContact {
             "continue" => Ok(OnContact::Continue),
             "stop" => Ok(OnContact::Stop),
             "restart" => Ok(OnContact::Restart),
-            _ => Err(Error::usage(
-                "--on-contact",
+            _ => Err(Error::config(
+                "drive.on_contact",
                 format!("{s:?}; expected continue, stop or restart"),
             )),
         }
@@ -91,7 +91,16 @@ pub fn drive(
     steps: usize,
     seed: u64,
 ) -> Result<Vec<DriveRecord>> {
-    drive_observed(sim, sensors, policy, starts, on_contact, steps, seed, None)
+    drive_observed(
+        sim,
+        sensors,
+        policy,
+        starts,
+        on_contact,
+        steps,
+        seed,
+        &mut NullObserver,
+    )
 }
 
 /// Salt of the seed of the lidar noise that only an observed drive draws: a drive casts landmark
@@ -111,10 +120,10 @@ pub fn drive_observed(
     on_contact: OnContact,
     steps: usize,
     seed: u64,
-    mut observer: Option<&mut dyn EpisodeObserver>,
+    observer: &mut dyn EpisodeObserver,
 ) -> Result<Vec<DriveRecord>> {
     if starts.is_empty() {
-        return Err(Error::usage("--start", "no start pose to drive from"));
+        return Err(Error::config("drive.starts", "no start pose to drive from"));
     }
     let mut rng_policy = stream(seed, Stream::Policy);
     let mut rng_dyn = stream(seed, Stream::Dynamics);
@@ -123,20 +132,21 @@ pub fn drive_observed(
     let mut out = Vec::with_capacity(steps + 1);
     let mut time_s = 0.0;
     let mut episode = 0;
-    // The observer and its lidar stream travel together: only an observed drive scans.
+    // Only an observed drive scans the lidar, from its own stream.
     let begin = |sim: &mut Simulator,
                  rng: &mut crate::rng::Rng,
                  out: &mut Vec<DriveRecord>,
-                 observer: Option<(&mut dyn EpisodeObserver, &mut crate::rng::Rng)>,
+                 observer: &mut dyn EpisodeObserver,
+                 rng_lidar: &mut crate::rng::Rng,
                  episode: usize,
                  step: usize,
                  time_s: f64| {
         sim.reset(starts[episode % starts.len()]);
         let pose = sim.pose();
         let (landmarks, distances) = sensors.landmark_scan(sim.backend(), &pose, rng);
-        if let Some((o, rng_lidar)) = observer {
+        if observer.active() {
             let obs = observation(sensors, sim, rng_lidar, &landmarks, distances, false);
-            o.begin_episode(episode as u64, snapshot(sim, &obs));
+            observer.begin_episode(episode as u64, snapshot(sim, &obs));
         }
         out.push(DriveRecord {
             step,
@@ -152,7 +162,8 @@ pub fn drive_observed(
         sim,
         &mut rng_sense,
         &mut out,
-        lend(&mut observer).map(|o| (o, &mut rng_lidar)),
+        observer,
+        &mut rng_lidar,
         episode,
         0,
         time_s,
@@ -167,7 +178,7 @@ pub fn drive_observed(
         let (landmarks, distances) =
             sensors.landmark_scan(sim.backend(), &outcome.pose, &mut rng_sense);
         let restart = outcome.contact && on_contact == OnContact::Restart && step < steps;
-        if let Some(o) = lend(&mut observer) {
+        if observer.active() {
             let stops = outcome.contact && on_contact != OnContact::Continue;
             let ended = if stops || (outcome.contact && step == steps) {
                 Some(Outcome::Collision)
@@ -184,7 +195,7 @@ pub fn drive_observed(
                 distances,
                 outcome.contact,
             );
-            o.basic_action(action, &outcome, ended, snapshot(sim, &obs));
+            observer.basic_action(action, &outcome, ended, snapshot(sim, &obs));
         }
         out.push(DriveRecord {
             step,
@@ -204,7 +215,8 @@ pub fn drive_observed(
                 sim,
                 &mut rng_sense,
                 &mut out,
-                lend(&mut observer).map(|o| (o, &mut rng_lidar)),
+                observer,
+                &mut rng_lidar,
                 episode,
                 step,
                 time_s,

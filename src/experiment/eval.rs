@@ -1,10 +1,10 @@
 //! Evaluating a saved policy: greedy runs from every start of a world, possibly another world than
 //! the one it was trained in, with landmarks off, without a goal, on another backend.
 
-use super::agent::{Agent, TestResult, run_episode_observed, summarize_runs};
+use super::agent::{Agent, TestResult, summarize_runs, test_episode};
 use super::policy_file::PolicyFile;
 use super::setup::build_env;
-use crate::env::{EpisodeObserver, NavEnv, lend};
+use crate::env::{EpisodeObserver, NavEnv, NullObserver};
 use crate::error::Result;
 use crate::geom::Pose2;
 use crate::learn::QLambda;
@@ -65,6 +65,18 @@ impl Evaluation {
             &config.dynamics,
         )?;
         env.record_trajectory(true);
+        policy.spec.check_value(&policy.value)?;
+        let tilings = env.encoder().tiles_per_input();
+        if policy.value.features_per_state() != tilings {
+            return Err(crate::Error::config(
+                "value.tilings",
+                format!(
+                    "{} active features per state, but its representation has {tilings} in {}",
+                    policy.value.features_per_state(),
+                    config.world.name
+                ),
+            ));
+        }
         let agent = Agent::from_parts(policy.value.clone(), QLambda::new(policy.params.clone()));
         Ok(Self { env, agent })
     }
@@ -79,19 +91,18 @@ impl Evaluation {
     pub fn run(
         &mut self,
         config: &EvalConfig,
-        mut observer: Option<&mut dyn EpisodeObserver>,
+        observer: &mut dyn EpisodeObserver,
     ) -> Result<EvalResult> {
         let mut runs = Vec::new();
         let mut trajectories = Vec::new();
         for (i, start) in config.world.starts.iter().enumerate() {
-            runs.push(run_episode_observed(
+            runs.push(test_episode(
                 &mut self.env,
                 &mut self.agent,
                 config.seed,
                 i as u64,
                 *start,
-                false,
-                lend(&mut observer),
+                observer,
             )?);
             trajectories.push(self.env.trajectory().to_vec());
         }
@@ -104,5 +115,5 @@ impl Evaluation {
 
 /// Runs the policy greedily from every start of the world.
 pub fn evaluate(policy: &PolicyFile, config: &EvalConfig) -> Result<EvalResult> {
-    Evaluation::new(policy, config)?.run(config, None)
+    Evaluation::new(policy, config)?.run(config, &mut NullObserver)
 }

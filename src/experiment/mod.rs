@@ -2,9 +2,14 @@
 
 pub mod agent;
 pub mod bench;
+pub mod curve;
 pub mod drive;
 pub mod eval;
+pub mod figures;
 pub mod inspect;
+pub mod observe;
 pub mod policy_file;
+pub mod record_every;
+pub mod seeds;
 pub mod setup;
 pub mod train;

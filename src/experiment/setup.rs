@@ -2,6 +2,7 @@
 
 use crate::env::{EnvConfig, NavEnv};
 use crate::error::Result;
+use crate::learn::ValueFunction;
 use crate::repr::{Encoder, ReprConfig};
 use crate::robot::DiffDrive;
 use crate::sensors::{SensorConfig, Sensors};
@@ -23,6 +24,48 @@ pub struct AgentSpec {
     pub env: EnvConfig,
 }
 
+impl AgentSpec {
+    /// Checks every part; errors name the field (`repr.near_depth_d`, `env.max_repeats`).
+    pub fn validate(&self) -> Result<()> {
+        self.repr.validate()?;
+        self.actions.validate("actions")?;
+        self.sensors.validate("sensors")?;
+        for (field, v) in [
+            ("env.max_basic_actions", self.env.max_basic_actions),
+            ("env.max_repeats", self.env.max_repeats),
+        ] {
+            if v == 0 {
+                return Err(crate::Error::config(field, "0; expected at least 1"));
+            }
+        }
+        Ok(())
+    }
+
+    /// Checks that `value` is a value function of this spec's representation.
+    pub fn check_value(&self, value: &ValueFunction) -> Result<()> {
+        let actions = crate::sim::BasicAction::ALL.len();
+        if value.actions() != actions {
+            return Err(crate::Error::config(
+                "value.actions",
+                format!("{}; expected {actions} (forward, left, right)", value.actions()),
+            ));
+        }
+        let tiled = self.repr.kind.is_tile_coded();
+        if value.is_tabular() == tiled {
+            return Err(crate::Error::config(
+                "value",
+                format!(
+                    "a {} value function, but {} needs a {} one",
+                    if tiled { "tabular" } else { "tile-coded" },
+                    self.repr.kind.name(),
+                    if tiled { "tile-coded" } else { "tabular" }
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// Builds an environment.
 pub fn build_env(
     spec: &AgentSpec,
@@ -31,8 +74,7 @@ pub fn build_env(
     backend: BackendKind,
     dynamics: &DynamicsProfile,
 ) -> Result<NavEnv> {
-    spec.actions.validate("actions")?;
-    spec.sensors.validate("sensors")?;
+    spec.validate()?;
     dynamics.validate(&dynamics.name)?;
     let sensors = Sensors::new(&spec.sensors, robot, world, dynamics.sensor.clone());
     let encoder = Encoder::new(spec.repr.clone(), robot, world, &sensors)?;

@@ -14,10 +14,11 @@
 //! - `checkpoints/policy-EEEEEEE.qnav` with `checkpoint_every`: the policy after every K-th
 //!   episode, to study how what is learnt changes with training time.
 
-use super::agent::{Agent, EpisodeResult, run_episode_observed, test_all};
+use super::agent::{Agent, test_all, train_episode};
+use super::curve::{self, CurveRow};
 use super::policy_file::{BestTest, FORMAT, PolicyFile, TrainCounters, VERSION};
 use super::setup::{AgentSpec, build_env};
-use crate::env::{EpisodeObserver, NavEnv, Outcome};
+use crate::env::{ClosingObserver, EpisodeObserver, NavEnv, NullObserver, Outcome};
 use crate::error::{Error, Result};
 use crate::learn::QLambdaParams;
 use crate::rng::{Stream, stream};
@@ -26,7 +27,6 @@ use crate::world::free_space::FreeSpace;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
-use std::io::Write;
 use std::path::Path;
 use std::time::Instant;
 
@@ -59,9 +59,6 @@ pub struct TrainConfig {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub checkpoint_every: Option<u64>,
 }
-
-/// The header of `curve.csv`.
-pub const CURVE_HEADER: &str = "episode,train_collisions,train_successes,test_successes,test_starts,test_collisions,test_truncations,mean_qualitative_actions,mean_basic_actions";
 
 /// The figures of a run (`summary.json`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -142,12 +139,6 @@ pub fn checkpoint_path(dir: &Path, episodes: u64) -> std::path::PathBuf {
         .join(format!("policy-{episodes:07}.qnav"))
 }
 
-/// An observer whose output is completed when its episode is over (a recording file).
-pub trait ClosingObserver: EpisodeObserver {
-    /// Completes the output.
-    fn close(self: Box<Self>) -> Result<()>;
-}
-
 /// Chooses training episodes to observe (`qnav train --record-every`); shared by the seeds
 /// that train in parallel.
 pub trait EpisodeRecorder: Sync {
@@ -180,16 +171,17 @@ pub fn train_recorded(
     recorder: Option<&dyn EpisodeRecorder>,
 ) -> Result<Summary> {
     config.params.validate()?;
+    config.spec.validate()?;
     if config.test_every == 0 {
-        return Err(Error::usage("--test-every", "0; expected at least 1"));
+        return Err(Error::config("test_every", "0; expected at least 1"));
     }
     if let Some(k) = config.checkpoint_every
         && (k == 0 || !k.is_multiple_of(config.test_every))
     {
-        return Err(Error::usage(
-            "--checkpoint-every",
+        return Err(Error::config(
+            "checkpoint_every",
             format!(
-                "{k}; expected a positive multiple of --test-every ({})",
+                "{k}; expected a positive multiple of test_every ({})",
                 config.test_every
             ),
         ));
@@ -212,7 +204,7 @@ pub fn train_recorded(
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     let (config_path, curve_path, policy_path, summary_path) = (
         dir.join("config.json"),
-        dir.join("curve.csv"),
+        dir.join(curve::CURVE_FILE),
         dir.join("policy.qnav"),
         dir.join("summary.json"),
     );
@@ -225,8 +217,8 @@ pub fn train_recorded(
             ..old.clone()
         };
         if &same != config {
-            return Err(Error::usage(
-                "--resume",
+            return Err(Error::config(
+                "resume",
                 format!(
                     "{} was trained with another configuration; only --episodes may change",
                     dir.display()
@@ -234,7 +226,7 @@ pub fn train_recorded(
             ));
         }
         let p = PolicyFile::load(&policy_path)?;
-        truncate_curve(&curve_path, p.counters.episodes)?;
+        curve::truncate(&curve_path, p.counters.episodes)?;
         (
             Agent::from_parts(p.value, crate::learn::QLambda::new(config.params.clone())),
             p.counters,
@@ -251,7 +243,7 @@ pub fn train_recorded(
             config.params.clone(),
         );
         write_json(&config_path, config)?;
-        crate::error::write_atomic(&curve_path, format!("{CURVE_HEADER}\n").as_bytes())?;
+        curve::create(&curve_path)?;
         (agent, TrainCounters::default())
     };
 
@@ -278,17 +270,13 @@ pub fn train_recorded(
             Some(r) => r.open(&env, &name, episode)?,
             None => None,
         };
-        let r = run_training_episode(
-            &mut env,
-            &mut agent,
-            config.seed,
-            episode,
-            start,
-            &mut pairs,
-            observer
-                .as_deref_mut()
-                .map(|o| o as &mut dyn EpisodeObserver),
-        )?;
+        let mut null = NullObserver;
+        let looking: &mut dyn EpisodeObserver = match observer.as_deref_mut() {
+            Some(o) => o,
+            None => &mut null,
+        };
+        let r = train_episode(&mut env, &mut agent, config.seed, episode, start, looking)?;
+        pairs.extend(agent.last_pairs());
         if let Some(o) = observer {
             o.close()?;
         }
@@ -355,20 +343,19 @@ pub fn train_recorded(
                 file.save(&checkpoint_path(dir, counters.episodes))?;
             }
             file.save(&policy_path)?;
-            append_line(
+            curve::append(
                 &curve_path,
-                &format!(
-                    "{},{},{},{},{},{},{},{:.2},{:.2}",
-                    counters.episodes,
-                    counters.train_collisions,
-                    counters.train_successes,
-                    test.successes,
-                    test.runs,
-                    test.collisions,
-                    test.truncations,
-                    test.mean_qualitative_actions,
-                    test.mean_basic_actions
-                ),
+                &CurveRow {
+                    episode: counters.episodes,
+                    train_collisions: counters.train_collisions,
+                    train_successes: counters.train_successes,
+                    test_successes: test.successes,
+                    test_starts: test.runs,
+                    test_collisions: test.collisions,
+                    test_truncations: test.truncations,
+                    mean_qualitative_actions: test.mean_qualitative_actions,
+                    mean_basic_actions: test.mean_basic_actions,
+                },
             )?;
             let s = make_summary(
                 config,
@@ -393,24 +380,11 @@ pub fn train_recorded(
         // Nothing left to do (resumed a finished run): report what is on disk.
         None => {
             let p = PolicyFile::load(&policy_path)?;
-            let last = last_curve_test(&curve_path)?;
-            Ok(make_summary(config, &p.counters, &agent, last.0, last.1, 0))
+            let last = curve::read_rows(&curve_path)?.pop();
+            let (successes, starts) = last.map_or((0, 0), |r| (r.test_successes, r.test_starts));
+            Ok(make_summary(config, &p.counters, &agent, successes, starts, 0))
         }
     }
-}
-
-fn run_training_episode(
-    env: &mut NavEnv,
-    agent: &mut Agent,
-    seed: u64,
-    episode: u64,
-    start: crate::geom::Pose2,
-    pairs: &mut HashSet<u64>,
-    observer: Option<&mut dyn EpisodeObserver>,
-) -> Result<EpisodeResult> {
-    let r = run_episode_observed(env, agent, seed, episode, start, true, observer)?;
-    pairs.extend(agent.last_pairs());
-    Ok(r)
 }
 
 fn make_summary(
@@ -448,42 +422,4 @@ fn write_json<T: Serialize>(path: &Path, v: &T) -> Result<()> {
     let text =
         serde_json::to_string_pretty(v).map_err(|e| Error::invalid(path, "-", e.to_string()))?;
     crate::error::write_atomic(path, format!("{text}\n").as_bytes())
-}
-
-/// Appends one line and flushes it to disk, so a killed run keeps every finished test.
-fn append_line(path: &Path, line: &str) -> Result<()> {
-    let mut f = std::fs::OpenOptions::new()
-        .append(true)
-        .open(path)
-        .map_err(|e| Error::io(path, e))?;
-    writeln!(f, "{line}")
-        .and_then(|()| f.sync_data())
-        .map_err(|e| Error::io(path, e))
-}
-
-/// Drops curve rows past `episodes` (written after the last saved policy by a killed run).
-fn truncate_curve(path: &Path, episodes: u64) -> Result<()> {
-    let text = crate::error::read_to_string(path)?;
-    let mut out = String::new();
-    for (i, line) in text.lines().enumerate() {
-        let keep = i == 0
-            || line
-                .split(',')
-                .next()
-                .and_then(|e| e.parse::<u64>().ok())
-                .is_some_and(|e| e <= episodes);
-        if keep {
-            out.push_str(line);
-            out.push('\n');
-        }
-    }
-    crate::error::write_atomic(path, out.as_bytes())
-}
-
-fn last_curve_test(path: &Path) -> Result<(usize, usize)> {
-    let text = crate::error::read_to_string(path)?;
-    let last = text.lines().skip(1).last().unwrap_or_default();
-    let f: Vec<&str> = last.split(',').collect();
-    let get = |i: usize| f.get(i).and_then(|x| x.parse().ok()).unwrap_or(0);
-    Ok((get(3), get(4)))
 }

@@ -58,22 +58,22 @@ impl QLambdaParams {
     /// Checks ranges; the message names the option.
     pub fn validate(&self) -> crate::Result<()> {
         for (opt, v, lo, hi) in [
-            ("--alpha", self.alpha, 0.0, 1.0),
-            ("--gamma", self.gamma, 0.0, 1.0),
-            ("--lambda", self.lambda, 0.0, 1.0),
-            ("--epsilon", self.epsilon, 0.0, 1.0),
-            ("--trace-min", self.trace_min, 0.0, 1.0),
+            ("params.alpha", self.alpha, 0.0, 1.0),
+            ("params.gamma", self.gamma, 0.0, 1.0),
+            ("params.lambda", self.lambda, 0.0, 1.0),
+            ("params.epsilon", self.epsilon, 0.0, 1.0),
+            ("params.trace_min", self.trace_min, 0.0, 1.0),
         ] {
             if !(v.is_finite() && v >= lo && v <= hi) {
-                return Err(crate::Error::usage(
+                return Err(crate::Error::config(
                     opt,
                     format!("{v}; expected a value in [{lo}, {hi}]"),
                 ));
             }
         }
         if self.alpha == 0.0 {
-            return Err(crate::Error::usage(
-                "--alpha",
+            return Err(crate::Error::config(
+                "params.alpha",
                 "0; expected a positive step size",
             ));
         }

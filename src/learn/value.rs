@@ -190,9 +190,12 @@ impl ValueFunction {
                 }
                 Features(f)
             }
-            // A representation and a value function that do not match is a programming error
-            // caught by construction (`Agent::new`); an unseen state has no features.
-            _ => Features(Vec::new()),
+            // A representation and a value function that do not match is refused when a policy
+            // is built or loaded (`AgentSpec::check_value`); reaching here is a bug.
+            _ => {
+                debug_assert!(false, "an encoding that is not this value function's kind");
+                Features(Vec::new())
+            }
         }
     }
 
@@ -205,7 +208,10 @@ impl ValueFunction {
             (Storage::TileCoded { index, .. }, Encoded::Tiles(tiles)) => {
                 Features(tiles.iter().filter_map(|t| index.get(t).copied()).collect())
             }
-            _ => Features(Vec::new()),
+            _ => {
+                debug_assert!(false, "an encoding that is not this value function's kind");
+                Features(Vec::new())
+            }
         }
     }
 

@@ -2,7 +2,6 @@
 
 use crate::error::{Error, Result};
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
 
 /// One run's curve.
 #[derive(Debug, Clone, PartialEq)]
@@ -34,21 +33,12 @@ impl Metric {
             "test-collisions" => Ok(Metric::TestCollisions),
             "train-collisions" => Ok(Metric::TrainCollisions),
             "basic-actions" => Ok(Metric::BasicActions),
-            _ => Err(Error::usage(
-                "--metric",
+            _ => Err(Error::config(
+                "plot.metric",
                 format!(
                     "{s:?}; expected successes, test-collisions, train-collisions or basic-actions"
                 ),
             )),
-        }
-    }
-
-    fn column(self) -> &'static str {
-        match self {
-            Metric::Successes => "test_successes",
-            Metric::TestCollisions => "test_collisions",
-            Metric::TrainCollisions => "train_collisions",
-            Metric::BasicActions => "mean_basic_actions",
         }
     }
 
@@ -60,67 +50,6 @@ impl Metric {
             Metric::BasicActions => "mean basic actions per test run",
         }
     }
-}
-
-/// The run directories under `dir`: itself if it holds a `curve.csv`, else its `seed-*` children.
-pub fn run_dirs(dir: &Path) -> Result<Vec<PathBuf>> {
-    if dir.join("curve.csv").is_file() {
-        return Ok(vec![dir.to_path_buf()]);
-    }
-    let mut out: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map_err(|e| Error::io(dir, e))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.join("curve.csv").is_file())
-        .collect();
-    out.sort();
-    if out.is_empty() {
-        return Err(Error::usage(
-            "DIR",
-            format!(
-                "{} has no curve.csv and no run directories with one",
-                dir.display()
-            ),
-        ));
-    }
-    Ok(out)
-}
-
-/// Reads one column of a run's `curve.csv`.
-pub fn read_curve(dir: &Path, metric: Metric) -> Result<Curve> {
-    let path = dir.join("curve.csv");
-    let text = crate::error::read_to_string(&path)?;
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
-    let col = header
-        .iter()
-        .position(|h| *h == metric.column())
-        .ok_or_else(|| {
-            Error::invalid(
-                &path,
-                "header",
-                format!("no column {}; is this a qnav curve?", metric.column()),
-            )
-        })?;
-    let mut points = Vec::new();
-    for (i, line) in lines.enumerate() {
-        let f: Vec<&str> = line.split(',').collect();
-        let parse = |k: usize| f.get(k).and_then(|v| v.parse::<f64>().ok());
-        match (parse(0), parse(col)) {
-            (Some(x), Some(y)) => points.push((x, y)),
-            _ => {
-                return Err(Error::invalid(
-                    &path,
-                    format!("line {}", i + 2),
-                    "expected numbers",
-                ));
-            }
-        }
-    }
-    let label = dir.file_name().map_or_else(
-        || dir.display().to_string(),
-        |n| n.to_string_lossy().into_owned(),
-    );
-    Ok(Curve { label, points })
 }
 
 /// The mean of several curves at the episodes they all have (runs of different lengths are cut to

@@ -64,7 +64,7 @@ impl LiveSink {
     /// Serves on `addr` (`HOST:PORT`; port 0 picks a free one, printed on stderr). `speed` is
     /// simulated seconds per wall-clock second, 0 for as fast as possible.
     pub fn start(addr: &str, speed: f64) -> Result<Self> {
-        let bad = |why: String| Error::usage("--live", format!("{addr:?}: {why}"));
+        let bad = |why: String| Error::config("live.address", format!("{addr:?}: {why}"));
         let (host, port) = addr
             .rsplit_once(':')
             .ok_or_else(|| bad("expected HOST:PORT like 127.0.0.1:8765".into()))?;
@@ -129,7 +129,7 @@ impl Sink for LiveSink {
             ))
             .message_encoding(schema.message_encoding.clone())
             .build_raw()
-            .map_err(|e| Error::usage("--live", format!("cannot serve {topic}: {e}")))?;
+            .map_err(|e| Error::config("live.address", format!("cannot serve {topic}: {e}")))?;
         self.channels.push(channel);
         Ok(())
     }

@@ -416,7 +416,7 @@ impl std::fmt::Debug for Recorder {
     }
 }
 
-impl crate::experiment::train::ClosingObserver for Recorder {
+impl crate::env::ClosingObserver for Recorder {
     fn close(self: Box<Self>) -> Result<()> {
         self.finish().map(|_| ())
     }

@@ -81,8 +81,8 @@ impl ReprKind {
             .into_iter()
             .find(|k| k.name() == s)
             .ok_or_else(|| {
-                Error::usage(
-                    "--repr",
+                Error::config(
+                    "repr.kind",
                     format!(
                         "unknown representation {s:?}; expected one of {}",
                         Self::ALL.map(ReprKind::name).join(", ")
@@ -204,10 +204,10 @@ impl ReprConfig {
 
     /// Checks ranges.
     pub fn validate(&self) -> Result<()> {
-        let bad = |opt: &str, msg: String| Err(Error::usage(opt, msg));
+        let bad = |field: &str, msg: String| Err(Error::config(field, msg));
         if !(self.near_depth_d.is_finite() && self.near_depth_d > 0.0) {
             return bad(
-                "--near-depth",
+                "repr.near_depth_d",
                 format!(
                     "{} is not a positive depth in robot sizes",
                     self.near_depth_d
@@ -216,7 +216,7 @@ impl ReprConfig {
         }
         if self.grlpr_colors < 3 {
             return bad(
-                "--grlpr-colors",
+                "repr.grlpr_colors",
                 format!(
                     "{}; expected at least 3 (none, one landmark, unknown)",
                     self.grlpr_colors
@@ -229,24 +229,24 @@ impl ReprConfig {
             || !(c.tile_heading_deg > 0.0 && c.tile_heading_deg <= 360.0)
         {
             return bad(
-                "coordinates",
+                "repr.coordinates",
                 "expected tilings > 0, tile_m > 0, 0 < tile_heading_deg <= 360".into(),
             );
         }
         let wraps = 360.0 / c.tile_heading_deg;
         if (wraps - wraps.round()).abs() > 1e-9 {
             return bad(
-                "coordinates.tile_heading_deg",
+                "repr.coordinates.tile_heading_deg",
                 format!("{}; 360 must be a multiple of it", c.tile_heading_deg),
             );
         }
         let d = &self.distance;
         if d.tilings == 0 || !(d.tile_m > 0.0 && d.tile_m.is_finite()) {
-            return bad("distance", "expected tilings > 0 and tile_m > 0".into());
+            return bad("repr.distance", "expected tilings > 0 and tile_m > 0".into());
         }
         if self.table_size == 0 || self.table_size > 1 << 28 {
             return bad(
-                "table_size",
+                "repr.table_size",
                 format!("{}; expected 1 to 2^28", self.table_size),
             );
         }

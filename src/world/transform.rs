@@ -51,8 +51,8 @@ impl WorldTransform {
         let m = self.matrix();
         let det = m.determinant();
         if det.abs() < 1e-12 || !det.is_finite() {
-            return Err(Error::usage(
-                "--scale/--shear",
+            return Err(Error::config(
+                "transform.matrix",
                 format!("the transform is singular (determinant {det}); expected non-zero scales"),
             ));
         }
@@ -66,8 +66,8 @@ impl WorldTransform {
                 w.color = None;
             } else if let (Some(off), Some(id)) = (self.relabel_offset, w.landmark) {
                 w.landmark = Some(id.checked_add(off).ok_or_else(|| {
-                    Error::usage(
-                        "--relabel-landmarks",
+                    Error::config(
+                        "transform.relabel_offset",
                         format!("landmark {id} + {off} overflows; expected a smaller offset"),
                     )
                 })?);

@@ -152,8 +152,8 @@ pub fn parallel_control_steps(
             .into_iter()
             .map(|h| {
                 h.join().unwrap_or_else(|_| {
-                    Err(crate::error::Error::usage(
-                        "--threads",
+                    Err(crate::error::Error::config(
+                        "bench.threads",
                         "a benchmark thread panicked",
                     ))
                 })

@@ -1,0 +1,65 @@
+//! The figures of finished runs: a run's learning curve and its policy's greedy runs, and the
+//! curves of several seeds side by side.
+
+use super::eval::{EvalConfig, evaluate};
+use super::policy_file::PolicyFile;
+use super::train::Summary;
+use crate::error::{Result, write_atomic};
+use super::curve::read_curve;
+use crate::plot::curves::{Metric, render_curves};
+use crate::plot::trajectories::render_trajectories;
+use std::path::{Path, PathBuf};
+
+/// Draws a finished run in `dir`: `curve.svg` (its learning curve) and `trajectories.svg` (its
+/// final policy's greedy runs from every start). Returns their paths.
+pub fn draw_run(s: &Summary, dir: &Path) -> Result<Vec<PathBuf>> {
+    let curve = read_curve(dir, Metric::Successes)?;
+    let curve_path = dir.join("curve.svg");
+    let title = format!("{}: test runs reaching the goal", s.name);
+    write_atomic(
+        &curve_path,
+        render_curves(&[curve], Metric::Successes, &title).as_bytes(),
+    )?;
+    let policy = PolicyFile::load(&dir.join("policy.qnav"))?;
+    let world = crate::bundled::world(&s.config.world)?;
+    let r = evaluate(
+        &policy,
+        &EvalConfig {
+            world: world.clone(),
+            robot: s.config.robot.clone(),
+            backend: s.config.backend,
+            dynamics: s.config.dynamics.clone(),
+            landmarks: true,
+            goal: true,
+            max_basic_actions: None,
+            seed: s.config.seed,
+        },
+    )?;
+    let runs: Vec<_> = r
+        .trajectories
+        .into_iter()
+        .zip(r.test.per_run.iter().map(|x| x.outcome))
+        .collect();
+    let caption = format!(
+        "{} after {} episodes: {}/{} reach the goal (green), {} collide (red)",
+        s.name, s.episodes, r.test.successes, r.test.runs, r.test.collisions
+    );
+    let traj_path = dir.join("trajectories.svg");
+    write_atomic(
+        &traj_path,
+        render_trajectories(&world, &runs, &caption).as_bytes(),
+    )?;
+    Ok(vec![curve_path, traj_path])
+}
+
+/// Draws the successes of the runs in `dirs` on one figure at `path`.
+pub fn draw_seeds(dirs: &[PathBuf], path: &Path, title: &str) -> Result<()> {
+    let curves: Vec<_> = dirs
+        .iter()
+        .map(|d| read_curve(d, Metric::Successes))
+        .collect::<Result<_>>()?;
+    write_atomic(
+        path,
+        render_curves(&curves, Metric::Successes, title).as_bytes(),
+    )
+}
