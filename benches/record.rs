@@ -131,17 +131,7 @@ impl Drive {
             RecordingSetup::for_drive(&self.world, &self.sim, &self.sensors).expect("setup");
         let (mut rec, file) = memory_recorder(setup);
         let s = &self.sensors;
-        drive_observed(
-            &mut self.sim,
-            s,
-            p,
-            &starts,
-            c,
-            DRIVE_STEPS,
-            1,
-            &mut rec,
-        )
-        .expect("drive");
+        drive_observed(&mut self.sim, s, p, &starts, c, DRIVE_STEPS, 1, &mut rec).expect("drive");
         let stats = rec.finish().expect("recording");
         (DRIVE_STEPS, Some((stats, file.len())))
     }

@@ -119,7 +119,14 @@ impl EpisodeObserver for NullObserver {
         false
     }
     fn begin_episode(&mut self, _: u64, _: Snapshot<'_>) {}
-    fn basic_action(&mut self, _: BasicAction, _: &ActionOutcome, _: Option<Outcome>, _: Snapshot<'_>) {}
+    fn basic_action(
+        &mut self,
+        _: BasicAction,
+        _: &ActionOutcome,
+        _: Option<Outcome>,
+        _: Snapshot<'_>,
+    ) {
+    }
     fn qualitative_action(&mut self, _: usize, _: Option<&[f64]>, _: &Step) {}
 }
 
@@ -255,11 +262,7 @@ impl NavEnv {
     }
 
     /// Runs one qualitative action and shows every basic action of it to `observer`.
-    pub fn step_observed(
-        &mut self,
-        action: usize,
-        observer: &mut dyn EpisodeObserver,
-    ) -> Step {
+    pub fn step_observed(&mut self, action: usize, observer: &mut dyn EpisodeObserver) -> Step {
         // An index past the actions is the caller's bug (a learner with another action count),
         // never an input to guess at.
         assert!(

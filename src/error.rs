@@ -90,13 +90,11 @@ impl Error {
                 path: part,
                 location,
                 message,
-            } if SPEC_PARTS.iter().any(|p| part == std::path::Path::new(p)) => {
-                Error::invalid(
-                    path,
-                    join(&format!("{}.{location}", part.display())),
-                    message,
-                )
-            }
+            } if SPEC_PARTS.iter().any(|p| part == std::path::Path::new(p)) => Error::invalid(
+                path,
+                join(&format!("{}.{location}", part.display())),
+                message,
+            ),
             e => e,
         }
     }

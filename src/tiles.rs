@@ -13,7 +13,9 @@
 //! tiles, and `learn` indexes them.
 
 /// How the tilings are displaced against each other.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, clap::ValueEnum,
+)]
 #[serde(rename_all = "kebab-case")]
 pub enum Displacement {
     /// The offsets of Sutton's tile-coding software (tiles.C, tiles3): tiling t shifts dimension k

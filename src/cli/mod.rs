@@ -142,8 +142,8 @@ pub(crate) fn write_output(path: &std::path::Path, content: &[u8]) -> Result<()>
 #[derive(Debug, clap::Args)]
 pub struct PhysicsArgs {
     /// Simulation backend.
-    #[arg(long, value_enum, default_value_t = sim::BackendArg::Planar)]
-    pub backend: sim::BackendArg,
+    #[arg(long, value_enum, default_value_t = crate::sim::BackendKind::Planar)]
+    pub backend: crate::sim::BackendKind,
     /// Dynamics profile: a name from robots/dynamics.toml (ideal, paper, noisy, slippery, heavy,
     /// worn-motors) or a .toml file.
     #[arg(long, default_value = "paper")]

@@ -2,32 +2,12 @@
 
 use super::parse_pose;
 use crate::error::{Error, Result};
-use crate::repr::rlpr::BIT_NAMES;
 use crate::experiment::observe::{ObserveConfig, Observed, observe_at};
+use crate::repr::rlpr::BIT_NAMES;
 use crate::repr::{REGION_NAMES, SegmentSource};
 use crate::sensors::SensorConfig;
-use clap::{Args, ValueEnum};
-
-/// Segment sources on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum SegmentsArg {
-    /// Consecutive lidar hits on one wall, ends estimated in the gaps to the next rays.
-    Lidar,
-    /// Consecutive lidar hits on one wall, from the first hit to the last.
-    LidarHits,
-    /// The walls' visible parts, exactly.
-    Exact,
-}
-
-impl From<SegmentsArg> for SegmentSource {
-    fn from(s: SegmentsArg) -> Self {
-        match s {
-            SegmentsArg::Lidar => SegmentSource::Lidar,
-            SegmentsArg::LidarHits => SegmentSource::LidarHits,
-            SegmentsArg::Exact => SegmentSource::Exact,
-        }
-    }
-}
+use crate::sim::BackendKind;
+use clap::Args;
 
 /// Arguments of `qnav observe`.
 #[derive(Debug, Args)]
@@ -43,8 +23,8 @@ pub struct ObserveArgs {
     #[arg(long, allow_hyphen_values = true)]
     pose: String,
     /// Where RLPR's segments come from.
-    #[arg(long, value_enum, default_value_t = SegmentsArg::Lidar)]
-    segments: SegmentsArg,
+    #[arg(long, value_enum, default_value_t = SegmentSource::default())]
+    segments: SegmentSource,
     /// Number of lidar rays.
     #[arg(long, default_value_t = 72)]
     lidar_rays: usize,
@@ -52,8 +32,8 @@ pub struct ObserveArgs {
     #[arg(long, default_value_t = 1.0)]
     near_depth: f64,
     /// Simulation backend whose ray casts make the observation.
-    #[arg(long, value_enum, default_value_t = super::sim::BackendArg::Planar)]
-    backend: super::sim::BackendArg,
+    #[arg(long, value_enum, default_value_t = BackendKind::Planar)]
+    backend: BackendKind,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -69,10 +49,10 @@ pub fn run(a: ObserveArgs) -> Result<()> {
             lidar_rays: a.lidar_rays,
             ..SensorConfig::default()
         },
-        backend: a.backend.into(),
+        backend: a.backend,
         ..ObserveConfig::default()
     };
-    config.repr.segments = a.segments.into();
+    config.repr.segments = a.segments;
     config.repr.near_depth_d = a.near_depth;
     config
         .sensors

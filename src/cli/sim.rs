@@ -6,31 +6,10 @@ use crate::error::{Error, Result};
 use crate::experiment::drive::{DrivePolicy, OnContact, drive_observed, summarize, to_csv};
 use crate::record::{McapSink, Recorder, RecordingSetup};
 use crate::sensors::{SensorConfig, Sensors};
-use crate::sim::{ActionSpec, BackendKind, Simulator};
+use crate::sim::{ActionSpec, Simulator};
 use crate::world::render::Shape;
-use clap::{Args, ValueEnum};
+use clap::Args;
 use std::path::PathBuf;
-
-/// Backends selectable on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum BackendArg {
-    /// rapier2d rigid body among static wall colliders.
-    Planar,
-    /// Analytic unicycle with exact geometry (the test oracle).
-    Reference,
-    /// rapier3d: the URDF robot on its wheels, with gravity, friction and motors.
-    Full,
-}
-
-impl From<BackendArg> for BackendKind {
-    fn from(b: BackendArg) -> Self {
-        match b {
-            BackendArg::Planar => BackendKind::Planar,
-            BackendArg::Reference => BackendKind::Reference,
-            BackendArg::Full => BackendKind::Full,
-        }
-    }
-}
 
 /// Arguments of `qnav sim`.
 ///
@@ -227,8 +206,10 @@ pub fn run(a: SimArgs) -> Result<()> {
         &world,
         dynamics.sensor.clone(),
     );
-    let backend =
-        BackendKind::from(a.physics.backend).build_with(&world, &robot, &dynamics.physics)?;
+    let backend = a
+        .physics
+        .backend
+        .build_with(&world, &robot, &dynamics.physics)?;
     let mut sim = Simulator::new(backend, robot.clone(), actions, dynamics);
     let mut recorder = a
         .record

@@ -8,8 +8,10 @@ use crate::experiment::seeds::{SeedRun, SeedsOptions, guard_fresh, seed_runs, tr
 use crate::experiment::setup::AgentSpec;
 use crate::experiment::train::{EpisodeRecorder, Progress, TrainConfig, run_name};
 use crate::learn::QLambdaParams;
-use crate::repr::{ReprConfig, ReprKind};
+use crate::learn::policy::TieBreak;
+use crate::repr::{ReprConfig, ReprKind, SegmentSource};
 use crate::sensors::SensorConfig;
+use crate::tiles::Displacement;
 use clap::Args;
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
@@ -26,11 +28,11 @@ pub struct TrainArgs {
     /// Robot URDF or bundled name.
     #[arg(long, default_value = "diffbot")]
     pub robot: String,
-    /// Representation: coordinates, color-only, color-distance, color-rlpr, color-grlpr, near-rlpr.
-    #[arg(long, default_value = "color-grlpr")]
-    pub repr: String,
+    /// Representation.
+    #[arg(long, value_enum, default_value_t = ReprKind::ColorGrlpr)]
+    pub repr: ReprKind,
     /// Training episodes.
-    #[arg(long, default_value_t = 3000)]
+    #[arg(long, default_value_t = TrainConfig::EPISODES)]
     pub episodes: u64,
     /// Seed of the run.
     #[arg(long, default_value_t = 0)]
@@ -42,7 +44,7 @@ pub struct TrainArgs {
     #[arg(long)]
     pub out: PathBuf,
     /// Greedy test from every start every this many episodes.
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, default_value_t = TrainConfig::TEST_EVERY)]
     pub test_every: u64,
     /// Backend and dynamics.
     #[command(flatten)]
@@ -57,11 +59,11 @@ pub struct TrainArgs {
     #[arg(long, default_value = "on")]
     pub landmarks: String,
     /// Where RLPR's segments come from.
-    #[arg(long, value_enum, default_value_t = super::observe::SegmentsArg::Lidar)]
-    pub segments: super::observe::SegmentsArg,
+    #[arg(long, value_enum, default_value_t = SegmentSource::default())]
+    pub segments: SegmentSource,
     /// Depth of the near regions R9..R13 beyond the robot's box, robot sizes d (the paper: "a
     /// property of the agent [that] depends on its size and system dynamics").
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = ReprConfig::new(ReprKind::ColorRlpr).near_depth_d)]
     pub near_depth: f64,
     /// GRLPR: the number N of colours expected; the colour scale is i / N and there are N tilings
     /// (Sec. 4.3). Default: the training world's none, landmark colours and the unknown colour
@@ -69,32 +71,32 @@ pub struct TrainArgs {
     #[arg(long)]
     pub grlpr_colors: Option<usize>,
     /// GRLPR: how its colour tilings are displaced against each other.
-    #[arg(long, value_enum, default_value_t = OffsetsArg::Asymmetric)]
-    pub grlpr_offsets: OffsetsArg,
+    #[arg(long, value_enum, default_value_t = Displacement::Asymmetric)]
+    pub grlpr_offsets: Displacement,
     /// How ties between equal action values are broken, in training and in greedy tests.
-    #[arg(long, value_enum, default_value_t = TiesArg::Random)]
-    pub ties: TiesArg,
+    #[arg(long, value_enum, default_value_t = TieBreak::default())]
+    pub ties: TieBreak,
     /// Step size alpha.
-    #[arg(long, default_value_t = 0.2)]
+    #[arg(long, default_value_t = QLambdaParams::default().alpha)]
     pub alpha: f64,
     /// Discount gamma.
-    #[arg(long, default_value_t = 0.98)]
+    #[arg(long, default_value_t = QLambdaParams::default().gamma)]
     pub gamma: f64,
     /// Trace decay lambda.
-    #[arg(long, default_value_t = 0.9)]
+    #[arg(long, default_value_t = QLambdaParams::default().lambda)]
     pub lambda: f64,
     /// Exploration rate epsilon.
-    #[arg(long, default_value_t = 0.15)]
+    #[arg(long, default_value_t = QLambdaParams::default().epsilon)]
     pub epsilon: f64,
     /// Action spec file (TOML with forward_d, turn_deg, turn_forward_d, control_period_s,
     /// physics_dt_s); defaults from the paper.
     #[arg(long)]
     pub actions: Option<PathBuf>,
     /// Basic actions per episode before truncation.
-    #[arg(long, default_value_t = 1500)]
+    #[arg(long, default_value_t = EnvConfig::default().max_basic_actions)]
     pub max_actions: usize,
     /// Basic actions per qualitative action at most.
-    #[arg(long, default_value_t = 50)]
+    #[arg(long, default_value_t = EnvConfig::default().max_repeats)]
     pub max_repeats: usize,
     /// Keep the policy after every K episodes in OUT/checkpoints/policy-EEEEEEE.qnav (K a
     /// multiple of --test-every).
@@ -110,42 +112,6 @@ pub struct TrainArgs {
     /// office_color-grlpr_seed3) and NNNNNN the episode. Created if missing.
     #[arg(long, value_name = "DIR", requires = "record_every")]
     pub mcap_dir: Option<PathBuf>,
-}
-
-/// Tile offsets on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum OffsetsArg {
-    /// Tiling t shifts colour k by t (2k + 1) / N of a tile: Sutton's tile-coding software.
-    Asymmetric,
-    /// Tiling t shifts every colour by t / N of a tile.
-    Uniform,
-}
-
-impl From<OffsetsArg> for crate::tiles::Displacement {
-    fn from(o: OffsetsArg) -> Self {
-        match o {
-            OffsetsArg::Asymmetric => crate::tiles::Displacement::Asymmetric,
-            OffsetsArg::Uniform => crate::tiles::Displacement::Uniform,
-        }
-    }
-}
-
-/// Tie-breaking on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum TiesArg {
-    /// Uniformly at random among the best actions (seeded).
-    Random,
-    /// The lowest action index (forward first).
-    Lowest,
-}
-
-impl From<TiesArg> for crate::learn::policy::TieBreak {
-    fn from(t: TiesArg) -> Self {
-        match t {
-            TiesArg::Random => crate::learn::policy::TieBreak::Random,
-            TiesArg::Lowest => crate::learn::policy::TieBreak::Lowest,
-        }
-    }
 }
 
 /// `on`/`off`.
@@ -179,11 +145,10 @@ fn parse_seeds(s: &str) -> Result<Vec<u64>> {
 impl TrainArgs {
     /// The validated configuration for one seed.
     pub fn config(&self, seed: u64) -> Result<TrainConfig> {
-        let kind = ReprKind::parse(&self.repr)?;
-        let mut repr = ReprConfig::new(kind);
+        let mut repr = ReprConfig::new(self.repr);
         repr.landmarks = parse_on_off("--landmarks", &self.landmarks)?;
-        repr.segments = self.segments.into();
-        repr.grlpr_offsets = self.grlpr_offsets.into();
+        repr.segments = self.segments;
+        repr.grlpr_offsets = self.grlpr_offsets;
         repr.near_depth_d = self.near_depth;
         repr.grlpr_colors = match self.grlpr_colors {
             Some(n) => n,
@@ -194,14 +159,14 @@ impl TrainArgs {
             gamma: self.gamma,
             lambda: self.lambda,
             epsilon: self.epsilon,
-            ties: self.ties.into(),
+            ties: self.ties,
             ..QLambdaParams::default()
         };
         params.validate()?;
         Ok(TrainConfig {
             world: self.world.clone(),
             robot: self.robot.clone(),
-            backend: self.physics.backend.into(),
+            backend: self.physics.backend,
             dynamics: self.physics.profile()?,
             spec: AgentSpec {
                 repr,
@@ -309,7 +274,11 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
     }
     if dirs.len() > 1 {
         let path = a.out.join("curves.svg");
-        let title = format!("{} in {}: test runs reaching the goal", a.repr, a.world);
+        let title = format!(
+            "{} in {}: test runs reaching the goal",
+            a.repr.name(),
+            a.world
+        );
         draw_seeds(&dirs, &path, &title)?;
         println!("all seeds: {}", display(&path));
     }

@@ -46,8 +46,8 @@ pub enum WorldCommand {
         #[arg(long, default_value = "diffbot")]
         robot: String,
         /// Where RLPR's segments come from, for --pose.
-        #[arg(long, value_enum, default_value_t = super::observe::SegmentsArg::Lidar)]
-        segments: super::observe::SegmentsArg,
+        #[arg(long, value_enum, default_value_t = crate::repr::SegmentSource::default())]
+        segments: crate::repr::SegmentSource,
     },
 }
 

@@ -32,6 +32,23 @@ pub struct EvalConfig {
     pub seed: u64,
 }
 
+impl EvalConfig {
+    /// A greedy test as the training run of `config` tested: its world, robot, backend and
+    /// dynamics, landmarks on, the goal ending a run, the run's seed.
+    pub fn for_run(config: &super::train::TrainConfig) -> Result<Self> {
+        Ok(Self {
+            world: crate::bundled::world(&config.world)?,
+            robot: config.robot.clone(),
+            backend: config.backend,
+            dynamics: config.dynamics.clone(),
+            landmarks: true,
+            goal: true,
+            max_basic_actions: None,
+            seed: config.seed,
+        })
+    }
+}
+
 /// The runs and their trajectories.
 #[derive(Debug, Clone)]
 pub struct EvalResult {

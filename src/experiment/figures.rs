@@ -1,11 +1,11 @@
 //! The figures of finished runs: a run's learning curve and its policy's greedy runs, and the
 //! curves of several seeds side by side.
 
+use super::curve::read_curve;
 use super::eval::{EvalConfig, evaluate};
 use super::policy_file::PolicyFile;
 use super::train::Summary;
 use crate::error::{Result, write_atomic};
-use super::curve::read_curve;
 use crate::plot::curves::{Metric, render_curves};
 use crate::plot::trajectories::render_trajectories;
 use std::path::{Path, PathBuf};
@@ -21,20 +21,9 @@ pub fn draw_run(s: &Summary, dir: &Path) -> Result<Vec<PathBuf>> {
         render_curves(&[curve], Metric::Successes, &title).as_bytes(),
     )?;
     let policy = PolicyFile::load(&dir.join("policy.qnav"))?;
-    let world = crate::bundled::world(&s.config.world)?;
-    let r = evaluate(
-        &policy,
-        &EvalConfig {
-            world: world.clone(),
-            robot: s.config.robot.clone(),
-            backend: s.config.backend,
-            dynamics: s.config.dynamics.clone(),
-            landmarks: true,
-            goal: true,
-            max_basic_actions: None,
-            seed: s.config.seed,
-        },
-    )?;
+    let eval = EvalConfig::for_run(&s.config)?;
+    let r = evaluate(&policy, &eval)?;
+    let world = eval.world;
     let runs: Vec<_> = r
         .trajectories
         .into_iter()

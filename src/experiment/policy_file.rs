@@ -122,7 +122,9 @@ impl PolicyFile {
         let file: Self =
             serde_json::from_value(head).map_err(|e| Error::invalid(path, "-", e.to_string()))?;
         file.spec.validate().map_err(|e| e.in_file(path, "spec"))?;
-        file.params.validate().map_err(|e| e.in_file(path, "params"))?;
+        file.params
+            .validate()
+            .map_err(|e| e.in_file(path, "params"))?;
         file.spec
             .check_value(&file.value)
             .map_err(|e| e.in_file(path, "-"))?;

@@ -49,10 +49,7 @@ pub fn guard_fresh(runs: &[SeedRun], resume: bool) -> Result<()> {
     match runs.iter().find(|r| r.dir.join("policy.qnav").exists()) {
         Some(r) => Err(Error::config(
             "out",
-            format!(
-                "{} already holds a run",
-                r.dir.display()
-            ),
+            format!("{} already holds a run", r.dir.display()),
         )),
         None => Ok(()),
     }

@@ -47,7 +47,10 @@ impl AgentSpec {
         if value.actions() != actions {
             return Err(crate::Error::config(
                 "value.actions",
-                format!("{}; expected {actions} (forward, left, right)", value.actions()),
+                format!(
+                    "{}; expected {actions} (forward, left, right)",
+                    value.actions()
+                ),
             ));
         }
         let tiled = self.repr.kind.is_tile_coded();

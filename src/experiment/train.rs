@@ -60,6 +60,40 @@ pub struct TrainConfig {
     pub checkpoint_every: Option<u64>,
 }
 
+impl TrainConfig {
+    /// Training episodes of a run unless told otherwise.
+    pub const EPISODES: u64 = 3000;
+    /// Episodes between greedy tests unless told otherwise.
+    pub const TEST_EVERY: u64 = 100;
+
+    /// The paper's set-up for `kind` in `world` (a bundled name or a path): the bundled
+    /// `diffbot`, the planar backend under the `paper` dynamics, the paper's learning parameters,
+    /// GRLPR's N from the world, [`Self::EPISODES`] episodes tested every [`Self::TEST_EVERY`],
+    /// seed 0.
+    pub fn paper(world: &str, kind: crate::repr::ReprKind) -> Result<Self> {
+        let mut repr = crate::repr::ReprConfig::new(kind);
+        repr.grlpr_colors = crate::repr::colors_expected(&crate::bundled::world(world)?);
+        Ok(Self {
+            world: world.to_owned(),
+            robot: "diffbot".to_owned(),
+            backend: BackendKind::Planar,
+            dynamics: DynamicsProfile::resolve("paper")?,
+            spec: AgentSpec {
+                repr,
+                sensors: crate::sensors::SensorConfig::default(),
+                actions: crate::sim::ActionSpec::default(),
+                env: crate::env::EnvConfig::default(),
+            },
+            params: QLambdaParams::default(),
+            episodes: Self::EPISODES,
+            test_every: Self::TEST_EVERY,
+            seed: 0,
+            random_starts: false,
+            checkpoint_every: None,
+        })
+    }
+}
+
 /// The figures of a run (`summary.json`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Summary {
@@ -382,7 +416,14 @@ pub fn train_recorded(
             let p = PolicyFile::load(&policy_path)?;
             let last = curve::read_rows(&curve_path)?.pop();
             let (successes, starts) = last.map_or((0, 0), |r| (r.test_successes, r.test_starts));
-            Ok(make_summary(config, &p.counters, &agent, successes, starts, 0))
+            Ok(make_summary(
+                config,
+                &p.counters,
+                &agent,
+                successes,
+                starts,
+                0,
+            ))
         }
     }
 }

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 /// How the greedy action is chosen among actions of equal value. Ties are common where values
 /// are untouched (a tabular state never seen, a tile never trained: every action is 0), and there
 /// the rule decides what the robot does.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum TieBreak {
     /// Uniformly at random among the best, from the episode's policy stream (Sutton & Barto's

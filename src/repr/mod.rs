@@ -35,7 +35,7 @@ pub const NONE_CODE: u32 = 0;
 pub const UNKNOWN_CODE: u32 = u32::MAX;
 
 /// The representations of the paper.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum ReprKind {
     /// (x, y, heading), tile-coded.
@@ -242,7 +242,10 @@ impl ReprConfig {
         }
         let d = &self.distance;
         if d.tilings == 0 || !(d.tile_m > 0.0 && d.tile_m.is_finite()) {
-            return bad("repr.distance", "expected tilings > 0 and tile_m > 0".into());
+            return bad(
+                "repr.distance",
+                "expected tilings > 0 and tile_m > 0".into(),
+            );
         }
         if self.table_size == 0 || self.table_size > 1 << 28 {
             return bad(

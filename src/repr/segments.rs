@@ -7,7 +7,7 @@ use crate::world::{WallIndex, World};
 use serde::{Deserialize, Serialize};
 
 /// The source of the segments RLPR is computed from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum SegmentSource {
     /// Consecutive lidar hits on one wall, their ends moved to where the wall most likely ends

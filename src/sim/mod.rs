@@ -211,7 +211,7 @@ pub fn cast_each(
 }
 
 /// Which backend to build.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum BackendKind {
     /// rapier2d: the robot as a rigid body among static wall colliders.

@@ -86,36 +86,52 @@ impl BenchSettings {
     pub fn validate(&self) -> Result<()> {
         let bad = |field: &str, msg: String| Err(Error::config(field, msg));
         if !(self.dt_s.is_finite() && self.dt_s > 0.0 && self.dt_s <= 1.0) {
-            return bad("bench.dt_s", format!("{}; expected seconds in (0, 1]", self.dt_s));
+            return bad(
+                "bench.dt_s",
+                format!("{}; expected seconds in (0, 1]", self.dt_s),
+            );
         }
         if self.substeps == 0 || self.substeps > 10_000 {
-            return bad("bench.substeps",
+            return bad(
+                "bench.substeps",
                 format!("{}; expected 1 to 10000", self.substeps),
             );
         }
         if self.landmark_rays == 0 || self.landmark_rays > 100_000 {
-            return bad("bench.landmark_rays",
+            return bad(
+                "bench.landmark_rays",
                 format!("{}; expected 1 to 100000", self.landmark_rays),
             );
         }
         if self.lidar_rays < 3 || self.lidar_rays > 100_000 {
-            return bad("bench.lidar_rays",
+            return bad(
+                "bench.lidar_rays",
                 format!("{}; expected 3 to 100000", self.lidar_rays),
             );
         }
         if !(self.range_m.is_finite() && self.range_m > 0.0) {
-            return bad("bench.range_m", format!("{}; expected metres > 0", self.range_m));
+            return bad(
+                "bench.range_m",
+                format!("{}; expected metres > 0", self.range_m),
+            );
         }
         if !(self.seconds.is_finite() && self.seconds > 0.0 && self.seconds <= 3600.0) {
-            return bad("bench.seconds",
+            return bad(
+                "bench.seconds",
                 format!("{}; expected seconds in (0, 3600]", self.seconds),
             );
         }
         if self.repeats == 0 || self.repeats > 1000 {
-            return bad("bench.repeats", format!("{}; expected 1 to 1000", self.repeats));
+            return bad(
+                "bench.repeats",
+                format!("{}; expected 1 to 1000", self.repeats),
+            );
         }
         if self.threads == 0 || self.threads > 1024 {
-            return bad("bench.threads", format!("{}; expected 1 to 1024", self.threads));
+            return bad(
+                "bench.threads",
+                format!("{}; expected 1 to 1024", self.threads),
+            );
         }
         if self.backends.is_empty() {
             return bad("bench.backends", "no backend to run".to_owned());

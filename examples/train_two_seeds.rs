@@ -1,0 +1,42 @@
+//! Trains color-RLPR in `office` with two seeds in parallel and evaluates each final policy in
+//! the landmark-free `office`, through the library alone (no command line):
+//!
+//! ```text
+//! cargo run --release --example train_two_seeds -- runs/example
+//! ```
+
+use qnav::experiment::eval::{EvalConfig, evaluate};
+use qnav::experiment::policy_file::PolicyFile;
+use qnav::experiment::seeds::{SeedsOptions, seed_runs, train_seeds};
+use qnav::experiment::train::TrainConfig;
+use qnav::repr::ReprKind;
+use std::path::PathBuf;
+
+fn main() -> qnav::Result<()> {
+    let out = std::env::args_os()
+        .nth(1)
+        .map_or_else(|| PathBuf::from("runs/example"), PathBuf::from);
+    let base = TrainConfig {
+        episodes: 1500,
+        ..TrainConfig::paper("office", ReprKind::ColorRlpr)?
+    };
+    let runs = seed_runs(&base, &[0, 1], &out);
+    let options = SeedsOptions {
+        // Continue runs that a previous invocation left, instead of refusing them.
+        resume: true,
+        ..SeedsOptions::default()
+    };
+    let summaries = train_seeds(&runs, &options, &|_, _| {})?;
+    for (run, s) in runs.iter().zip(&summaries) {
+        let policy = PolicyFile::load(&run.dir.join("policy.qnav"))?;
+        let mut eval = EvalConfig::for_run(&s.config)?;
+        let with = evaluate(&policy, &eval)?.test;
+        eval.landmarks = false;
+        let without = evaluate(&policy, &eval)?.test;
+        println!(
+            "{}: {}/{} reach the goal with landmarks, {}/{} without ({} collide)",
+            s.name, with.successes, with.runs, without.successes, without.runs, without.collisions
+        );
+    }
+    Ok(())
+}
