@@ -237,9 +237,11 @@ fn bad_input_is_a_clear_error_and_writes_nothing() {
     let err = fails(d, &["sim", "--pose", "0.05,0.6,0", "--svg", "x.svg"], 2);
     assert!(err.contains("walls[13]") && err.contains("radius"), "{err}");
     assert!(!d.join("x.svg").exists());
-    let err = fails(d, &["sim", "--dynamics", "bumpy"], 2);
+    // The library names the config field (`dynamics`), not the flag: exit 1, not usage's 2.
+    let err = fails(d, &["sim", "--dynamics", "bumpy"], 1);
     assert!(
-        err.contains("heavy, ideal, noisy, paper, slippery, worn-motors"),
+        err.contains("dynamics: ")
+            && err.contains("heavy, ideal, noisy, paper, slippery, worn-motors"),
         "{err}"
     );
     let err = fails(d, &["sim", "--start", "99"], 2);

@@ -245,7 +245,7 @@ fn rays_run_at_the_sensor_height_in_3d() {
 /// precision), from random free poses in three worlds, and whole fans equal ray-by-ray casts.
 #[test]
 fn exact_wall_box_rays_agree_with_rapier3d_queries() {
-    use qnav::world::fan::{Fan, circle_dirs};
+    use qnav::geom::{Fan, circle_dirs};
     let robot = qnav::bundled::robot("diffbot").unwrap();
     let mut rng = qnav::rng::stream(5, qnav::rng::Stream::Starts);
     let (mut rays, mut ties) = (0, 0);

@@ -347,12 +347,13 @@ fn rapier_rays_agree_with_the_exact_static_caster() {
 /// for coarse and fine fans, and at the awkward origins (on a wall, at a corner, on a wall's line).
 #[test]
 fn fan_casts_equal_ray_by_ray_casts_bit_for_bit() {
-    use qnav::world::fan::{Fan, circle_dirs};
+    use qnav::geom::{Fan, SegmentCaster, circle_dirs};
     use rand::Rng;
     let mut rng = qnav::rng::stream(11, qnav::rng::Stream::Starts);
     let mut checked = 0;
     for name in ["office", "corridors", "unknown", "office-transfer-skewed"] {
         let world = qnav::bundled::world(name).unwrap();
+        let walls = SegmentCaster::new(world.walls.iter().map(|w| w.segment));
         let (lo, hi) = world.bounds();
         let mut origins: Vec<P2> = (0..150)
             .map(|_| P2::new(rng.random_range(lo.x..hi.x), rng.random_range(lo.y..hi.y)))
@@ -370,7 +371,7 @@ fn fan_casts_equal_ray_by_ray_casts_bit_for_bit() {
                 for range in [0.5, 4.0, 50.0] {
                     let dirs = circle_dirs(first, n);
                     let mut fan_hits = Vec::new();
-                    world.cast_fan(
+                    walls.cast_fan(
                         &origin,
                         &Fan {
                             first_rad: first,
@@ -381,11 +382,11 @@ fn fan_casts_equal_ray_by_ray_casts_bit_for_bit() {
                     );
                     let one_by_one: Vec<_> = dirs
                         .iter()
-                        .map(|d| world.cast_ray(&origin, d, range))
+                        .map(|d| walls.cast_ray(&origin, d, range))
                         .collect();
                     assert_eq!(fan_hits.len(), n);
                     for (i, (f, o)) in fan_hits.iter().zip(&one_by_one).enumerate() {
-                        let bits = |h: &Option<qnav::world::RayHit>| {
+                        let bits = |h: &Option<qnav::geom::RayHit>| {
                             h.map(|h| (h.distance_m.to_bits(), h.wall))
                         };
                         assert_eq!(

@@ -4,10 +4,10 @@ use super::{parse_pose, write_output};
 use crate::env::EpisodeObserver;
 use crate::error::{Error, Result};
 use crate::experiment::drive::{DrivePolicy, OnContact, drive_observed, summarize, to_csv};
+use crate::plot::Shape;
 use crate::record::{McapSink, Recorder, RecordingSetup};
 use crate::sensors::{SensorConfig, Sensors};
 use crate::sim::{ActionSpec, BackendKind, Simulator};
-use crate::world::render::Shape;
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 
@@ -292,7 +292,7 @@ pub fn run(a: SimArgs) -> Result<()> {
         }));
         let mut rng = crate::rng::stream(a.seed, crate::rng::Stream::Sensors);
         let obs = sensors.observe(sim.backend(), &mut rng);
-        shapes.extend(crate::sensors::overlay::robot_overlay(
+        shapes.extend(crate::plot::sensor_overlay::robot_overlay(
             &robot, &sensors, &obs, &world,
         ));
         let caption = format!(
@@ -309,7 +309,7 @@ pub fn run(a: SimArgs) -> Result<()> {
         );
         write_output(
             path,
-            crate::world::render::render_svg(&world, &shapes, &caption).as_bytes(),
+            crate::plot::render_svg(&world, &shapes, &caption).as_bytes(),
         )?;
     }
     Ok(())

@@ -230,16 +230,16 @@ fn render(
         config.segments = segments;
         let encoder = crate::repr::Encoder::new(config, &robot, &w, &sensors)?;
         let enc = encoder.encode(&obs);
-        shapes = crate::repr::overlay::region_shapes(
+        shapes = crate::plot::rlpr_overlay::region_shapes(
             encoder.regions(),
             &pose,
             &enc,
             sensors.lidar_range_m(),
         );
-        shapes.extend(crate::sensors::overlay::robot_overlay(
+        shapes.extend(crate::plot::sensor_overlay::robot_overlay(
             &robot, &sensors, &obs, &w,
         ));
-        shapes.extend(crate::repr::overlay::segment_shapes(
+        shapes.extend(crate::plot::rlpr_overlay::segment_shapes(
             &encoder.segments(&obs),
             &pose,
         ));
@@ -256,7 +256,7 @@ fn render(
             ),
         );
     }
-    let svg = crate::world::render::render_svg(&w, &shapes, &caption);
+    let svg = crate::plot::render_svg(&w, &shapes, &caption);
     write_output(output, svg.as_bytes())
 }
 

@@ -1,9 +1,9 @@
 //! Trajectories of test runs on their world, coloured by outcome (the paper's Fig. 7-9).
 
+use super::world::{Shape, render_svg};
 use crate::env::Outcome;
 use crate::geom::Pose2;
 use crate::world::World;
-use crate::world::render::{Shape, render_svg};
 
 /// Draws each run's path: green reached the goal, red collided, grey was cut by the action cap.
 pub fn render_trajectories(world: &World, runs: &[(Vec<Pose2>, Outcome)], caption: &str) -> String {

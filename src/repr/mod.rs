@@ -14,7 +14,6 @@
 //! policy runs in landmark-free or unknown worlds.
 
 pub mod metric;
-pub mod overlay;
 pub mod rlpr;
 pub mod segments;
 

@@ -2,14 +2,12 @@
 //! grouped by wall, give the detected line segments that RLPR is computed from.
 
 pub mod lines;
-pub mod overlay;
 
 use crate::error::{Error, Result};
-use crate::geom::{P2, Pose2, V2};
+use crate::geom::{Fan, P2, Pose2, RayHit, V2};
 use crate::robot::DiffDrive;
 use crate::sim::{Backend, SensorNoise};
-use crate::world::fan::Fan;
-use crate::world::{LandmarkId, RayHit, WallIndex, World};
+use crate::world::{LandmarkId, WallIndex, World};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -210,7 +208,7 @@ impl Sensors {
                 .iter()
                 .map(|a| unit(a.to_radians()))
                 .collect(),
-            lidar_units: crate::world::fan::circle_dirs(0.0, n),
+            lidar_units: crate::geom::circle_dirs(0.0, n),
             landmark_angles_rad: config
                 .landmark_angles_deg
                 .iter()

@@ -154,8 +154,8 @@ impl DynamicsProfile {
             .into_iter()
             .find(|p| p.name == name_or_path)
             .ok_or_else(|| {
-                Error::usage(
-                    "--dynamics",
+                Error::config(
+                    "dynamics",
                     format!(
                         "unknown profile {name_or_path:?}; expected one of {} (robots/dynamics.toml) or a .toml file",
                         Self::names().join(", ")
@@ -188,12 +188,13 @@ impl DynamicsProfile {
         Ok(out)
     }
 
-    /// Sets one field from the command line, like `physics.wheel_friction_left=0.4`.
+    /// Sets one field from the command line, like `physics.wheel_friction_left=0.4`. Errors name
+    /// the field set (the whole profile, `dynamics`, while there is none).
     pub fn set(&mut self, assignment: &str) -> Result<()> {
-        let bad = |m: String| Error::usage("--set", m);
-        let (key, value) = assignment
-            .split_once('=')
-            .ok_or_else(|| bad(format!("{assignment:?}; expected field=value")))?;
+        let (key, value) = assignment.split_once('=').ok_or_else(|| {
+            Error::config("dynamics", format!("{assignment:?}; expected field=value"))
+        })?;
+        let bad = |m: String| Error::config(key.trim(), m);
         let v: f64 = value
             .trim()
             .parse()

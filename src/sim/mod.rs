@@ -9,16 +9,16 @@
 pub mod dynamics;
 pub mod full;
 pub mod planar;
+pub mod rays;
 pub mod reference;
 pub mod wall_boxes;
 
 pub use dynamics::{DynamicsProfile, SensorNoise};
 
 use crate::error::{Error, Result};
-use crate::geom::{P2, Pose2, V2};
+use crate::geom::{Fan, P2, Pose2, RayHit, V2};
 use crate::robot::DiffDrive;
-use crate::world::fan::Fan;
-use crate::world::{RayHit, World};
+use crate::world::World;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
@@ -188,7 +188,7 @@ pub trait Backend {
     fn cast_ray(&self, origin: &P2, dir: &V2, max_range_m: f64) -> Option<RayHit>;
     /// Every ray of a full-circle fan (a lidar scan) into `out`, one answer per ray as
     /// [`Backend::cast_ray`] gives it. Backends whose rays only meet the static walls answer the
-    /// whole fan at once ([`World::cast_fan`]).
+    /// whole fan at once ([`crate::geom::SegmentCaster::cast_fan`]).
     fn cast_fan(
         &self,
         origin: &P2,

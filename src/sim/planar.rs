@@ -5,11 +5,11 @@
 //!
 //! This is the only file that imports rapier2d; rapier's glam types stop at its edge.
 
+use super::rays::Rays;
 use super::{Backend, WheelCommand};
-use crate::geom::{P2, Pose2, V2};
+use crate::geom::{Fan, P2, Pose2, RayHit, SegmentCaster, V2};
 use crate::robot::DiffDrive;
-use crate::world::fan::Fan;
-use crate::world::{RayHit, World};
+use crate::world::World;
 use rapier2d::prelude::*;
 use std::sync::Mutex;
 
@@ -65,8 +65,7 @@ pub struct PlanarBackend {
     contacts: ContactCounter,
     robot: DiffDrive,
     /// The walls for exact ray casts (see [`PlanarBackend::use_rapier_rays`]).
-    walls: World,
-    rapier_rays: bool,
+    rays: Rays<SegmentCaster>,
     /// The footprint grown by [`CONTACT_DISTANCE_M`] (a rounded box: exactly the points within
     /// that distance), and its centre in the robot frame: the contact probe.
     probe: SharedShape,
@@ -138,8 +137,7 @@ impl PlanarBackend {
                 touching: Mutex::new(0),
             },
             robot: robot.clone(),
-            walls: world.clone(),
-            rapier_rays: false,
+            rays: Rays::new(SegmentCaster::new(world.walls.iter().map(|w| w.segment))),
             probe: match fp.disc_radius_m() {
                 Some(r) => SharedShape::ball((r + CONTACT_DISTANCE_M) as Real),
                 None => SharedShape::round_cuboid(
@@ -183,7 +181,7 @@ impl PlanarBackend {
     /// 79-ray sweep of the office, `cargo bench --bench sim`). Rapier's queries stay available for
     /// checking that claim (`tests/sensors.rs`).
     pub fn use_rapier_rays(&mut self, on: bool) {
-        self.rapier_rays = on;
+        self.rays.use_engine(on);
     }
 
     fn rapier_ray(&self, origin: &P2, dir: &V2, max_range_m: f64) -> Option<RayHit> {
@@ -311,11 +309,8 @@ impl Backend for PlanarBackend {
     }
 
     fn cast_ray(&self, origin: &P2, dir: &V2, max_range_m: f64) -> Option<RayHit> {
-        if self.rapier_rays {
-            self.rapier_ray(origin, dir, max_range_m)
-        } else {
-            self.walls.cast_ray(origin, dir, max_range_m)
-        }
+        self.rays
+            .cast_ray(origin, dir, max_range_m, |o, d, r| self.rapier_ray(o, d, r))
     }
 
     fn cast_fan(
@@ -325,10 +320,9 @@ impl Backend for PlanarBackend {
         max_range_m: f64,
         out: &mut Vec<Option<RayHit>>,
     ) {
-        if self.rapier_rays {
-            super::cast_each(fan, out, |d| self.rapier_ray(origin, d, max_range_m));
-        } else {
-            self.walls.cast_fan(origin, fan, max_range_m, out);
-        }
+        self.rays
+            .cast_fan(origin, fan, max_range_m, out, |o, d, r| {
+                self.rapier_ray(o, d, r)
+            });
     }
 }

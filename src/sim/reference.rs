@@ -2,14 +2,14 @@
 //! no floating-point single precision: it is the oracle the physics backends are tested against.
 
 use super::{Backend, WheelCommand};
-use crate::geom::{OrientedBox, P2, Pose2, V2, wrap_angle};
+use crate::geom::{Fan, OrientedBox, P2, Pose2, RayHit, SegmentCaster, V2, wrap_angle};
 use crate::robot::{DiffDrive, Footprint};
-use crate::world::fan::Fan;
-use crate::world::{RayHit, World};
+use crate::world::World;
 
 /// Analytic differential drive among exact wall segments.
 pub struct ReferenceBackend {
-    world: World,
+    /// The walls, for contact and for rays.
+    walls: SegmentCaster,
     robot: DiffDrive,
     pose: Pose2,
     contact: bool,
@@ -20,7 +20,7 @@ impl ReferenceBackend {
     pub fn new(world: &World, robot: &DiffDrive) -> Self {
         let pose = world.first_start();
         Self {
-            world: world.clone(),
+            walls: SegmentCaster::new(world.walls.iter().map(|w| w.segment)),
             robot: robot.clone(),
             pose,
             contact: false,
@@ -31,16 +31,16 @@ impl ReferenceBackend {
         if let Some(r) = footprint.disc_radius_m() {
             let c = pose.transform_point(&footprint.center_in_robot());
             return self
-                .world
                 .walls
+                .segments()
                 .iter()
-                .any(|w| w.segment.distance_to_point(&c) <= r);
+                .any(|s| s.distance_to_point(&c) <= r);
         }
         let b: OrientedBox = footprint.at(pose);
-        self.world
-            .walls
+        self.walls
+            .segments()
             .iter()
-            .any(|w| b.intersects_segment(&w.segment))
+            .any(|s| b.intersects_segment(s))
     }
 }
 
@@ -95,7 +95,7 @@ impl Backend for ReferenceBackend {
     }
 
     fn cast_ray(&self, origin: &P2, dir: &V2, max_range_m: f64) -> Option<RayHit> {
-        self.world.cast_ray(origin, dir, max_range_m)
+        self.walls.cast_ray(origin, dir, max_range_m)
     }
 
     fn cast_fan(
@@ -105,6 +105,6 @@ impl Backend for ReferenceBackend {
         max_range_m: f64,
         out: &mut Vec<Option<RayHit>>,
     ) {
-        self.world.cast_fan(origin, fan, max_range_m, out);
+        self.walls.cast_fan(origin, fan, max_range_m, out);
     }
 }

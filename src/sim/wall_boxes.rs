@@ -1,26 +1,26 @@
 //! The full backend's walls as exact 2D geometry: each wall is a box of the world's thickness,
-//! lengthened by it (as `full.rs` extrudes it), so a level ray at a height inside the walls hits
-//! exactly the box's outline. Casting against the outlines answers the lidar's rays the way
+//! lengthened by it (as `full/scene.rs` extrudes it), so a level ray at a height inside the walls
+//! hits exactly the box's outline. Casting against the outlines answers the lidar's rays the way
 //! rapier3d's scene query does (a test compares them) in a fraction of the time, because the walls
 //! never move and a ray never meets the robot.
 
-use crate::geom::{OrientedBox, P2, Pose2, Segment2, V2};
-use crate::world::fan::Fan;
-use crate::world::{RayHit, Wall, World};
+use super::rays::ExactCaster;
+use crate::geom::{Fan, OrientedBox, P2, Pose2, RayHit, Segment2, SegmentCaster, V2};
+use crate::world::World;
 
-/// The wall boxes and their outlines.
+/// The wall boxes and their outlines, as level rays at one height meet them.
 #[derive(Debug, Clone)]
 pub struct WallBoxes {
     boxes: Vec<OrientedBox>,
-    /// Four edges per box, as a world of walls for the exact casters; edge `i` belongs to wall
-    /// `i / 4`.
-    outlines: World,
-    height_m: f64,
+    /// Four edges per box; edge `i` belongs to wall `i / 4`.
+    outlines: SegmentCaster,
+    /// Whether the rays' height is within the walls' (rays above or below them meet nothing).
+    level_hits: bool,
 }
 
 impl WallBoxes {
-    /// The boxes of `world`'s walls.
-    pub fn new(world: &World) -> Self {
+    /// The boxes of `world`'s walls, for rays level at `z_m` above the ground.
+    pub fn new(world: &World, z_m: f64) -> Self {
         let t = world.wall_thickness_m;
         let boxes: Vec<OrientedBox> = world
             .walls
@@ -35,22 +35,14 @@ impl WallBoxes {
                 }
             })
             .collect();
-        let mut outlines = world.clone();
-        outlines.walls = boxes
-            .iter()
-            .flat_map(|bx| {
-                let c = bx.corners();
-                (0..4).map(move |k| Wall {
-                    segment: Segment2::new(c[k], c[(k + 1) % 4]),
-                    landmark: None,
-                    color: None,
-                })
-            })
-            .collect();
+        let outlines = SegmentCaster::new(boxes.iter().flat_map(|bx| {
+            let c = bx.corners();
+            (0..4).map(move |k| Segment2::new(c[k], c[(k + 1) % 4]))
+        }));
         Self {
             boxes,
             outlines,
-            height_m: world.wall_height_m,
+            level_hits: (0.0..world.wall_height_m).contains(&z_m),
         }
     }
 
@@ -64,15 +56,11 @@ impl WallBoxes {
                 wall,
             })
     }
+}
 
-    /// Whether a level ray at `z_m` can meet the walls at all.
-    fn level_hits(&self, z_m: f64) -> bool {
-        (0.0..self.height_m).contains(&z_m)
-    }
-
-    /// The first wall on a level ray at height `z_m`.
-    pub fn cast_ray(&self, origin: &P2, dir: &V2, max_range_m: f64, z_m: f64) -> Option<RayHit> {
-        if !self.level_hits(z_m) {
+impl ExactCaster for WallBoxes {
+    fn cast_ray(&self, origin: &P2, dir: &V2, max_range_m: f64) -> Option<RayHit> {
+        if !self.level_hits {
             return None;
         }
         if let Some(hit) = self.inside(origin) {
@@ -86,17 +74,15 @@ impl WallBoxes {
             })
     }
 
-    /// Every ray of a fan, level at height `z_m`.
-    pub fn cast_fan(
+    fn cast_fan(
         &self,
         origin: &P2,
         fan: &Fan<'_>,
         max_range_m: f64,
-        z_m: f64,
         out: &mut Vec<Option<RayHit>>,
     ) {
         out.clear();
-        if !self.level_hits(z_m) {
+        if !self.level_hits {
             out.resize(fan.dirs.len(), None);
             return;
         }

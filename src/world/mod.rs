@@ -1,13 +1,11 @@
 //! Worlds: wall segments (each wall may be a landmark), start poses and a goal region. Plain data;
 //! reading, writing and checking the `worlds/*.toml` files lives in [`file`].
 
-pub mod fan;
 pub mod file;
 pub mod free_space;
-pub mod render;
 pub mod transform;
 
-use crate::geom::{P2, Pose2, Segment2, polygon_contains, ray_segment};
+use crate::geom::{P2, Pose2, Segment2, polygon_contains};
 
 /// A landmark's identity: in the paper every wall has its own unique colour.
 pub type LandmarkId = u32;
@@ -93,15 +91,6 @@ pub fn polygon_centroid(points: &[P2]) -> P2 {
     P2::new(cx / (6.0 * area), cy / (6.0 * area))
 }
 
-/// The first wall a ray meets.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RayHit {
-    /// Distance from the ray's origin, metres.
-    pub distance_m: f64,
-    /// The wall that was hit.
-    pub wall: WallIndex,
-}
-
 /// A world: walls, start poses and a goal region, in metres.
 #[derive(Debug, Clone, PartialEq)]
 pub struct World {
@@ -164,24 +153,6 @@ impl World {
             Goal::Polygon { points } => points.iter().for_each(&mut add),
         }
         (lo, hi)
-    }
-
-    /// The first wall on a ray from `origin` along unit vector `dir` within `max_range_m`, by exact
-    /// geometry over every wall. On a tie (a ray through a corner) the lower wall index wins, so the
-    /// answer does not depend on floating-point accidents of iteration order.
-    pub fn cast_ray(&self, origin: &P2, dir: &crate::geom::V2, max_range_m: f64) -> Option<RayHit> {
-        let mut best: Option<RayHit> = None;
-        for (i, w) in self.walls.iter().enumerate() {
-            if let Some(d) = ray_segment(origin, dir, &w.segment, max_range_m)
-                && best.is_none_or(|b| d < b.distance_m - 1e-12)
-            {
-                best = Some(RayHit {
-                    distance_m: d,
-                    wall: i,
-                });
-            }
-        }
-        best
     }
 
     /// Distance from a point to the nearest wall, and that wall; `None` for a world without walls.

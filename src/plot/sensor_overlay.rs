@@ -1,10 +1,10 @@
 //! Pictures of what the robot senses: its footprint, the landmark rays in the colours they see,
-//! the lidar hits and the detected segments, as overlays for [`crate::world::render`].
+//! the lidar hits and the detected segments, as overlays for [`super::world`].
 
-use super::{Observation, Sensors, detect_segments};
+use super::world::Shape;
 use crate::geom::P2;
 use crate::robot::DiffDrive;
-use crate::world::render::Shape;
+use crate::sensors::{Observation, Sensors, detect_segments};
 use crate::world::{World, landmark_color};
 
 /// The robot at the observation's pose with its rays, hits and detected segments.

@@ -1,6 +1,10 @@
 //! Plane geometry in metres and radians: poses, segments, rays and the exact tests that the
 //! reference backend, the world validator and (later) RLPR share.
 
+pub mod rays;
+
+pub use rays::{Fan, RayHit, SegmentCaster, circle_dirs};
+
 use nalgebra::{Point2, Rotation2, Vector2};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;

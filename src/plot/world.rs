@@ -1,8 +1,8 @@
 //! Worlds as SVG pictures: walls in their landmark colours with their ids, starts, the goal, and
-//! overlays (robots, rays, trajectories, regions) that other modules compute.
+//! overlays (robots, rays, trajectories, regions) that the other plot modules compute.
 
-use super::{Goal, World};
 use crate::geom::P2;
+use crate::world::{Goal, World};
 use std::fmt::Write as _;
 
 /// Pixels per metre at the default picture size: a 15 m world becomes about 1000 px wide.

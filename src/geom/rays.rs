@@ -1,15 +1,25 @@
-//! A fan of evenly spaced rays from one origin (a lidar scan), cast against the walls at once.
+//! Exact ray casting against fixed line segments: one ray at a time, or a fan of evenly spaced
+//! rays from one origin (a lidar scan) at once.
 //!
-//! Casting ray by ray tests every wall against every ray (72 rays x 22 walls in the office). A
-//! wall can only be hit by the rays inside the angle it subtends from the origin, and for evenly
-//! spaced rays those are a run of indices computed from two `atan2`s. Each wall is tested
-//! against that run, widened by one ray on each side so that rounding in the angles can never
-//! drop a ray, with the same exact test and the same tie rule as [`World::cast_ray`]: the answers
-//! are bit for bit those of casting each ray alone (a test checks it over random poses).
+//! Casting ray by ray tests every segment against every ray (72 rays x 22 walls in the office). A
+//! segment can only be hit by the rays inside the angle it subtends from the origin, and for
+//! evenly spaced rays those are a run of indices computed from two `atan2`s. Each segment is
+//! tested against that run, widened by one ray on each side so that rounding in the angles can
+//! never drop a ray, with the same exact test and the same tie rule as
+//! [`SegmentCaster::cast_ray`]: the answers are bit for bit those of casting each ray alone (a test
+//! checks it over random poses).
 
-use super::{RayHit, World};
-use crate::geom::{P2, V2, ray_segment};
+use super::{P2, Segment2, V2, ray_segment};
 use std::f64::consts::TAU;
+
+/// The first segment a ray meets.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RayHit {
+    /// Distance from the ray's origin, metres.
+    pub distance_m: f64,
+    /// The segment that was hit, by index: a world's wall index for a caster built from its walls.
+    pub wall: usize,
+}
 
 /// Rays evenly around the full circle: ray `i` of `n` points at angle `first_rad + i * TAU / n`,
 /// along `dirs[i]` (the caller's unit vectors for exactly those angles, so that both ways of
@@ -22,9 +32,45 @@ pub struct Fan<'a> {
     pub dirs: &'a [V2],
 }
 
-impl World {
-    /// The first wall on every ray of `fan` within `max_range_m`, into `out` (resized to the
-    /// number of rays). Same answers as [`World::cast_ray`] per ray.
+/// Fixed segments (a world's walls) that rays are cast against by exact f64 geometry.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SegmentCaster {
+    segments: Vec<Segment2>,
+}
+
+impl SegmentCaster {
+    /// A caster over `segments`; hits name them by their position in this order.
+    pub fn new(segments: impl IntoIterator<Item = Segment2>) -> Self {
+        Self {
+            segments: segments.into_iter().collect(),
+        }
+    }
+
+    /// The segments, in hit-index order.
+    pub fn segments(&self) -> &[Segment2] {
+        &self.segments
+    }
+
+    /// The first segment on a ray from `origin` along unit vector `dir` within `max_range_m`, by
+    /// exact geometry over every segment. On a tie (a ray through a corner) the lower index wins,
+    /// so the answer does not depend on floating-point accidents of iteration order.
+    pub fn cast_ray(&self, origin: &P2, dir: &V2, max_range_m: f64) -> Option<RayHit> {
+        let mut best: Option<RayHit> = None;
+        for (i, seg) in self.segments.iter().enumerate() {
+            if let Some(d) = ray_segment(origin, dir, seg, max_range_m)
+                && best.is_none_or(|b| d < b.distance_m - 1e-12)
+            {
+                best = Some(RayHit {
+                    distance_m: d,
+                    wall: i,
+                });
+            }
+        }
+        best
+    }
+
+    /// The first segment on every ray of `fan` within `max_range_m`, into `out` (resized to the
+    /// number of rays). Same answers as [`SegmentCaster::cast_ray`] per ray.
     pub fn cast_fan(
         &self,
         origin: &P2,
@@ -39,8 +85,7 @@ impl World {
             return;
         }
         let step_rad = TAU / n as f64;
-        for (wall, w) in self.walls.iter().enumerate() {
-            let seg = &w.segment;
+        for (wall, seg) in self.segments.iter().enumerate() {
             // Nothing beyond range can be hit: every hit is at least this far.
             let near = seg.distance_to_point(origin);
             if near > max_range_m {
@@ -97,7 +142,7 @@ fn index_run(
     let tb = vb.y.atan2(vb.x);
     // The segment subtends less than half a turn from a point off it; the short way round
     // from a to b is signed by the cross product.
-    let mut span = crate::geom::wrap_angle(tb - ta);
+    let mut span = super::wrap_angle(tb - ta);
     let start = if span >= 0.0 { ta } else { tb };
     span = span.abs();
     if span.is_nan() || span >= std::f64::consts::PI - 1e-9 {

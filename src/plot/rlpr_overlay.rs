@@ -1,9 +1,9 @@
 //! RLPR drawn on the world: the regions around the robot shaded by their bits, and the segments
 //! RLPR was computed from.
 
-use super::{Encoding, Regions};
+use super::world::Shape;
 use crate::geom::{Pose2, Segment2};
-use crate::world::render::Shape;
+use crate::repr::{Encoding, Regions};
 
 /// Shapes for the regions at `pose`: R1..R6 filled when their tau' bit is set, R9..R13 when their
 /// tau bit is set; R7 and R8 (not part of psi'_b) only outlined. Far regions are cut at `reach_m`.
