@@ -54,6 +54,8 @@ pub enum Command {
 const FLAGS: &[(&str, &str)] = &[
     ("world", "--world"),
     ("robot", "--robot"),
+    ("backend", "--backend"),
+    ("dynamics", "--dynamics"),
     ("repr.kind", "--repr"),
     ("repr.near_depth_d", "--near-depth"),
     ("repr.grlpr_colors", "--grlpr-colors"),
@@ -66,6 +68,8 @@ const FLAGS: &[(&str, &str)] = &[
     ("test_every", "--test-every"),
     ("checkpoint_every", "--checkpoint-every"),
     ("resume", "--resume"),
+    ("out", "--out"),
+    ("record.every", "--record-every"),
     ("transform.matrix", "--scale/--shear"),
     ("transform.relabel_offset", "--relabel-landmarks"),
     ("drive.policy", "--policy"),

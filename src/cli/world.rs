@@ -229,16 +229,16 @@ fn render(
             encoder,
             ..
         } = observe_at(&w, &robot, pose, &config)?;
-        shapes = crate::repr::overlay::region_shapes(
+        shapes = crate::plot::rlpr_overlay::region_shapes(
             encoder.regions(),
             &pose,
             &enc,
             sensors.lidar_range_m(),
         );
-        shapes.extend(crate::sensors::overlay::robot_overlay(
+        shapes.extend(crate::plot::sensor_overlay::robot_overlay(
             &robot, &sensors, &obs, &w,
         ));
-        shapes.extend(crate::repr::overlay::segment_shapes(&seen, &pose));
+        shapes.extend(crate::plot::rlpr_overlay::segment_shapes(&seen, &pose));
         let _ = std::fmt::Write::write_fmt(
             &mut caption,
             format_args!(
@@ -252,7 +252,7 @@ fn render(
             ),
         );
     }
-    let svg = crate::world::render::render_svg(&w, &shapes, &caption);
+    let svg = crate::plot::render_svg(&w, &shapes, &caption);
     write_output(output, svg.as_bytes())
 }
 
