@@ -5,11 +5,9 @@
 //! cargo run --release --example train_two_seeds -- runs/example
 //! ```
 
-use qnav::experiment::eval::{EvalConfig, evaluate};
-use qnav::experiment::policy_file::PolicyFile;
-use qnav::experiment::seeds::{SeedsOptions, seed_runs, train_seeds};
-use qnav::experiment::train::TrainConfig;
-use qnav::repr::ReprKind;
+use qnav::{
+    EvalConfig, PolicyFile, ReprKind, SeedsOptions, TrainConfig, evaluate, seed_runs, train_seeds,
+};
 use std::path::PathBuf;
 
 fn main() -> qnav::Result<()> {

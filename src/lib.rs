@@ -3,6 +3,7 @@
 #![warn(missing_docs)]
 
 pub mod bundled;
+#[doc(hidden)] // the `qnav` binary's; use `experiment` from code
 pub mod cli;
 pub mod env;
 pub mod error;
@@ -20,3 +21,18 @@ pub mod tiles;
 pub mod world;
 
 pub use error::{Error, Result};
+
+// What a library user needs to run studies, at the root; the modules hold the rest.
+pub use env::{EnvConfig, EpisodeObserver, NavEnv, NullObserver, Outcome, Step};
+pub use experiment::eval::{EvalConfig, EvalResult, Evaluation, evaluate};
+pub use experiment::observe::{ObserveConfig, Observed, observe_at};
+pub use experiment::policy_file::PolicyFile;
+pub use experiment::seeds::{SeedRun, SeedsOptions, seed_runs, train_seeds};
+pub use experiment::setup::{AgentSpec, build_env};
+pub use experiment::train::{Summary, TrainConfig, train};
+pub use geom::Pose2;
+pub use learn::QLambdaParams;
+pub use repr::{ReprConfig, ReprKind, SegmentSource};
+pub use robot::DiffDrive;
+pub use sim::{BackendKind, DynamicsProfile};
+pub use world::World;
