@@ -2,7 +2,7 @@
 //! goes straight, an in-place turn stays in place, an arc follows the unicycle, walls stop the
 //! robot and are reported as contact, and runs are deterministic bit for bit.
 
-mod common;
+use crate::common;
 
 use qnav::geom::{Pose2, wrap_angle};
 use qnav::sim::reference::integrate_unicycle;

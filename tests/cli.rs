@@ -1,6 +1,6 @@
 //! The `qnav` binary end to end, in temporary directories: files, exit codes, messages.
 
-mod common;
+use crate::common;
 
 use common::{fails, ok};
 

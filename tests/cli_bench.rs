@@ -1,6 +1,6 @@
 //! `qnav bench` end to end: the JSON a tracker reads, the settings it echoes, and its errors.
 
-mod common;
+use crate::common;
 
 use common::{fails, ok};
 

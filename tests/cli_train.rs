@@ -1,7 +1,7 @@
 //! `qnav train`, `eval` and `plot` end to end in temporary directories: the files a run writes,
 //! determinism, resuming, evaluation with landmarks off and without a goal, and bad input.
 
-mod common;
+use crate::common;
 
 use common::{ok, qnav};
 

@@ -1,7 +1,7 @@
 //! Random training starts come from the free space reachable from the world's starts: clear of
 //! every wall and never inside a closed block.
 
-mod common;
+use crate::common;
 
 use qnav::geom::{P2, polygon_contains};
 use qnav::world::free_space::FreeSpace;

@@ -3,7 +3,7 @@
 //! still at zero command, detects walls and never passes through them, is deterministic bit for
 //! bit, and builds every shipped robot and a TurtleBot3-class description as published.
 
-mod common;
+use crate::common;
 
 use qnav::geom::{Pose2, wrap_angle};
 use qnav::sim::full::FullBackend;

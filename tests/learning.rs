@@ -2,7 +2,7 @@
 //! exploratory action, bootstrapping on truncation but not on termination, and the tile-coded
 //! step size; then a quick end-to-end check that the robot learns a tiny world.
 
-mod common;
+use crate::common;
 
 use qnav::learn::{Features, QLambda, QLambdaParams, ValueFunction};
 use qnav::repr::{Encoded, ObsKey};

@@ -2,7 +2,7 @@
 //! `cargo test --release --test learning_long -- --ignored --nocapture` (about 2 minutes on two
 //! cores). Each trains in the office world with the defaults of `qnav train`.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

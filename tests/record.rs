@@ -3,7 +3,7 @@
 //! files for the same seed, runs that recording does not change, and files cut short (an
 //! interrupted run) that still read up to their last complete chunk.
 
-mod common;
+use crate::common;
 
 use qnav::env::{EnvConfig, NavEnv};
 use qnav::experiment::agent::{Agent, EpisodeResult, run_episode, test_episode, train_episode};

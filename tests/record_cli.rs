@@ -2,7 +2,7 @@
 //! command records, that the same seed gives the same file, that bad paths fail at once with the
 //! path in the message and leave nothing behind, and that a killed run leaves a readable file.
 
-mod common;
+use crate::common;
 
 use common::{fails, ok, qnav};
 use std::path::Path;

@@ -5,7 +5,7 @@
 //! ends on its own.
 #![cfg(feature = "live")]
 
-mod common;
+use crate::common;
 
 use common::ok;
 use std::io::{BufRead, BufReader, Read, Write};

@@ -1,8 +1,6 @@
 //! The representations encode what they should: the discrete keys hold exactly their parts,
 //! GRLPR generalises over landmarks but never over RLPR, and the metric ones tile-code sensibly.
 
-mod common;
-
 use qnav::geom::Pose2;
 use qnav::repr::{Encoded, Encoder, ReprConfig, ReprKind, UNKNOWN_CODE};
 use qnav::sensors::{Observation, SensorConfig, Sensors};

@@ -1,7 +1,7 @@
 //! RLPR on hand-worked cases (`tests/fixtures/rlpr_golden.toml`, each with the reasoning behind
 //! its bits), for both segment sources.
 
-mod common;
+use crate::common;
 
 use qnav::geom::{P2, Pose2, Segment2};
 use qnav::repr::{Encoder, ReprConfig, ReprKind, RlprBits, SegmentSource};

@@ -2,8 +2,6 @@
 //! bits, turning world and robot together changes nothing, splitting walls changes nothing, and the
 //! lidar's segments agree with the exact ones except where the lidar is too coarse.
 
-mod common;
-
 use qnav::geom::{P2, Pose2, Segment2, wrap_angle};
 use qnav::repr::{Encoder, ReprConfig, ReprKind, RlprBits, SegmentSource};
 use qnav::sensors::{SensorConfig, Sensors};

@@ -1,7 +1,7 @@
 //! Ray casts match hand-worked cases on every backend, and lidar hits group into the wall
 //! segments they lie on.
 
-mod common;
+use crate::common;
 
 use qnav::geom::{P2, Pose2, V2};
 use qnav::sensors::{SensorConfig, Sensors, detect_segments};

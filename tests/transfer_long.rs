@@ -3,7 +3,7 @@
 //! cores). Each trains 40,000 episodes with the defaults of `qnav train` (three seeds in parallel)
 //! and evaluates greedily, as the README's results section does.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

@@ -1,7 +1,7 @@
 //! Worlds load, and every kind of bad input gives an error that names the file, the item and the
 //! field, and says what was expected.
 
-mod common;
+use crate::common;
 
 use qnav::world::file::{load, parse, to_toml};
 use std::path::Path;

@@ -1,7 +1,7 @@
 //! Transforms are consistent: four quarter turns and two mirrors give the original world back,
 //! starts and goal move with the walls, and the output is a valid world.
 
-mod common;
+use crate::common;
 
 use qnav::geom::P2;
 use qnav::world::transform::WorldTransform;

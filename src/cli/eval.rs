@@ -52,7 +52,7 @@ impl PolicyRunArgs {
         let config = EvalConfig {
             world: crate::bundled::world(&world_name)?,
             robot: self.robot.clone().unwrap_or_else(|| policy.robot.clone()),
-            backend: self.physics.backend.into(),
+            backend: self.physics.backend,
             dynamics: self.physics.profile()?,
             landmarks: super::train::parse_on_off("--landmarks", &self.landmarks)?,
             goal: !self.no_goal,

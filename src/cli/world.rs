@@ -93,7 +93,7 @@ pub fn run(cmd: WorldCommand) -> Result<()> {
             pose,
             robot,
             segments,
-        } => render(&world, &output, pose.as_deref(), &robot, segments.into()),
+        } => render(&world, &output, pose.as_deref(), &robot, segments),
     }
 }
 

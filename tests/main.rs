@@ -1,0 +1,28 @@
+//! qnav's integration tests, as one binary: each file beside this one is a module of it, so that
+//! rapier2d, rapier3d and foxglove are linked once instead of once per file. Run one file's tests
+//! with `cargo test --test main cli_train::`, the long learning checks with
+//! `cargo test --release --test main -- --ignored`.
+
+mod common;
+
+mod backends_agree;
+mod cli;
+mod cli_bench;
+mod cli_train;
+mod dynamics;
+mod free_space;
+mod full_backend;
+mod issue_5_full_robot_frozen_after_reset;
+mod learning;
+mod learning_long;
+mod record;
+mod record_cli;
+mod record_live;
+mod repr;
+mod rlpr_golden;
+mod rlpr_properties;
+mod robot_urdf;
+mod sensors;
+mod transfer_long;
+mod world_file;
+mod world_transform;
