@@ -537,3 +537,107 @@ fn shipped_robots_and_loadable_fixtures_pass_check_urdf() {
         );
     }
 }
+
+/// `n` nested `<gazebo>` elements, one tag a line; vendor blocks are where real files nest deepest.
+fn nested_gazebo(n: usize) -> String {
+    let mut block = String::new();
+    for _ in 0..n {
+        block.push_str("<gazebo>\n");
+    }
+    for _ in 0..n {
+        block.push_str("</gazebo>\n");
+    }
+    block
+}
+
+#[test]
+fn a_urdf_nested_40000_deep_is_rejected_naming_the_limit_and_the_file() {
+    // One element a line under <robot> on line 1, so the 257th level opens on line 257. urdf-rs
+    // reads recursively and would overflow the stack on this; the pre-scan must stop it first.
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("deep.urdf");
+    let text = format!(
+        "<robot name=\"deep\">\n{}</robot>\n",
+        nested_gazebo(40_000 - 1)
+    );
+    std::fs::write(&path, text).unwrap();
+    let e = load(&path).unwrap_err();
+    let message = e.to_string();
+    contains_all(&message, &["deep.urdf", "nesting limit of 256", "257"]);
+    match e {
+        Error::Invalid {
+            path: p, location, ..
+        } => {
+            assert_eq!(p, path);
+            assert_eq!(location, "line 257");
+        }
+        other => panic!("expected Error::Invalid, got {other:?}"),
+    }
+}
+
+#[test]
+fn nesting_up_to_the_limit_still_loads_and_one_more_level_does_not() {
+    // <robot> is level 1, so 255 levels inside it reach the limit of 256. This also checks that
+    // urdf-rs's recursive reading copes with the deepest document the pre-scan lets through, on a
+    // test thread's small stack.
+    let text = std::fs::read_to_string(repo("robots/diffbot.urdf")).unwrap();
+    let plain = parse(&text, Path::new("diffbot.urdf")).unwrap();
+    let at_limit = text.replace("</robot>", &format!("{}</robot>", nested_gazebo(255)));
+    let deep = parse(&at_limit, Path::new("deep.urdf")).unwrap();
+    assert_eq!(
+        (deep.wheel_radius_m, deep.footprint, deep.mass_kg),
+        (plain.wheel_radius_m, plain.footprint, plain.mass_kg)
+    );
+    let beyond = text.replace("</robot>", &format!("{}</robot>", nested_gazebo(256)));
+    let e = parse(&beyond, Path::new("deeper.urdf"))
+        .unwrap_err()
+        .to_string();
+    contains_all(
+        &e,
+        &[
+            "deeper.urdf: line ",
+            "<gazebo> is nested 257 elements deep",
+            "nesting limit of 256",
+        ],
+    );
+}
+
+#[test]
+fn a_stray_quote_is_reported_in_its_own_tag() {
+    // The XML reader only notices at the end of the file that the quotes never pair up again;
+    // the message names the tag and line where the stray quote is.
+    let text = std::fs::read_to_string(repo("robots/diffbot.urdf"))
+        .unwrap()
+        .replacen(
+            r#"<child link="base_link"/>"#,
+            r#"<child "link="base_link"/>"#,
+            1,
+        );
+    let line = 1 + text[..text.find(r#"<child "link"#).unwrap()]
+        .matches('\n')
+        .count();
+    let e = parse(&text, Path::new("quote.urdf"))
+        .unwrap_err()
+        .to_string();
+    contains_all(
+        &e,
+        &[
+            &format!("quote.urdf: line {line}: malformed XML: in <child>: stray `\"`"),
+            "expected attributes like name=\"value\"",
+        ],
+    );
+}
+
+#[test]
+fn a_byte_order_mark_does_not_shift_lines() {
+    let e = parse(
+        "\u{feff}<robot name='r'>\n<link name='a'>\n</robot>",
+        Path::new("bom.urdf"),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.starts_with("bom.urdf: line 3: malformed XML: </robot> closes <link> opened on line 2"),
+        "{e}"
+    );
+}

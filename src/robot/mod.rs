@@ -5,7 +5,6 @@
 //! given in that frame.
 
 pub mod urdf;
-mod xml_check;
 
 use crate::geom::{OrientedBox, P2, Pose2};
 use serde::Serialize;
