@@ -1,5 +1,5 @@
 //! The paper's Sec. 5.1 results, as long checks: run with
-//! `cargo test --release --test learning_long -- --ignored --nocapture` (about 2 minutes on two
+//! `cargo test --release --test main learning_long:: -- --ignored --nocapture` (about 2 minutes on two
 //! cores). Each trains in the office world with the defaults of `qnav train`.
 
 use crate::common;
