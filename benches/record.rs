@@ -182,14 +182,14 @@ fn recording(c: &mut Criterion) {
     for record in [false, true] {
         let what = if record { "recorded" } else { "plain" };
         g.bench_function(format!("eval_{steps}_basic_actions_{what}"), |b| {
-            b.iter(|| evaluation.run(record))
+            b.iter(|| evaluation.run(record));
         });
     }
     g.throughput(Throughput::Elements(DRIVE_STEPS as u64));
     for record in [false, true] {
         let what = if record { "recorded" } else { "plain" };
         g.bench_function(format!("drive_{DRIVE_STEPS}_basic_actions_{what}"), |b| {
-            b.iter(|| drive.run(record))
+            b.iter(|| drive.run(record));
         });
     }
     g.finish();

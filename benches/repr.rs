@@ -32,11 +32,11 @@ fn encodings(c: &mut Criterion) {
         config.segments = source;
         let enc = Encoder::new(config, &robot, &world, &sensors).expect("encoder");
         g.bench_function(format!("segments_{}", source.name()), |b| {
-            b.iter(|| black_box(enc.segments(&obs)))
+            b.iter(|| black_box(enc.segments(&obs)));
         });
         let segs = enc.segments(&obs);
         g.bench_function(format!("bits_from_{}_segments", source.name()), |b| {
-            b.iter(|| black_box(rlpr(black_box(&segs), enc.regions()).bits()))
+            b.iter(|| black_box(rlpr(black_box(&segs), enc.regions()).bits()));
         });
     }
     g.finish();
@@ -46,7 +46,7 @@ fn encodings(c: &mut Criterion) {
     for kind in ReprKind::ALL {
         let enc = Encoder::new(ReprConfig::new(kind), &robot, &world, &sensors).expect("encoder");
         g.bench_function(kind.name(), |b| {
-            b.iter(|| black_box(enc.encode(black_box(&obs))))
+            b.iter(|| black_box(enc.encode(black_box(&obs))));
         });
     }
     g.finish();

@@ -37,7 +37,7 @@ fn physics_step(c: &mut Criterion) {
             right_radps: 1.0,
         };
         g.bench_function(kind.name(), |b| {
-            b.iter(|| backend.step(black_box(&turn), 0.005))
+            b.iter(|| backend.step(black_box(&turn), 0.005));
         });
     }
     g.finish();
@@ -58,7 +58,7 @@ fn sensor_sweep(c: &mut Criterion) {
         backend.reset(world.starts[0]);
         let mut rng = qnav::rng::stream(0, qnav::rng::Stream::Sensors);
         g.bench_function(kind.name(), |b| {
-            b.iter(|| black_box(sensors.observe(backend.as_ref(), &mut rng)))
+            b.iter(|| black_box(sensors.observe(backend.as_ref(), &mut rng)));
         });
     }
     // The same sweep through rapier's BVH scene queries instead of the static-wall caster.
@@ -67,7 +67,7 @@ fn sensor_sweep(c: &mut Criterion) {
     qnav::sim::Backend::reset(&mut rapier, world.starts[0]);
     let mut rng = qnav::rng::stream(0, qnav::rng::Stream::Sensors);
     g.bench_function("planar_rapier_queries", |b| {
-        b.iter(|| black_box(sensors.observe(&rapier, &mut rng)))
+        b.iter(|| black_box(sensors.observe(&rapier, &mut rng)));
     });
     g.finish();
 }
@@ -91,8 +91,8 @@ fn control_step(c: &mut Criterion) {
         let mut rng = qnav::rng::stream(0, qnav::rng::Stream::Sensors);
         g.bench_function(kind.name(), |b| {
             b.iter(|| {
-                workloads::control_step(backend.as_mut(), &sensors, &wheels, &settings, &mut rng)
-            })
+                workloads::control_step(backend.as_mut(), &sensors, &wheels, &settings, &mut rng);
+            });
         });
     }
     g.finish();
@@ -129,7 +129,7 @@ fn basic_action(c: &mut Criterion) {
             b.iter(|| {
                 let out = sim.run(black_box(&turn), substeps);
                 black_box((out, sensors.observe(sim.backend(), &mut rng_s)))
-            })
+            });
         });
     }
     g.finish();
@@ -159,7 +159,7 @@ fn qualitative_action(c: &mut Criterion) {
                     total += t.elapsed();
                 }
                 total
-            })
+            });
         });
     }
     g.finish();

@@ -64,7 +64,7 @@ fn training(c: &mut Criterion) {
                             .expect("episode")
                     },
                     BatchSize::LargeInput,
-                )
+                );
             },
         );
     }

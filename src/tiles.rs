@@ -156,7 +156,7 @@ mod tests {
         let tc = TileCoder::new(4, Displacement::Uniform);
         let per_colour: Vec<Vec<i64>> = (0..4)
             .map(|i| {
-                tc.coords(&[i as f64 / 4.0], &[], &[])
+                tc.coords(&[f64::from(i) / 4.0], &[], &[])
                     .iter()
                     .map(|v| v[1])
                     .collect()

@@ -3,6 +3,9 @@
 //! with `cargo test --test main cli_train::`, the long learning checks with
 //! `cargo test --release --test main -- --ignored`.
 
+// Helpers outside #[test] functions unwrap too: a failed unwrap is a failed test.
+#![allow(clippy::unwrap_used)]
+
 mod common;
 
 mod backends_agree;

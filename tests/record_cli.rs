@@ -226,7 +226,7 @@ fn bad_recording_paths_fail_at_once_and_leave_nothing() {
     let dir = setup();
     let d = dir.path();
     let sim = |mcap: &str| -> Vec<String> {
-        let mut v: Vec<String> = SIM.iter().map(|s| s.to_string()).collect();
+        let mut v: Vec<String> = SIM.iter().map(std::string::ToString::to_string).collect();
         v.extend(["forward", "--csv", "out.csv", "--mcap", mcap].map(String::from));
         v
     };

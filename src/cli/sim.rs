@@ -237,7 +237,7 @@ pub fn run(a: SimArgs) -> Result<()> {
     );
     let records = finish_recording(recorder, &a.record, records)?;
     let s = summarize(&records);
-    let last = records.last().map(|r| r.pose).unwrap_or(start);
+    let last = records.last().map_or(start, |r| r.pose);
     println!(
         "{} on {} ({}, {}, seed {}): {} actions in {} episodes, {:.1} s simulated, {:.2} m driven, {} contacts; final pose ({:.3}, {:.3}, {:.1} deg)",
         robot.name,

@@ -109,7 +109,7 @@ mod tests {
             .filter(|_| epsilon_greedy(&q, 0.15, TieBreak::Random, &mut rng) != 0)
             .count();
         // Random actions are non-greedy 2/3 of the time: expected 0.1 of draws.
-        let rate = off as f64 / n as f64;
+        let rate = off as f64 / f64::from(n);
         assert!((rate - 0.1).abs() < 0.01, "non-greedy rate {rate}");
     }
 }

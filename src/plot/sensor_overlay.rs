@@ -45,10 +45,10 @@ pub fn robot_overlay(
     }
     for seg in detect_segments(&obs.scan) {
         let (a, b) = seg.ends();
-        let color = world
-            .walls
-            .get(seg.wall)
-            .map_or_else(|| "#000000".to_owned(), |w| w.display_color());
+        let color = world.walls.get(seg.wall).map_or_else(
+            || "#000000".to_owned(),
+            super::super::world::Wall::display_color,
+        );
         shapes.push(Shape::Polyline {
             points: vec![pose.transform_point(&a), pose.transform_point(&b)],
             color,
@@ -68,7 +68,7 @@ pub fn footprint_shape(robot: &DiffDrive, pose: &crate::geom::Pose2, color: &str
             let c = pose.transform_point(&fp.center_in_robot());
             (0..32)
                 .map(|i| {
-                    let a = std::f64::consts::TAU * i as f64 / 32.0;
+                    let a = std::f64::consts::TAU * f64::from(i) / 32.0;
                     P2::new(c.x + r * a.cos(), c.y + r * a.sin())
                 })
                 .collect()

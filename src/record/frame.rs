@@ -331,7 +331,9 @@ mod tests {
     fn evenly_spaced_rays_make_a_laser_scan_and_others_lines() {
         let n = 72;
         let even: Vec<f64> = (0..n)
-            .map(|i| crate::geom::wrap_angle(2.0 * std::f64::consts::PI * i as f64 / n as f64))
+            .map(|i| {
+                crate::geom::wrap_angle(2.0 * std::f64::consts::PI * f64::from(i) / f64::from(n))
+            })
             .collect();
         match ScanLayout::of(&even) {
             ScanLayout::Even {

@@ -198,7 +198,7 @@ impl PlanarBackend {
         let (h, toi) = qp.cast_ray(&ray, max_range_m as Real, true)?;
         let wall = self.world.colliders.get(h)?.user_data;
         (wall != ROBOT_TAG).then_some(RayHit {
-            distance_m: toi as f64,
+            distance_m: f64::from(toi),
             wall: wall as usize,
         })
     }
@@ -241,7 +241,7 @@ impl Backend for PlanarBackend {
             .robot
             .body_speeds(wheels.left_radps, wheels.right_radps);
         if let Some(rb) = self.world.bodies.get_mut(self.robot_body) {
-            let th = rb.rotation().angle() as f64;
+            let th = f64::from(rb.rotation().angle());
             // Rapier moves the centre of mass (the axle) in a straight line per step. Along the
             // arc's chord (at the mid-step heading, shortened by sinc) that line ends where the
             // unicycle's arc ends, so the pose is exact at every step, whatever its length.
@@ -288,7 +288,11 @@ impl Backend for PlanarBackend {
         match self.world.bodies.get(self.robot_body) {
             Some(rb) => {
                 let t = rb.translation();
-                Pose2::new(t.x as f64, t.y as f64, rb.rotation().angle() as f64)
+                Pose2::new(
+                    f64::from(t.x),
+                    f64::from(t.y),
+                    f64::from(rb.rotation().angle()),
+                )
             }
             None => Pose2::new(f64::NAN, f64::NAN, f64::NAN),
         }
@@ -299,12 +303,7 @@ impl Backend for PlanarBackend {
     /// [`CONTACT_DISTANCE_M`] is tested against the walls at the pose the robot has now: the
     /// contact manifolds date from the start of the step, which is up to a step stale.
     fn in_contact(&self) -> bool {
-        let near = self
-            .contacts
-            .touching
-            .lock()
-            .map(|n| *n > 0)
-            .unwrap_or(false);
+        let near = self.contacts.touching.lock().is_ok_and(|n| *n > 0);
         near && self.touches_a_wall()
     }
 

@@ -19,7 +19,7 @@ pub fn cpu_model() -> String {
 
 /// Hardware threads the process may use.
 pub fn available_threads() -> usize {
-    std::thread::available_parallelism().map_or(1, |n| n.get())
+    std::thread::available_parallelism().map_or(1, std::num::NonZero::get)
 }
 
 /// Resident set size of this process now, bytes (Linux; `None` elsewhere).

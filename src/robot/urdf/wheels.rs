@@ -244,7 +244,7 @@ impl Model<'_> {
                     None => true,
                     Some((k, _, _)) => (key.0, key.1, key.2, key.3)
                         .partial_cmp(&(k.0, k.1, k.2, k.3))
-                        .is_some_and(|o| o.is_lt()),
+                        .is_some_and(std::cmp::Ordering::is_lt),
                 };
                 if better {
                     best = Some((key, li, ri));

@@ -18,10 +18,10 @@ const JOINT_TYPES: [&str; 7] = [
 
 impl Scan<'_> {
     fn file_name(&self) -> String {
-        self.path
-            .file_name()
-            .map(|f| f.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "robot.urdf.xacro".to_string())
+        self.path.file_name().map_or_else(
+            || "robot.urdf.xacro".to_string(),
+            |f| f.to_string_lossy().into_owned(),
+        )
     }
 
     /// The element's tags from below `<robot>` down to it, if it is inside the root.
@@ -87,10 +87,10 @@ impl Scan<'_> {
         }
         if let Some(macro_name) = tag.strip_prefix("xacro:") {
             let name = self.file_name();
-            let out = name
-                .strip_suffix(".xacro")
-                .map(str::to_string)
-                .unwrap_or_else(|| format!("{}.urdf", name.trim_end_matches(".urdf")));
+            let out = name.strip_suffix(".xacro").map_or_else(
+                || format!("{}.urdf", name.trim_end_matches(".urdf")),
+                str::to_string,
+            );
             let out = if out == name {
                 format!("{out}.urdf")
             } else {
@@ -109,8 +109,7 @@ impl Scan<'_> {
             "link" | "joint" | "material" => attrs
                 .iter()
                 .find(|a| a.0 == "name")
-                .map(|a| format!("{tag}[{}]", a.1))
-                .unwrap_or_else(|| tag.to_string()),
+                .map_or_else(|| tag.to_string(), |a| format!("{tag}[{}]", a.1)),
             _ => tag.to_string(),
         };
         for &(name, value, pos) in attrs {
@@ -135,7 +134,7 @@ impl Scan<'_> {
             return Ok(());
         };
         let required: &[&str] = match chain.as_slice() {
-            ["link"] | ["material"] => &["name"],
+            ["link" | "material"] => &["name"],
             ["joint"] => &["name", "type"],
             ["joint", "parent" | "child"] => &["link"],
             ["joint", "axis"] => &["xyz"],

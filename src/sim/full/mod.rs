@@ -76,8 +76,8 @@ impl FullBackend {
                 let p = rb.position();
                 let up = p.rotation * Vector::Z;
                 (
-                    p.translation.z as f64,
-                    (up.z.clamp(-1.0, 1.0) as f64).acos(),
+                    f64::from(p.translation.z),
+                    f64::from(up.z.clamp(-1.0, 1.0)).acos(),
                 )
             }
             None => (f64::NAN, f64::NAN),
@@ -176,9 +176,9 @@ impl Backend for FullBackend {
                 let robot = *rb.position() * self.robot.chassis_in_robot.inverse();
                 let fwd = robot.rotation * Vector::X;
                 Pose2::new(
-                    robot.translation.x as f64,
-                    robot.translation.y as f64,
-                    (fwd.y as f64).atan2(fwd.x as f64),
+                    f64::from(robot.translation.x),
+                    f64::from(robot.translation.y),
+                    f64::from(fwd.y).atan2(f64::from(fwd.x)),
                 )
             }
             None => Pose2::new(f64::NAN, f64::NAN, f64::NAN),

@@ -330,7 +330,7 @@ fn scale_mass(body: &mut RigidBody, mass_scale: f64, inertia_scale: f64) {
         .mass_properties()
         .additional_local_mprops
         .as_deref()
-        .cloned();
+        .copied();
     if let Some(rapier3d::dynamics::RigidBodyAdditionalMassProps::MassProps(mut mp)) = extra {
         mp.inv_mass /= mass_scale as Real;
         mp.inv_principal_inertia /= (mass_scale * inertia_scale) as Real;

@@ -119,7 +119,7 @@ pub(super) fn wall_ray(
     let (h, toi) = qp.cast_ray(&ray, max_range_m as Real, true)?;
     let c = pw.colliders.get(h)?;
     is_wall(c).then_some(RayHit {
-        distance_m: toi as f64,
+        distance_m: f64::from(toi),
         wall: c.user_data as usize,
     })
 }
