@@ -18,6 +18,7 @@ mod full_backend;
 mod issue_5_full_robot_frozen_after_reset;
 mod learning;
 mod learning_long;
+mod library;
 mod record;
 mod record_cli;
 mod record_live;

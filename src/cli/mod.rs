@@ -75,6 +75,8 @@ const FLAGS: &[(&str, &str)] = &[
     ("drive.policy", "--policy"),
     ("drive.on_contact", "--on-contact"),
     ("drive.starts", "--start"),
+    ("drive.start", "--start"),
+    ("drive.pose", "--pose/--start"),
     ("bench.dt_s", "--dt"),
     ("bench.substeps", "--substeps"),
     ("bench.landmark_rays", "--landmark-rays"),

@@ -3,11 +3,13 @@
 use super::{parse_pose, write_output};
 use crate::env::NullObserver;
 use crate::error::{Error, Result};
-use crate::experiment::drive::{DrivePolicy, OnContact, drive_observed, summarize, to_csv};
-use crate::plot::Shape;
+use crate::experiment::drive::{
+    DrivePolicy, OnContact, drive_observed, drive_starts, summarize, to_csv,
+};
+use crate::experiment::setup::load_actions;
 use crate::record::{McapSink, Recorder, RecordingSetup};
 use crate::sensors::{SensorConfig, Sensors};
-use crate::sim::{ActionSpec, Simulator};
+use crate::sim::Simulator;
 use clap::Args;
 use std::path::PathBuf;
 
@@ -153,18 +155,6 @@ pub(crate) fn finish_recording<T>(
     Ok(value)
 }
 
-/// Reads an action spec file.
-pub(crate) fn load_actions(path: Option<&std::path::Path>) -> Result<ActionSpec> {
-    let Some(path) = path else {
-        return Ok(ActionSpec::default());
-    };
-    let text = crate::error::read_to_string(path)?;
-    let spec: ActionSpec = toml::from_str(&text)
-        .map_err(|e| Error::invalid(path, "-", e.message().trim().to_owned()))?;
-    spec.validate(&path.display().to_string())?;
-    Ok(spec)
-}
-
 /// Runs `qnav sim`.
 pub fn run(a: SimArgs) -> Result<()> {
     let world = crate::bundled::world(&a.world)?;
@@ -173,33 +163,12 @@ pub fn run(a: SimArgs) -> Result<()> {
     let dynamics = a.physics.profile()?;
     let actions = load_actions(a.actions.as_deref())?;
     let on_contact: OnContact = a.on_contact.parse()?;
-    let start = match &a.pose {
-        Some(p) => parse_pose("--pose", p)?,
-        None => *world.starts.get(a.start).ok_or_else(|| {
-            Error::usage(
-                "--start",
-                format!(
-                    "start {} does not exist; {} has starts 0..{}",
-                    a.start,
-                    world.name,
-                    world.starts.len() - 1
-                ),
-            )
-        })?,
-    };
-    if let Some((d, w)) = world.nearest_wall(&start.position())
-        && d < robot.radius_m()
-    {
-        return Err(Error::usage(
-            "--pose/--start",
-            format!(
-                "the start ({:.3}, {:.3}) is {d:.3} m from walls[{w}]; expected at least the robot's radius {:.3} m",
-                start.x_m,
-                start.y_m,
-                robot.radius_m()
-            ),
-        ));
-    }
+    let pose = a
+        .pose
+        .as_deref()
+        .map(|p| parse_pose("--pose", p))
+        .transpose()?;
+    let starts = drive_starts(&world, &robot, pose, a.start)?;
     let sensors = Sensors::new(
         &SensorConfig::default(),
         &robot,
@@ -214,13 +183,6 @@ pub fn run(a: SimArgs) -> Result<()> {
     let mut recorder = a
         .record
         .recorder(|| RecordingSetup::for_drive(&world, &sim, &sensors))?;
-    // Restarts go through the world's starts from the chosen one on; a --pose is its own cycle.
-    let starts: Vec<_> = match &a.pose {
-        Some(_) => vec![start],
-        None => (0..world.starts.len())
-            .map(|i| world.starts[(a.start + i) % world.starts.len()])
-            .collect(),
-    };
     let mut null = NullObserver;
     let records = drive_observed(
         &mut sim,
@@ -237,7 +199,7 @@ pub fn run(a: SimArgs) -> Result<()> {
     );
     let records = finish_recording(recorder, &a.record, records)?;
     let s = summarize(&records);
-    let last = records.last().map_or(start, |r| r.pose);
+    let last = records.last().map_or(starts[0], |r| r.pose);
     println!(
         "{} on {} ({}, {}, seed {}): {} actions in {} episodes, {:.1} s simulated, {:.2} m driven, {} contacts; final pose ({:.3}, {:.3}, {:.1} deg)",
         robot.name,
@@ -261,20 +223,16 @@ pub fn run(a: SimArgs) -> Result<()> {
         )?;
     }
     if let Some(path) = &a.svg {
-        let mut shapes: Vec<Shape> = records
+        let paths: Vec<Vec<_>> = records
             .chunk_by(|x, y| x.episode == y.episode)
-            .map(|ep| Shape::Polyline {
-                points: ep.iter().map(|r| r.pose.position()).collect(),
-                color: "#1f77b4".into(),
-                width_m: 0.03,
-                opacity: 0.8,
-            })
+            .map(|ep| ep.iter().map(|r| r.pose).collect())
             .collect();
-        shapes.extend(records.iter().filter(|r| r.contact).map(|r| Shape::Dot {
-            center: r.pose.position(),
-            radius_m: 0.06,
-            fill: "#d62728".into(),
-        }));
+        let contacts: Vec<_> = records
+            .iter()
+            .filter(|r| r.contact)
+            .map(|r| r.pose)
+            .collect();
+        let mut shapes = crate::plot::trajectories::drive_shapes(&paths, &contacts);
         let mut rng = crate::rng::stream(a.seed, crate::rng::Stream::Sensors);
         let obs = sensors.observe(sim.backend(), &mut rng);
         shapes.extend(crate::plot::sensor_overlay::robot_overlay(

@@ -171,7 +171,7 @@ impl TrainArgs {
             spec: AgentSpec {
                 repr,
                 sensors: SensorConfig::default(),
-                actions: super::sim::load_actions(self.actions.as_deref())?,
+                actions: crate::experiment::setup::load_actions(self.actions.as_deref())?,
                 env: EnvConfig {
                     max_basic_actions: self.max_actions,
                     max_repeats: self.max_repeats,

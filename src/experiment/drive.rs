@@ -315,3 +315,43 @@ pub fn summarize(records: &[DriveRecord]) -> DriveSummary {
         time_s: records.last().map_or(0.0, |r| r.time_s),
     }
 }
+
+/// The start poses of a drive: `pose` alone, or the world's starts from index `start` on, round
+/// (restarts go through them in that order). Each must leave the robot clear of the walls.
+pub fn drive_starts(
+    world: &crate::world::World,
+    robot: &crate::robot::DiffDrive,
+    pose: Option<Pose2>,
+    start: usize,
+) -> Result<Vec<Pose2>> {
+    let n = world.starts.len();
+    let starts: Vec<Pose2> = match pose {
+        Some(p) => vec![p],
+        None if start < n => (0..n).map(|i| world.starts[(start + i) % n]).collect(),
+        None => {
+            return Err(Error::config(
+                "drive.start",
+                format!(
+                    "start {start} does not exist; {} has starts 0..{}",
+                    world.name,
+                    n.saturating_sub(1)
+                ),
+            ));
+        }
+    };
+    let first = starts[0];
+    if let Some((d, w)) = world.nearest_wall(&first.position())
+        && d < robot.radius_m()
+    {
+        return Err(Error::config(
+            "drive.pose",
+            format!(
+                "the start ({:.3}, {:.3}) is {d:.3} m from walls[{w}]; expected at least the robot's radius {:.3} m",
+                first.x_m,
+                first.y_m,
+                robot.radius_m()
+            ),
+        ));
+    }
+    Ok(starts)
+}

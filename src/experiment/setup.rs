@@ -95,3 +95,15 @@ pub fn build_env(
         spec.env.clone(),
     ))
 }
+
+/// The action spec in the TOML file at `path`, or the paper's without one.
+pub fn load_actions(path: Option<&std::path::Path>) -> Result<ActionSpec> {
+    let Some(path) = path else {
+        return Ok(ActionSpec::default());
+    };
+    let text = crate::error::read_to_string(path)?;
+    let spec: ActionSpec = toml::from_str(&text)
+        .map_err(|e| crate::Error::invalid(path, "-", e.message().trim().to_owned()))?;
+    spec.validate(&path.display().to_string())?;
+    Ok(spec)
+}

@@ -30,3 +30,22 @@ pub fn render_trajectories(world: &World, runs: &[(Vec<Pose2>, Outcome)], captio
     }
     render_svg(world, &shapes, caption)
 }
+
+/// The shapes of an open-loop drive: each episode's path in blue, each contact as a red dot.
+pub fn drive_shapes(paths: &[Vec<Pose2>], contacts: &[Pose2]) -> Vec<Shape> {
+    let mut shapes: Vec<Shape> = paths
+        .iter()
+        .map(|ep| Shape::Polyline {
+            points: ep.iter().map(Pose2::position).collect(),
+            color: "#1f77b4".into(),
+            width_m: 0.03,
+            opacity: 0.8,
+        })
+        .collect();
+    shapes.extend(contacts.iter().map(|p| Shape::Dot {
+        center: p.position(),
+        radius_m: 0.06,
+        fill: "#d62728".into(),
+    }));
+    shapes
+}

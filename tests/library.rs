@@ -1,0 +1,200 @@
+//! The library as a user's code calls it: several seeds trained through `train_seeds` give the
+//! runs the command line gives, a finished run is guarded, and errors name config fields and the
+//! files they came from, never a flag.
+
+use crate::common;
+
+use common::{fails, ok};
+use qnav::{Error, ReprKind, SeedsOptions, TrainConfig, seed_runs, train_seeds};
+
+fn tiny_dir() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("tiny.toml"), common::TINY_WORLD).unwrap();
+    dir
+}
+
+fn tiny_config(dir: &std::path::Path) -> TrainConfig {
+    let world = dir.join("tiny.toml").display().to_string();
+    TrainConfig {
+        episodes: 100,
+        test_every: 50,
+        ..TrainConfig::paper(&world, ReprKind::ColorRlpr).unwrap()
+    }
+}
+
+#[test]
+fn train_seeds_gives_the_runs_of_the_command_line_and_guards_them() {
+    let dir = tiny_dir();
+    let d = dir.path();
+    let base = tiny_config(d);
+    let runs = seed_runs(&base, &[3, 4], &d.join("lib"));
+    let summaries = train_seeds(&runs, &SeedsOptions::default(), &|_, _| {}).unwrap();
+    assert_eq!(summaries.len(), 2);
+    assert_eq!(summaries[1].config.seed, 4);
+    ok(
+        d,
+        &[
+            "train",
+            "--quiet",
+            "--world",
+            "tiny.toml",
+            "--repr",
+            "color-rlpr",
+            "--episodes",
+            "100",
+            "--test-every",
+            "50",
+            "--seeds",
+            "3..5",
+            "--out",
+            "cli",
+        ],
+    );
+    for seed in [3, 4] {
+        let read = |root: &str| {
+            std::fs::read_to_string(d.join(root).join(format!("seed-{seed}/curve.csv"))).unwrap()
+        };
+        assert_eq!(read("lib"), read("cli"), "seed {seed}: the same curve");
+    }
+    // A second start over finished runs is refused before anything is touched.
+    let before = std::fs::read(d.join("lib/seed-3/policy.qnav")).unwrap();
+    let again = train_seeds(&runs, &SeedsOptions::default(), &|_, _| {});
+    assert!(
+        matches!(&again, Err(Error::Config { field, .. }) if field == "out"),
+        "{again:?}"
+    );
+    assert_eq!(
+        std::fs::read(d.join("lib/seed-3/policy.qnav")).unwrap(),
+        before
+    );
+    // Resumed with more episodes, both continue.
+    let longer: Vec<_> = runs
+        .iter()
+        .map(|r| qnav::SeedRun {
+            config: TrainConfig {
+                episodes: 150,
+                ..r.config.clone()
+            },
+            dir: r.dir.clone(),
+        })
+        .collect();
+    let resumed = SeedsOptions {
+        resume: true,
+        parallelism: Some(1),
+        recorder: None,
+    };
+    let s = train_seeds(&longer, &resumed, &|_, _| {}).unwrap();
+    assert!(s.iter().all(|s| s.episodes == 150));
+}
+
+#[test]
+fn library_errors_name_the_field_and_the_command_line_names_the_flag() {
+    let mut repr = qnav::ReprConfig::new(ReprKind::ColorRlpr);
+    repr.near_depth_d = 0.0;
+    let e = repr.validate().unwrap_err();
+    assert!(
+        matches!(&e, Error::Config { field, .. } if field == "repr.near_depth_d"),
+        "{e:?}"
+    );
+    let dir = tiny_dir();
+    let err = fails(
+        dir.path(),
+        &[
+            "train",
+            "--world",
+            "tiny.toml",
+            "--near-depth",
+            "0",
+            "--out",
+            "x",
+        ],
+        2,
+    );
+    assert!(err.contains("--near-depth:"), "{err}");
+    assert!(!err.contains("repr.near_depth_d"), "{err}");
+    assert!(!dir.path().join("x").exists(), "nothing written");
+}
+
+/// Trains a tiny tabular policy and returns its file's JSON.
+fn tiny_policy(d: &std::path::Path) -> serde_json::Value {
+    ok(
+        d,
+        &[
+            "train",
+            "--quiet",
+            "--world",
+            "tiny.toml",
+            "--repr",
+            "color-rlpr",
+            "--episodes",
+            "50",
+            "--test-every",
+            "50",
+            "--out",
+            "run",
+        ],
+    );
+    serde_json::from_str(&std::fs::read_to_string(d.join("run/policy.qnav")).unwrap()).unwrap()
+}
+
+#[test]
+fn a_policy_with_a_bad_spec_is_reported_as_that_file_and_field() {
+    let dir = tiny_dir();
+    let d = dir.path();
+    let mut p = tiny_policy(d);
+    p["spec"]["repr"]["near_depth_d"] = serde_json::json!(-1.0);
+    std::fs::write(d.join("bad.qnav"), p.to_string()).unwrap();
+    let err = fails(
+        d,
+        &["eval", "--policy", "bad.qnav", "--world", "tiny.toml"],
+        1,
+    );
+    assert!(
+        err.contains("bad.qnav: spec.repr.near_depth_d:"),
+        "names the file and the field: {err}"
+    );
+    assert!(
+        !err.contains("--near-depth"),
+        "no flag the user never passed: {err}"
+    );
+}
+
+#[test]
+fn a_policy_whose_values_do_not_fit_its_representation_fails_to_load() {
+    let dir = tiny_dir();
+    let d = dir.path();
+    let mut p = tiny_policy(d);
+    // A tabular value function under a tile-coded representation used to score 0/20, exit 0.
+    p["spec"]["repr"]["kind"] = serde_json::json!("color-grlpr");
+    std::fs::write(d.join("mixed.qnav"), p.to_string()).unwrap();
+    let err = fails(
+        d,
+        &["eval", "--policy", "mixed.qnav", "--world", "tiny.toml"],
+        1,
+    );
+    assert!(
+        err.contains("mixed.qnav: value:") && err.contains("tile-coded"),
+        "{err}"
+    );
+}
+
+#[test]
+fn drive_starts_name_what_is_wrong() {
+    let world = qnav::bundled::world("office").unwrap();
+    let robot = qnav::bundled::robot("diffbot").unwrap();
+    let starts = qnav::experiment::drive::drive_starts(&world, &robot, None, 3).unwrap();
+    assert_eq!(starts.len(), world.starts.len());
+    assert_eq!(
+        starts[0], world.starts[3],
+        "from the chosen start on, round"
+    );
+    assert_eq!(starts[starts.len() - 1], world.starts[2]);
+    let e = qnav::experiment::drive::drive_starts(&world, &robot, None, 99).unwrap_err();
+    assert!(
+        matches!(&e, Error::Config { field, .. } if field == "drive.start"),
+        "{e:?}"
+    );
+    let wall = qnav::Pose2::new(0.05, 0.6, 0.0);
+    let e = qnav::experiment::drive::drive_starts(&world, &robot, Some(wall), 0).unwrap_err();
+    assert!(e.to_string().contains("radius"), "{e}");
+}
