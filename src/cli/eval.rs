@@ -22,8 +22,8 @@ pub struct PolicyRunArgs {
     #[arg(long)]
     pub robot: Option<String>,
     /// Landmarks: on, or off (every reading the unknown colour).
-    #[arg(long, default_value = "on")]
-    pub landmarks: String,
+    #[arg(long, value_enum, default_value_t = super::OnOff::On)]
+    pub landmarks: super::OnOff,
     /// Run without a goal: runs end only by collision or the action cap.
     #[arg(long)]
     pub no_goal: bool,
@@ -54,7 +54,7 @@ impl PolicyRunArgs {
             robot: self.robot.clone().unwrap_or_else(|| policy.robot.clone()),
             backend: self.physics.backend,
             dynamics: self.physics.profile()?,
-            landmarks: super::train::parse_on_off("--landmarks", &self.landmarks)?,
+            landmarks: self.landmarks.is_on(),
             goal: !self.no_goal,
             max_basic_actions: self.max_actions,
             seed: self.seed,

@@ -72,8 +72,6 @@ const FLAGS: &[(&str, &str)] = &[
     ("record.every", "--record-every"),
     ("transform.matrix", "--scale/--shear"),
     ("transform.relabel_offset", "--relabel-landmarks"),
-    ("drive.policy", "--policy"),
-    ("drive.on_contact", "--on-contact"),
     ("drive.starts", "--start"),
     ("drive.start", "--start"),
     ("drive.pose", "--pose/--start"),
@@ -86,7 +84,6 @@ const FLAGS: &[(&str, &str)] = &[
     ("bench.repeats", "--repeats"),
     ("bench.threads", "--threads"),
     ("bench.backends", "--backend"),
-    ("plot.metric", "--metric"),
     ("live.address", "--live"),
 ];
 
@@ -117,6 +114,22 @@ fn dispatch(cli: Cli) -> Result<()> {
         Command::Inspect(a) => inspect::run(a),
         Command::Plot(a) => plot::run(a),
         Command::Bench(a) => bench::run(a),
+    }
+}
+
+/// A switch given as `on` or `off`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum OnOff {
+    /// On.
+    On,
+    /// Off.
+    Off,
+}
+
+impl OnOff {
+    /// Whether it is on.
+    pub fn is_on(self) -> bool {
+        self == OnOff::On
     }
 }
 

@@ -17,9 +17,9 @@ pub struct PlotArgs {
     /// Output SVG.
     #[arg(short, long)]
     pub output: PathBuf,
-    /// What to plot: successes, test-collisions, train-collisions, basic-actions.
-    #[arg(long, default_value = "successes")]
-    pub metric: String,
+    /// What to plot.
+    #[arg(long, value_enum, default_value_t = Metric::Successes)]
+    pub metric: Metric,
     /// Title.
     #[arg(long, default_value = "Test runs reaching the goal")]
     pub title: String,
@@ -30,7 +30,7 @@ pub struct PlotArgs {
 
 /// Runs `qnav plot`.
 pub fn run(a: PlotArgs) -> Result<()> {
-    let metric = Metric::parse(&a.metric)?;
+    let metric = a.metric;
     let mut curves = Vec::new();
     for d in &a.dirs {
         let runs = run_dirs(d)?;

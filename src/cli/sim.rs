@@ -30,9 +30,9 @@ pub struct SimArgs {
     /// Backend and dynamics.
     #[command(flatten)]
     physics: super::PhysicsArgs,
-    /// Open-loop policy: random or forward.
-    #[arg(long, default_value = "random")]
-    policy: String,
+    /// Open-loop policy.
+    #[arg(long, value_enum, default_value_t = DrivePolicy::Random)]
+    policy: DrivePolicy,
     /// Number of basic actions.
     #[arg(long, default_value_t = 400)]
     steps: usize,
@@ -47,8 +47,8 @@ pub struct SimArgs {
     pose: Option<String>,
     /// After an action ends in wall contact: restart (from the next world start, or the same
     /// --pose), stop, or continue.
-    #[arg(long, default_value = "restart")]
-    on_contact: String,
+    #[arg(long, value_enum, default_value_t = OnContact::Restart)]
+    on_contact: OnContact,
     /// Action spec file (TOML with forward_d, turn_deg, turn_forward_d, control_period_s,
     /// physics_dt_s); defaults from the paper.
     #[arg(long)]
@@ -159,10 +159,10 @@ pub(crate) fn finish_recording<T>(
 pub fn run(a: SimArgs) -> Result<()> {
     let world = crate::bundled::world(&a.world)?;
     let robot = crate::bundled::robot(&a.robot)?;
-    let policy: DrivePolicy = a.policy.parse()?;
+    let policy = a.policy;
     let dynamics = a.physics.profile()?;
     let actions = load_actions(a.actions.as_deref())?;
-    let on_contact: OnContact = a.on_contact.parse()?;
+    let on_contact = a.on_contact;
     let pose = a
         .pose
         .as_deref()

@@ -56,8 +56,8 @@ pub struct TrainArgs {
     #[arg(long)]
     pub random_starts: bool,
     /// Landmarks: on, or off (every reading the unknown colour).
-    #[arg(long, default_value = "on")]
-    pub landmarks: String,
+    #[arg(long, value_enum, default_value_t = super::OnOff::On)]
+    pub landmarks: super::OnOff,
     /// Where RLPR's segments come from.
     #[arg(long, value_enum, default_value_t = SegmentSource::default())]
     pub segments: SegmentSource,
@@ -114,15 +114,6 @@ pub struct TrainArgs {
     pub mcap_dir: Option<PathBuf>,
 }
 
-/// `on`/`off`.
-pub(crate) fn parse_on_off(option: &str, s: &str) -> Result<bool> {
-    match s {
-        "on" => Ok(true),
-        "off" => Ok(false),
-        _ => Err(Error::usage(option, format!("{s:?}; expected on or off"))),
-    }
-}
-
 /// Parses `A..B`.
 fn parse_seeds(s: &str) -> Result<Vec<u64>> {
     let bad = || {
@@ -146,7 +137,7 @@ impl TrainArgs {
     /// The validated configuration for one seed.
     pub fn config(&self, seed: u64) -> Result<TrainConfig> {
         let mut repr = ReprConfig::new(self.repr);
-        repr.landmarks = parse_on_off("--landmarks", &self.landmarks)?;
+        repr.landmarks = self.landmarks.is_on();
         repr.segments = self.segments;
         repr.grlpr_offsets = self.grlpr_offsets;
         repr.near_depth_d = self.near_depth;

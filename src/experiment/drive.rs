@@ -12,7 +12,7 @@ use rand::Rng;
 use std::fmt::Write as _;
 
 /// Which actions an open-loop drive takes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum DrivePolicy {
     /// Uniformly random basic actions.
     Random,
@@ -20,22 +20,8 @@ pub enum DrivePolicy {
     Forward,
 }
 
-impl std::str::FromStr for DrivePolicy {
-    type Err = Error;
-    fn from_str(s: &str) -> Result<Self> {
-        match s {
-            "random" => Ok(DrivePolicy::Random),
-            "forward" => Ok(DrivePolicy::Forward),
-            _ => Err(Error::config(
-                "drive.policy",
-                format!("{s:?}; expected random or forward"),
-            )),
-        }
-    }
-}
-
 /// What a drive does when an action ends in wall contact.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum OnContact {
     /// Keep going from where the robot stopped (it may stay pinned: turns include a forward move).
     Continue,
@@ -43,21 +29,6 @@ pub enum OnContact {
     Stop,
     /// Start a new episode from the next start pose, as a learning episode would.
     Restart,
-}
-
-impl std::str::FromStr for OnContact {
-    type Err = Error;
-    fn from_str(s: &str) -> Result<Self> {
-        match s {
-            "continue" => Ok(OnContact::Continue),
-            "stop" => Ok(OnContact::Stop),
-            "restart" => Ok(OnContact::Restart),
-            _ => Err(Error::config(
-                "drive.on_contact",
-                format!("{s:?}; expected continue, stop or restart"),
-            )),
-        }
-    }
 }
 
 /// One row of a drive: the state after an action (row 0: the start).

@@ -1,6 +1,5 @@
 //! Learning curves: test successes over training episodes for several runs in one figure.
 
-use crate::error::{Error, Result};
 use std::fmt::Write as _;
 
 /// One run's curve.
@@ -13,7 +12,7 @@ pub struct Curve {
 }
 
 /// Which column of `curve.csv` to plot.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Metric {
     /// Test successes out of the starts.
     Successes,
@@ -26,22 +25,6 @@ pub enum Metric {
 }
 
 impl Metric {
-    /// Parses a name.
-    pub fn parse(s: &str) -> Result<Self> {
-        match s {
-            "successes" => Ok(Metric::Successes),
-            "test-collisions" => Ok(Metric::TestCollisions),
-            "train-collisions" => Ok(Metric::TrainCollisions),
-            "basic-actions" => Ok(Metric::BasicActions),
-            _ => Err(Error::config(
-                "plot.metric",
-                format!(
-                    "{s:?}; expected successes, test-collisions, train-collisions or basic-actions"
-                ),
-            )),
-        }
-    }
-
     fn axis(self) -> &'static str {
         match self {
             Metric::Successes => "test runs reaching the goal",
