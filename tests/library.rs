@@ -198,3 +198,28 @@ fn drive_starts_name_what_is_wrong() {
     let e = qnav::experiment::drive::drive_starts(&world, &robot, Some(wall), 0).unwrap_err();
     assert!(e.to_string().contains("radius"), "{e}");
 }
+
+#[test]
+fn values_read_back_from_a_policy_file_are_the_values_written() {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let values: Vec<f64> = (0..20_000)
+        .map(|i| {
+            let x: f64 = rng.random::<f64>() - 0.5;
+            // Q-values span many magnitudes after discounting.
+            x * 10f64.powi(i % 40 - 30)
+        })
+        .collect();
+    let text = serde_json::to_string(&values).unwrap();
+    let back: Vec<f64> = serde_json::from_str(&text).unwrap();
+    let via_value: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let back2: Vec<f64> = serde_json::from_value(via_value).unwrap();
+    for ((a, b), c) in values.iter().zip(&back).zip(&back2) {
+        assert_eq!(a.to_bits(), b.to_bits(), "{a:e} read back as {b:e}");
+        assert_eq!(
+            a.to_bits(),
+            c.to_bits(),
+            "{a:e} read back as {c:e} through a Value"
+        );
+    }
+}

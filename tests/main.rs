@@ -22,6 +22,7 @@ mod library;
 mod record;
 mod record_cli;
 mod record_live;
+mod reliability;
 mod repr;
 mod rlpr_golden;
 mod rlpr_properties;

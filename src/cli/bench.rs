@@ -119,9 +119,9 @@ pub fn run(a: BenchArgs) -> Result<()> {
     if a.json {
         let text = serde_json::to_string_pretty(&report)
             .map_err(|e| Error::usage("--json", format!("could not write the report: {e}")))?;
-        println!("{text}");
+        outln!("{text}")?;
     } else {
-        print!("{}", report.to_table());
+        outln!("{}", report.to_table().trim_end_matches('\n'))?;
     }
     Ok(())
 }

@@ -135,17 +135,17 @@ pub fn run(a: EvalArgs) -> Result<()> {
             "mean_basic_actions": t.mean_basic_actions,
             "per_run": runs,
         });
-        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        outln!("{}", serde_json::to_string_pretty(&v).unwrap_or_default())?;
     } else {
         for (i, run) in t.per_run.iter().enumerate() {
-            println!(
+            outln!(
                 "start {i:>2}: {:<10} {:>4} qualitative / {:>5} basic actions",
                 format!("{:?}", run.outcome).to_lowercase(),
                 run.qualitative_actions,
                 run.basic_actions
-            );
+            )?;
         }
-        println!(
+        outln!(
             "{} ({}) in {}: {}/{} reached the goal, {} collisions, {} truncated; mean {:.1} qualitative / {:.1} basic actions",
             a.run.policy.display(),
             policy.spec.repr.kind.name(),
@@ -156,7 +156,7 @@ pub fn run(a: EvalArgs) -> Result<()> {
             t.truncations,
             t.mean_qualitative_actions,
             t.mean_basic_actions
-        );
+        )?;
     }
     if let Some(path) = &a.svg {
         let runs: Vec<_> = r

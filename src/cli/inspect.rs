@@ -24,10 +24,10 @@ pub fn run(a: InspectArgs) -> Result<()> {
     let i = inspect(&policy, &config)?;
     if a.json {
         let text = serde_json::to_string_pretty(&i).unwrap_or_default();
-        println!("{text}");
+        outln!("{text}")?;
         return Ok(());
     }
-    println!(
+    outln!(
         "{} ({}) in {world_name}{}{}: {} runs, {} reached the goal, {} collided",
         a.run.policy.display(),
         policy.spec.repr.kind.name(),
@@ -40,26 +40,26 @@ pub fn run(a: InspectArgs) -> Result<()> {
         i.runs,
         i.successes,
         i.collisions
-    );
-    println!(
+    )?;
+    outln!(
         "{} decisions: {:.1} % at an observation with nothing trained, {:.1} % with something untrained; {} runs met an unseen observation, {} collided on the action chosen there",
         i.decisions,
         100.0 * i.unseen,
         100.0 * i.partly_unseen,
         i.runs_meeting_unseen,
         i.collisions_after_unseen
-    );
+    )?;
     if !i.tilings.is_empty() {
-        println!("tiling  trained  mean |w|  mean spread  agrees with the policy");
+        outln!("tiling  trained  mean |w|  mean spread  agrees with the policy")?;
         for t in &i.tilings {
-            println!(
+            outln!(
                 "{:>6}  {:>6.1} %  {:>8.4}  {:>11.4}  {:>6.1} %",
                 t.tiling,
                 100.0 * t.trained,
                 t.mean_abs_weight,
                 t.mean_spread,
                 100.0 * t.agrees
-            );
+            )?;
         }
     }
     Ok(())

@@ -1,6 +1,14 @@
 //! The command line: clap definitions and dispatch. Each subcommand lives in its own file and turns
 //! validated arguments into library calls; no simulation logic lives here.
 
+/// Writes a line to stdout: a failed write is an error to return, never a panic (a closed pipe
+/// ends the program quietly in `main`).
+macro_rules! outln {
+    ($($arg:tt)*) => {
+        $crate::cli::write_line(format_args!($($arg)*))
+    };
+}
+
 mod bench;
 mod eval;
 mod inspect;
@@ -65,6 +73,7 @@ const FLAGS: &[(&str, &str)] = &[
     ("params.epsilon", "--epsilon"),
     ("env.max_basic_actions", "--max-actions"),
     ("env.max_repeats", "--max-repeats"),
+    ("episodes", "--episodes"),
     ("test_every", "--test-every"),
     ("checkpoint_every", "--checkpoint-every"),
     ("resume", "--resume"),
@@ -115,6 +124,16 @@ fn dispatch(cli: Cli) -> Result<()> {
         Command::Plot(a) => plot::run(a),
         Command::Bench(a) => bench::run(a),
     }
+}
+
+/// Writes one line to stdout (see `outln!`).
+pub(crate) fn write_line(args: std::fmt::Arguments<'_>) -> Result<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    out.write_fmt(args)
+        .and_then(|()| out.write_all(b"\n"))
+        .and_then(|()| out.flush())
+        .map_err(|e| Error::io("stdout", e))
 }
 
 /// A switch given as `on` or `off`.

@@ -85,10 +85,10 @@ pub fn run(a: ObserveArgs) -> Result<()> {
             "segments": segments.iter().map(|s| [[s.a.x, s.a.y], [s.b.x, s.b.y]]).collect::<Vec<_>>(),
             "contact": obs.contact,
         });
-        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        outln!("{}", serde_json::to_string_pretty(&v).unwrap_or_default())?;
         return Ok(());
     }
-    println!(
+    outln!(
         "{} at ({:.3}, {:.3}, {:.1} deg), segments from {} ({} found)",
         world.name,
         pose.x_m,
@@ -96,7 +96,7 @@ pub fn run(a: ObserveArgs) -> Result<()> {
         pose.heading_rad.to_degrees(),
         encoder.config().segments.name(),
         segments.len()
-    );
+    )?;
     let readings: Vec<String> = sensors
         .landmark_angles_rad()
         .iter()
@@ -109,24 +109,24 @@ pub fn run(a: ObserveArgs) -> Result<()> {
             )
         })
         .collect();
-    println!("landmarks  {}", readings.join("  "));
-    println!("rlpr       {}", enc.rlpr);
+    outln!("landmarks  {}", readings.join("  "))?;
+    outln!("rlpr       {}", enc.rlpr)?;
     for (i, name) in BIT_NAMES.iter().enumerate() {
         let region = if i < 6 {
             REGION_NAMES[i]
         } else {
             REGION_NAMES[i + 2]
         };
-        println!(
+        outln!(
             "  {:<9} {:<21} {}  (count {})",
             name,
             region.split_once(' ').map_or(region, |x| x.1),
             u8::from(enc.rlpr.bit(i)),
             psi_b[i]
-        );
+        )?;
     }
     if obs.contact {
-        println!("the robot touches a wall at this pose");
+        outln!("the robot touches a wall at this pose")?;
     }
     Ok(())
 }

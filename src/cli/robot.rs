@@ -29,16 +29,19 @@ pub fn run(cmd: RobotCommand) -> Result<()> {
                     m.insert("size_m".into(), r.size_m().into());
                     m.insert("radius_m".into(), r.radius_m().into());
                 }
-                println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+                outln!("{}", serde_json::to_string_pretty(&v).unwrap_or_default())?;
             } else {
                 let f = r.footprint;
-                println!("{}: ok", r.name);
-                println!("  base link {}", r.base_link);
-                println!(
+                outln!("{}: ok", r.name)?;
+                outln!("  base link {}", r.base_link)?;
+                outln!(
                     "  wheels: {} (left), {} (right); radius {:.4} m, separation {:.4} m",
-                    r.left_wheel_joint, r.right_wheel_joint, r.wheel_radius_m, r.wheel_separation_m
-                );
-                println!(
+                    r.left_wheel_joint,
+                    r.right_wheel_joint,
+                    r.wheel_radius_m,
+                    r.wheel_separation_m
+                )?;
+                outln!(
                     "  footprint: x {:.4} .. {:.4} m, y {:.4} .. {:.4} m ({:.3} x {:.3} m); size d = {:.3} m, radius {:.3} m",
                     f.min_x_m,
                     f.max_x_m,
@@ -48,25 +51,25 @@ pub fn run(cmd: RobotCommand) -> Result<()> {
                     f.width_m(),
                     r.size_m(),
                     r.radius_m()
-                );
+                )?;
                 match f.disc_radius_m() {
-                    Some(d) => println!("  outline: round, a disc of radius {d:.4} m"),
-                    None => println!("  outline: the footprint's rectangle"),
+                    Some(d) => outln!("  outline: round, a disc of radius {d:.4} m")?,
+                    None => outln!("  outline: the footprint's rectangle")?,
                 }
-                println!("  height {:.3} m, mass {:.3} kg", r.height_m, r.mass_kg);
+                outln!("  height {:.3} m, mass {:.3} kg", r.height_m, r.mass_kg)?;
                 match r.max_wheel_speed_radps {
-                    Some(v) => println!("  wheel speed limit {v:.2} rad/s"),
-                    None => println!("  wheel speed limit: none given"),
+                    Some(v) => outln!("  wheel speed limit {v:.2} rad/s")?,
+                    None => outln!("  wheel speed limit: none given")?,
                 }
                 let s = &r.sensor;
-                println!(
+                outln!(
                     "  sensor frame {}: ({:.3}, {:.3}, {:.3}) m, yaw {:.1} deg",
                     s.link,
                     s.x_m,
                     s.y_m,
                     s.z_m,
                     s.yaw_rad.to_degrees()
-                );
+                )?;
             }
             Ok(())
         }

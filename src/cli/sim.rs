@@ -200,7 +200,7 @@ pub fn run(a: SimArgs) -> Result<()> {
     let records = finish_recording(recorder, &a.record, records)?;
     let s = summarize(&records);
     let last = records.last().map_or(starts[0], |r| r.pose);
-    println!(
+    outln!(
         "{} on {} ({}, {}, seed {}): {} actions in {} episodes, {:.1} s simulated, {:.2} m driven, {} contacts; final pose ({:.3}, {:.3}, {:.1} deg)",
         robot.name,
         world.name,
@@ -215,7 +215,7 @@ pub fn run(a: SimArgs) -> Result<()> {
         last.x_m,
         last.y_m,
         last.heading_rad.to_degrees()
-    );
+    )?;
     if let Some(path) = &a.csv {
         write_output(
             path,

@@ -3,6 +3,7 @@
 use crate::env::EnvConfig;
 use crate::error::{Error, Result};
 use crate::experiment::figures::{draw_run, draw_seeds};
+use crate::experiment::policy_file::PolicyFile;
 use crate::experiment::record_every::RecordEvery;
 use crate::experiment::seeds::{SeedRun, SeedsOptions, guard_fresh, seed_runs, train_seeds};
 use crate::experiment::setup::AgentSpec;
@@ -114,6 +115,9 @@ pub struct TrainArgs {
     pub mcap_dir: Option<PathBuf>,
 }
 
+/// The most seeds one `--seeds` runs: each holds a world, a backend and a value function in memory.
+const MAX_SEEDS: u64 = 1024;
+
 /// Parses `A..B`.
 fn parse_seeds(s: &str) -> Result<Vec<u64>> {
     let bad = || {
@@ -127,8 +131,14 @@ fn parse_seeds(s: &str) -> Result<Vec<u64>> {
         a.trim().parse().map_err(|_| bad())?,
         b.trim().parse().map_err(|_| bad())?,
     );
-    if a >= b || b - a > 1024 {
+    if a >= b {
         return Err(bad());
+    }
+    if b - a > MAX_SEEDS {
+        return Err(Error::usage(
+            "--seeds",
+            format!("{s:?} is {} seeds; at most {MAX_SEEDS} run at once", b - a),
+        ));
     }
     Ok((a..b).collect())
 }
@@ -223,6 +233,21 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
         ),
         e => e,
     })?;
+    if a.resume {
+        for r in &runs {
+            let policy = r.dir.join("policy.qnav");
+            if policy.exists() {
+                let done = PolicyFile::load(&policy)?.counters.episodes;
+                if done >= r.config.episodes {
+                    eprintln!(
+                        "note: {} is already complete: {done} episodes trained, {} asked for; nothing to do",
+                        r.dir.display(),
+                        r.config.episodes
+                    );
+                }
+            }
+        }
+    }
     let bars: Vec<ProgressBar> = runs
         .iter()
         .map(|r| bar(&multi, &run_name(&r.config), r.config.episodes, a.quiet))
@@ -238,7 +263,7 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
     for (s, run) in summaries?.iter().zip(&runs) {
         let dir = &run.dir;
         let figures = draw_run(s, dir)?;
-        println!(
+        outln!(
             "{}: {} episodes in {:.1} s ({:.0} episodes/s, {:.0} basic actions/s); final test {}/{}; collisions: {} training, {} test; {} states, {} state-action pairs -> {}",
             s.name,
             s.episodes,
@@ -252,15 +277,15 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
             s.states,
             s.state_action_pairs,
             display(dir)
-        );
-        println!(
+        )?;
+        outln!(
             "  figures: {}",
             figures
                 .iter()
                 .map(|p| display(p))
                 .collect::<Vec<_>>()
                 .join(", ")
-        );
+        )?;
         dirs.push(dir.clone());
     }
     if dirs.len() > 1 {
@@ -271,7 +296,7 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
             a.world
         );
         draw_seeds(&dirs, &path, &title)?;
-        println!("all seeds: {}", display(&path));
+        outln!("all seeds: {}", display(&path))?;
     }
     Ok(dirs)
 }

@@ -122,37 +122,41 @@ fn check(name: &str, json: bool) -> Result<()> {
             "wall_thickness_m": w.wall_thickness_m,
             "robot_radius_m": w.robot_radius_m,
         });
-        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        outln!("{}", serde_json::to_string_pretty(&v).unwrap_or_default())?;
     } else {
-        println!("{}: ok", w.name);
+        outln!("{}: ok", w.name)?;
         if !w.description.is_empty() {
-            println!("  {}", w.description);
+            outln!("  {}", w.description)?;
         }
-        println!(
+        outln!(
             "  walls {}, landmarks {}, starts {}",
             w.walls.len(),
             w.landmarks().len(),
             w.starts.len()
-        );
+        )?;
         match &w.goal {
-            Goal::Circle { center, radius_m } => println!(
+            Goal::Circle { center, radius_m } => outln!(
                 "  goal: disc at ({:.3}, {:.3}), radius {radius_m:.3} m",
-                center.x, center.y
-            ),
+                center.x,
+                center.y
+            )?,
             Goal::Polygon { points } => {
                 let c = w.goal.center();
-                println!(
+                outln!(
                     "  goal: polygon of {} points around ({:.3}, {:.3})",
                     points.len(),
                     c.x,
                     c.y
-                );
+                )?;
             }
         }
-        println!(
+        outln!(
             "  bounds: x {:.3} .. {:.3} m, y {:.3} .. {:.3} m",
-            lo.x, hi.x, lo.y, hi.y
-        );
+            lo.x,
+            hi.x,
+            lo.y,
+            hi.y
+        )?;
     }
     Ok(())
 }

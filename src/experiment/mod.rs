@@ -10,6 +10,7 @@ pub mod inspect;
 pub mod observe;
 pub mod policy_file;
 pub mod record_every;
+pub mod run_lock;
 pub mod seeds;
 pub mod setup;
 pub mod train;

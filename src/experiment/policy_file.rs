@@ -38,6 +38,10 @@ pub struct TrainCounters {
     /// The best test so far (the policy kept as `best-policy.qnav`).
     #[serde(default)]
     pub best: Option<BestTest>,
+    /// The curve row of the last test: written into `curve.csv` after this policy, and again on
+    /// resume if a run was killed between the two.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub last_test: Option<super::curve::CurveRow>,
 }
 
 /// The best greedy test of a run: the most successes, then the fewest basic actions per run (the
@@ -112,10 +116,11 @@ impl PolicyFile {
         match head.get("version").and_then(serde_json::Value::as_u64) {
             Some(v) if v == u64::from(VERSION) => {}
             v => {
+                let found = v.map_or_else(|| "missing".to_owned(), |v| v.to_string());
                 return Err(Error::invalid(
                     path,
                     "version",
-                    format!("{v:?}; this qnav reads version {VERSION}"),
+                    format!("{found}; this qnav reads version {VERSION}"),
                 ));
             }
         }

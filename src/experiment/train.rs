@@ -206,6 +206,9 @@ pub fn train_recorded(
 ) -> Result<Summary> {
     config.params.validate()?;
     config.spec.validate()?;
+    if config.episodes == 0 {
+        return Err(Error::config("episodes", "0; expected at least 1"));
+    }
     if config.test_every == 0 {
         return Err(Error::config("test_every", "0; expected at least 1"));
     }
@@ -235,7 +238,9 @@ pub fn train_recorded(
         config.backend,
         &config.dynamics,
     )?;
-    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    // Held until the run returns: a second run on `dir` fails instead of interleaving files.
+    let _lock = super::run_lock::RunLock::acquire(dir)?;
+    super::run_lock::remove_stale_temporaries(dir)?;
     let (config_path, curve_path, policy_path, summary_path) = (
         dir.join("config.json"),
         dir.join(curve::CURVE_FILE),
@@ -261,6 +266,13 @@ pub fn train_recorded(
         }
         let p = PolicyFile::load(&policy_path)?;
         curve::truncate(&curve_path, p.counters.episodes)?;
+        // Killed between the policy and its curve row: the row is in the policy.
+        let last = curve::read_rows(&curve_path)?.pop().map(|r| r.episode);
+        if let Some(row) = &p.counters.last_test
+            && last != Some(row.episode)
+        {
+            curve::append(&curve_path, row)?;
+        }
         (
             Agent::from_parts(p.value, crate::learn::QLambda::new(config.params.clone())),
             p.counters,
@@ -352,6 +364,18 @@ pub fn train_recorded(
                 counters.best = Some(this);
             }
             counters.wall_time_s = wall_before + session_start.elapsed().as_secs_f64();
+            let row = CurveRow {
+                episode: counters.episodes,
+                train_collisions: counters.train_collisions,
+                train_successes: counters.train_successes,
+                test_successes: test.successes,
+                test_starts: test.runs,
+                test_collisions: test.collisions,
+                test_truncations: test.truncations,
+                mean_qualitative_actions: test.mean_qualitative_actions,
+                mean_basic_actions: test.mean_basic_actions,
+            };
+            counters.last_test = Some(row.clone());
             let file = PolicyFile {
                 format: FORMAT.into(),
                 version: VERSION,
@@ -377,20 +401,9 @@ pub fn train_recorded(
                 file.save(&checkpoint_path(dir, counters.episodes))?;
             }
             file.save(&policy_path)?;
-            curve::append(
-                &curve_path,
-                &CurveRow {
-                    episode: counters.episodes,
-                    train_collisions: counters.train_collisions,
-                    train_successes: counters.train_successes,
-                    test_successes: test.successes,
-                    test_starts: test.runs,
-                    test_collisions: test.collisions,
-                    test_truncations: test.truncations,
-                    mean_qualitative_actions: test.mean_qualitative_actions,
-                    mean_basic_actions: test.mean_basic_actions,
-                },
-            )?;
+            // The commit point is `policy.qnav`: it holds this row, so a run killed before the
+            // row is written resumes with it.
+            curve::append(&curve_path, &row)?;
             let s = make_summary(
                 config,
                 &counters,

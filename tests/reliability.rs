@@ -1,0 +1,214 @@
+//! What a careless or hostile user does to the binary: closed pipes, full disks, special files as
+//! outputs, two runs on one directory, and run settings that cannot work. Each ends in a clear
+//! message and an exit code, never a panic, and loses nothing.
+
+use crate::common;
+
+use common::{fails, ok};
+use std::process::{Command, Stdio};
+
+fn qnav_cmd(dir: &std::path::Path, args: &[&str]) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_qnav"));
+    c.current_dir(dir).args(args);
+    c
+}
+
+#[test]
+fn a_closed_pipe_ends_the_program_quietly() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut child = qnav_cmd(dir.path(), &["world", "check", "office"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // The reader goes away before the first line (`qnav ... | head -0`).
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(out.status.code(), Some(0), "{err}");
+}
+
+#[test]
+#[cfg(target_os = "linux")]
+fn a_full_disk_on_stdout_is_an_error_not_a_panic() {
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
+        return; // no /dev/full in this sandbox
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let out = qnav_cmd(dir.path(), &["world", "check", "office"])
+        .stdout(full)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("stdout") && err.contains("No space left"),
+        "{err}"
+    );
+}
+
+fn tiny_dir() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("tiny.toml"), common::TINY_WORLD).unwrap();
+    dir
+}
+
+#[test]
+fn a_run_of_no_episodes_is_refused_before_anything_is_written() {
+    let dir = tiny_dir();
+    let err = fails(
+        dir.path(),
+        &[
+            "train",
+            "--world",
+            "tiny.toml",
+            "--episodes",
+            "0",
+            "--out",
+            "r",
+        ],
+        2,
+    );
+    assert!(
+        err.contains("--episodes") && err.contains("at least 1"),
+        "{err}"
+    );
+    assert!(!dir.path().join("r").exists(), "no half directory");
+}
+
+#[test]
+fn resuming_a_finished_run_says_so() {
+    let dir = tiny_dir();
+    let d = dir.path();
+    let args = [
+        "train",
+        "--quiet",
+        "--world",
+        "tiny.toml",
+        "--repr",
+        "color-rlpr",
+        "--test-every",
+        "50",
+        "--out",
+        "r",
+        "--episodes",
+    ];
+    ok(d, &[&args[..], &["100"]].concat());
+    let out = qnav_cmd(d, &[&args[..], &["50", "--resume"]].concat())
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("already complete") && err.contains("100"),
+        "{err}"
+    );
+}
+
+#[test]
+fn too_many_seeds_say_what_the_limit_is() {
+    let dir = tiny_dir();
+    let err = fails(
+        dir.path(),
+        &[
+            "train",
+            "--world",
+            "tiny.toml",
+            "--seeds",
+            "0..100000",
+            "--out",
+            "r",
+        ],
+        2,
+    );
+    assert!(err.contains("1024"), "{err}");
+}
+
+#[test]
+fn a_second_run_on_a_directory_in_use_fails_naming_the_holder() {
+    let dir = tiny_dir();
+    let d = dir.path();
+    let mut first = qnav_cmd(
+        d,
+        &[
+            "train",
+            "--quiet",
+            "--world",
+            "tiny.toml",
+            "--episodes",
+            "100000",
+            "--out",
+            "r",
+        ],
+    )
+    .stdout(Stdio::null())
+    .stderr(Stdio::null())
+    .spawn()
+    .unwrap();
+    let lock = d.join("r/.lock");
+    let pid = first.id().to_string();
+    let t0 = std::time::Instant::now();
+    while std::fs::read_to_string(&lock).unwrap_or_default() != pid {
+        assert!(
+            t0.elapsed().as_secs() < 60,
+            "the first run never took the lock"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let err = fails(
+        d,
+        &[
+            "train",
+            "--quiet",
+            "--world",
+            "tiny.toml",
+            "--episodes",
+            "10",
+            "--out",
+            "r",
+            "--resume",
+        ],
+        2,
+    );
+    first.kill().unwrap();
+    first.wait().unwrap();
+    assert!(err.contains("in use") && err.contains(&pid), "{err}");
+}
+
+#[test]
+fn a_run_killed_between_its_policy_and_its_curve_row_resumes_to_the_same_curve() {
+    let dir = tiny_dir();
+    let d = dir.path();
+    let args = [
+        "train",
+        "--quiet",
+        "--world",
+        "tiny.toml",
+        "--repr",
+        "color-rlpr",
+        "--test-every",
+        "50",
+        "--episodes",
+        "100",
+        "--out",
+        "r",
+    ];
+    ok(d, &args);
+    let curve_path = d.join("r/curve.csv");
+    let whole = std::fs::read_to_string(&curve_path).unwrap();
+    let lines: Vec<&str> = whole.lines().collect();
+    // The policy is committed, its row not yet written; and a torn row from an earlier kill.
+    let cut = lines[..lines.len() - 1].join("\n") + "\n";
+    for damaged in [cut.clone(), cut + "100,1,"] {
+        std::fs::write(&curve_path, damaged).unwrap();
+        std::fs::write(d.join("r/.summary.json.tmp4242"), "{").unwrap();
+        ok(d, &[&args[..], &["--resume"]].concat());
+        assert_eq!(std::fs::read_to_string(&curve_path).unwrap(), whole);
+        assert!(
+            !d.join("r/.summary.json.tmp4242").exists(),
+            "stray temporary removed"
+        );
+    }
+}
