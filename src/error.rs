@@ -35,6 +35,12 @@ pub enum Error {
         /// What is wrong and what was expected.
         message: String,
     },
+    /// A run was stopped by a signal after committing its work; `resume` continues it.
+    #[error("interrupted: {message}")]
+    Interrupted {
+        /// What was kept and how to continue.
+        message: String,
+    },
     /// A command-line value is not acceptable.
     #[error("{option}: {message}")]
     Usage {
@@ -121,7 +127,51 @@ pub fn read_to_string(path: &std::path::Path) -> Result<String> {
 
 /// Writes a file atomically: the content goes to a temporary file beside it, which is then renamed
 /// over the target, so a reader never sees a partial file and an interrupted run leaves none.
+/// Only regular files are replaced so: a symbolic link is followed to its target (the link stays),
+/// and anything else that exists (`/dev/null`, a pipe, a terminal) is written in place.
 pub fn write_atomic(path: &std::path::Path, content: &[u8]) -> Result<()> {
+    let target = resolve_links(path)?;
+    match std::fs::metadata(&target) {
+        Ok(m) if !m.is_file() => {
+            use std::io::Write;
+            let write = || -> std::io::Result<()> {
+                let mut f = std::fs::OpenOptions::new().write(true).open(&target)?;
+                f.write_all(content)?;
+                f.flush()
+            };
+            write().map_err(|e| Error::io(path, e))
+        }
+        _ => replace_regular(&target, content).map_err(|e| match e {
+            Error::Io { source, .. } => Error::io(path, source),
+            e => e,
+        }),
+    }
+}
+
+/// Follows symbolic links from `path` to the file they name (which may not exist yet).
+fn resolve_links(path: &std::path::Path) -> Result<PathBuf> {
+    let mut p = path.to_path_buf();
+    // The kernel's own limit on links in a path (Linux: 40).
+    for _ in 0..40 {
+        match std::fs::symlink_metadata(&p) {
+            Ok(m) if m.file_type().is_symlink() => {
+                let next = std::fs::read_link(&p).map_err(|e| Error::io(&p, e))?;
+                p = match p.parent() {
+                    Some(dir) if next.is_relative() => dir.join(next),
+                    _ => next,
+                };
+            }
+            _ => return Ok(p),
+        }
+    }
+    Err(Error::invalid(
+        path,
+        "-",
+        "too many levels of symbolic links",
+    ))
+}
+
+fn replace_regular(path: &std::path::Path, content: &[u8]) -> Result<()> {
     use std::io::Write;
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),

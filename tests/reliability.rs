@@ -212,3 +212,115 @@ fn a_run_killed_between_its_policy_and_its_curve_row_resumes_to_the_same_curve()
         );
     }
 }
+
+#[test]
+#[cfg(unix)]
+fn outputs_through_a_link_or_to_a_device_keep_what_they_are() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(d.join("real.svg"), "old").unwrap();
+    std::os::unix::fs::symlink("real.svg", d.join("link.svg")).unwrap();
+    ok(d, &["world", "render", "office", "-o", "link.svg"]);
+    let link = std::fs::symlink_metadata(d.join("link.svg")).unwrap();
+    assert!(link.file_type().is_symlink(), "the link is still a link");
+    let svg = std::fs::read_to_string(d.join("real.svg")).unwrap();
+    assert!(
+        svg.starts_with("<svg") || svg.contains("<svg"),
+        "its target got the figure"
+    );
+    // A device is written in place, never replaced by a regular file.
+    ok(d, &["sim", "--steps", "5", "--csv", "/dev/null"]);
+    use std::os::unix::fs::FileTypeExt;
+    assert!(
+        std::fs::metadata("/dev/null")
+            .unwrap()
+            .file_type()
+            .is_char_device(),
+        "/dev/null is still a device"
+    );
+}
+
+#[test]
+#[cfg(unix)]
+fn ctrl_c_stops_at_an_episode_boundary_and_resume_gives_the_uninterrupted_run() {
+    let dir = tiny_dir();
+    let d = dir.path();
+    let args = |out: &'static str| {
+        vec![
+            "train",
+            "--quiet",
+            "--world",
+            "tiny.toml",
+            "--repr",
+            "color-rlpr",
+            "--test-every",
+            "50",
+            "--episodes",
+            "3000",
+            "--seed",
+            "5",
+            "--out",
+            out,
+        ]
+    };
+    let mut child = qnav_cmd(d, &args("stopped"))
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let curve = d.join("stopped/curve.csv");
+    let t0 = std::time::Instant::now();
+    // After the first test, somewhere between two tests.
+    while std::fs::read_to_string(&curve)
+        .unwrap_or_default()
+        .lines()
+        .count()
+        < 2
+    {
+        assert!(t0.elapsed().as_secs() < 120, "no test was written");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(37));
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{err}");
+    assert!(
+        err.contains("--resume") && !err.contains("panicked"),
+        "{err}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("stopped/summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["interrupted"], true);
+    assert!(summary["episodes"].as_u64().unwrap() < 3000);
+    assert!(
+        d.join("stopped/trajectories.svg").exists(),
+        "the figures are drawn"
+    );
+    ok(d, &[&args("stopped")[..], &["--resume"]].concat());
+    ok(d, &args("whole"));
+    for file in ["curve.csv"] {
+        assert_eq!(
+            std::fs::read_to_string(d.join("stopped").join(file)).unwrap(),
+            std::fs::read_to_string(d.join("whole").join(file)).unwrap(),
+            "{file}: stopped and resumed is the uninterrupted run"
+        );
+    }
+    let values = |run: &str| {
+        let p: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(d.join(run).join("policy.qnav")).unwrap(),
+        )
+        .unwrap();
+        p["value"].clone()
+    };
+    assert_eq!(
+        values("stopped"),
+        values("whole"),
+        "the same values, bit for bit"
+    );
+}

@@ -257,10 +257,13 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
         parallelism: None,
         recorder: recording.as_ref().map(|r| r as &dyn EpisodeRecorder),
     };
+    stop_on_signal();
     let summaries = train_seeds(&runs, &options, &|i, p| on_progress(&bars[i], p));
     bars.iter().for_each(ProgressBar::finish);
+    let summaries = summaries?;
+    let interrupted = summaries.iter().any(|s| s.interrupted);
     let mut dirs = Vec::new();
-    for (s, run) in summaries?.iter().zip(&runs) {
+    for (s, run) in summaries.iter().zip(&runs) {
         let dir = &run.dir;
         let figures = draw_run(s, dir)?;
         outln!(
@@ -288,6 +291,15 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
         )?;
         dirs.push(dir.clone());
     }
+    if interrupted {
+        return Err(Error::Interrupted {
+            message: format!(
+                "every run committed its last episode; continue with the same command and --resume \
+                 ({})",
+                a.out.display()
+            ),
+        });
+    }
     if dirs.len() > 1 {
         let path = a.out.join("curves.svg");
         let title = format!(
@@ -299,6 +311,22 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
         outln!("all seeds: {}", display(&path))?;
     }
     Ok(dirs)
+}
+
+/// Ctrl-C or SIGTERM: the runs stop at their next episode boundary and commit; a second signal
+/// stops at once.
+fn stop_on_signal() {
+    let handler = || {
+        if crate::experiment::stop::requested() {
+            std::process::exit(130);
+        }
+        crate::experiment::stop::request();
+        eprintln!(
+            "\nqnav: stopping after the current episode (the run is kept); press Ctrl-C again to stop at once"
+        );
+    };
+    // Only fails if a handler is set already (a second `run` in one process): that one serves.
+    let _ = ctrlc::set_handler(handler);
 }
 
 fn display(p: &Path) -> String {

@@ -13,4 +13,5 @@ pub mod record_every;
 pub mod run_lock;
 pub mod seeds;
 pub mod setup;
+pub mod stop;
 pub mod train;

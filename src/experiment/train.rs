@@ -133,6 +133,9 @@ pub struct Summary {
     pub full_success_since: Option<u64>,
     /// The best test (its policy is `best-policy.qnav`).
     pub best_test: Option<BestTest>,
+    /// Stopped by a signal before `episodes` were done (everything done is committed).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub interrupted: bool,
 }
 
 /// Progress reported after each episode.
@@ -376,17 +379,7 @@ pub fn train_recorded(
                 mean_basic_actions: test.mean_basic_actions,
             };
             counters.last_test = Some(row.clone());
-            let file = PolicyFile {
-                format: FORMAT.into(),
-                version: VERSION,
-                world: config.world.clone(),
-                robot: config.robot.clone(),
-                seed: config.seed,
-                spec: config.spec.clone(),
-                params: config.params.clone(),
-                counters: counters.clone(),
-                value: agent.value.clone(),
-            };
+            let file = policy_file(config, &counters, &agent);
             // The best policy and any checkpoint before `policy.qnav`: a run killed in between
             // resumes from the previous test and writes them again, identically.
             if improved {
@@ -421,6 +414,21 @@ pub fn train_recorded(
             episodes: config.episodes,
             last_test,
         });
+        if counters.episodes < config.episodes && super::stop::requested() {
+            // Between tests the policy is committed here; at a test it already was.
+            if !due {
+                counters.wall_time_s = wall_before + session_start.elapsed().as_secs_f64();
+                policy_file(config, &counters, &agent).save(&policy_path)?;
+            }
+            let (successes, starts) = counters
+                .last_test
+                .as_ref()
+                .map_or((0, 0), |r| (r.test_successes, r.test_starts));
+            let mut s = make_summary(config, &counters, &agent, successes, starts, pairs.len());
+            s.interrupted = true;
+            write_json(&summary_path, &s)?;
+            return Ok(s);
+        }
     }
     match summary {
         Some(s) => Ok(s),
@@ -438,6 +446,21 @@ pub fn train_recorded(
                 0,
             ))
         }
+    }
+}
+
+/// The run's policy file as it stands.
+fn policy_file(config: &TrainConfig, counters: &TrainCounters, agent: &Agent) -> PolicyFile {
+    PolicyFile {
+        format: FORMAT.into(),
+        version: VERSION,
+        world: config.world.clone(),
+        robot: config.robot.clone(),
+        seed: config.seed,
+        spec: config.spec.clone(),
+        params: config.params.clone(),
+        counters: counters.clone(),
+        value: agent.value.clone(),
     }
 }
 
@@ -469,6 +492,7 @@ fn make_summary(
         first_full_success: c.first_full_success,
         full_success_since: c.full_success_since,
         best_test: c.best,
+        interrupted: false,
     }
 }
 
