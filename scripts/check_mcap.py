@@ -6,6 +6,8 @@
 Needs `mcap`, `mcap-protobuf-support` and `foxglove-schemas-protobuf` (pip). For each file it
 checks, and exits non-zero on the first file that fails any of them:
 - the file is complete (summary and footer), its CRCs hold and its chunks are zstd-compressed;
+  a file without a footer or a summary (a run that was killed) fails with a message that says so
+  and names `qnav record repair`, which recovers its complete chunks;
 - every protobuf message decodes through mcap_protobuf's DecoderFactory *and* through the
   compiled class of foxglove-schemas-protobuf named by its schema (`foxglove.<Name>`), and both
   decodings agree;
@@ -30,6 +32,42 @@ except ImportError as e:  # say what to install rather than a bare traceback
 
 class Failure(Exception):
     pass
+
+
+class Truncated(Failure):
+    """The file has no footer or no summary: printed as is, without FAILED."""
+
+
+MAGIC = b"\x89MCAP0\r\n"
+FOOTER_OPCODE = 0x02
+FOOTER_LEN = 1 + 8 + 8 + 8 + 4  # opcode, record length, summary start, summary offset start, CRC
+
+
+def check_ends(path):
+    """Fails unless the file starts with the MCAP magic and ends with a footer and the magic.
+
+    make_reader seeks to the footer first: on a file cut short it reads garbage or nothing, so a
+    cut file is told apart here, before it."""
+    repair = f"`qnav record repair {path} -o FIXED.mcap`"
+    with open(path, "rb") as f:
+        head = f.read(len(MAGIC))
+        if not head:
+            raise Failure("the file is empty")
+        if len(head) < len(MAGIC) and MAGIC.startswith(head):
+            raise Failure(f"only {len(head)} bytes, cut inside the MCAP magic: nothing to recover")
+        if head != MAGIC:
+            raise Failure("not an MCAP file (it does not begin with the MCAP magic)")
+        size = f.seek(0, 2)
+        footer = None
+        if size >= 2 * len(MAGIC) + FOOTER_LEN:
+            f.seek(size - len(MAGIC) - FOOTER_LEN)
+            footer = f.read(FOOTER_LEN + len(MAGIC))
+    if (footer is None or footer[-len(MAGIC):] != MAGIC or footer[0] != FOOTER_OPCODE
+            or int.from_bytes(footer[1:9], "little") != FOOTER_LEN - 9):
+        raise Truncated(f"no footer: the recording was cut (killed?); {repair} recovers its "
+                        "complete chunks")
+    if int.from_bytes(footer[9:17], "little") == 0:
+        raise Truncated(f"no summary: the file was written without one; {repair} rebuilds it")
 
 
 def stamp_ns(t):
@@ -66,6 +104,7 @@ def check(path, topics_required):
     last_any = None
     last_on = {}
     required_keys = {}
+    check_ends(path)
     with open(path, "rb") as f:
         reader = make_reader(f, validate_crcs=True)
         header = reader.get_header()
@@ -140,6 +179,9 @@ def main():
     for path in args.files:
         try:
             check(path, required)
+        except Truncated as e:
+            print(f"{path}: {e}", file=sys.stderr)
+            failed += 1
         except Failure as e:
             print(f"{path}: FAILED: {e}", file=sys.stderr)
             failed += 1

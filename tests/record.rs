@@ -533,3 +533,136 @@ fn the_foxglove_layout_shows_the_recorded_topics() {
         assert!(shown.iter().any(|s| s == t), "the layout does not show {t}");
     }
 }
+
+/// An MCAP file of two chunks (20 messages on two channels each, one channel without a schema)
+/// with an attachment, a metadata record and a private record between them.
+fn mixed_file() -> Vec<u8> {
+    let mut w = mcap::WriteOptions::new()
+        .compression(Some(mcap::Compression::Zstd))
+        .profile("test")
+        .create(std::io::Cursor::new(Vec::new()))
+        .unwrap();
+    let s = w.add_schema("t.Json", "jsonschema", b"{}").unwrap();
+    let a = w.add_channel(s, "/a", "json", &BTreeMap::new()).unwrap();
+    let b = w.add_channel(0, "/b", "raw", &BTreeMap::new()).unwrap();
+    let write = |w: &mut mcap::Writer<_>, range: std::ops::Range<u32>| {
+        for i in range {
+            let t = u64::from(i);
+            let header = |channel_id| mcap::records::MessageHeader {
+                channel_id,
+                sequence: i,
+                log_time: t,
+                publish_time: t,
+            };
+            w.write_to_known_channel(&header(a), format!("{{\"i\":{i}}}").as_bytes())
+                .unwrap();
+            w.write_to_known_channel(&header(b), &i.to_le_bytes())
+                .unwrap();
+        }
+        w.flush().unwrap();
+    };
+    write(&mut w, 0..10);
+    w.attach(&mcap::Attachment {
+        log_time: 5,
+        create_time: 6,
+        name: "notes.txt".into(),
+        media_type: "text/plain".into(),
+        data: std::borrow::Cow::Borrowed(b"hello"),
+    })
+    .unwrap();
+    w.write_metadata(&mcap::records::Metadata {
+        name: "run".into(),
+        metadata: BTreeMap::from([("seed".to_owned(), "7".to_owned())]),
+    })
+    .unwrap();
+    w.write_private_record(0x90, b"private", Default::default())
+        .unwrap();
+    write(&mut w, 10..20);
+    w.finish().unwrap();
+    w.into_inner().into_inner()
+}
+
+/// (topic, log time, data) of every message of `bytes`, streamed.
+fn stream(bytes: &[u8]) -> Vec<(String, u64, Vec<u8>)> {
+    mcap::MessageStream::new_with_options(bytes, mcap::read::Options::IgnoreEndMagic.into())
+        .unwrap()
+        .map_while(Result::ok)
+        .map(|m| (m.channel.topic.clone(), m.log_time, m.data.into_owned()))
+        .collect()
+}
+
+#[test]
+fn repair_keeps_attachments_metadata_and_channels_without_a_schema() {
+    let dir = tempfile::tempdir().unwrap();
+    let bytes = mixed_file();
+    let all = stream(&bytes);
+    assert_eq!(all.len(), 40);
+    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+    let second = summary
+        .chunk_indexes
+        .iter()
+        .max_by_key(|c| c.chunk_start_offset)
+        .unwrap();
+    let cut = second.chunk_start_offset + second.chunk_length - 7;
+    let input = dir.path().join("cut.mcap");
+    let output = dir.path().join("fixed.mcap");
+    std::fs::write(&input, &bytes[..cut as usize]).unwrap();
+
+    let report = qnav::record::repair(&input, &output).unwrap();
+    assert_eq!(report.messages, 20);
+    assert_eq!((report.channels, report.schemas, report.chunks), (2, 1, 1));
+    assert_eq!((report.attachments, report.metadata), (1, 1));
+    assert_eq!(report.log_time_ns, Some((0, 9)));
+    assert!(!report.complete && !report.data_complete);
+    assert_eq!(report.kept_bytes, second.chunk_start_offset);
+    assert_eq!(report.dropped_bytes, cut - second.chunk_start_offset);
+    assert!(report.dropped.unwrap().starts_with("a chunk of"));
+
+    let fixed = std::fs::read(&output).unwrap();
+    let s = mcap::Summary::read(&fixed).unwrap().unwrap();
+    assert_eq!(s.stats.as_ref().unwrap().message_count, 20);
+    assert_eq!(
+        (s.attachment_indexes.len(), s.metadata_indexes.len()),
+        (1, 1)
+    );
+    let attachment = mcap::read::attachment(&fixed, &s.attachment_indexes[0]).unwrap();
+    assert_eq!(
+        (attachment.name.as_str(), &attachment.data[..]),
+        ("notes.txt", &b"hello"[..])
+    );
+    let metadata = mcap::read::metadata(&fixed, &s.metadata_indexes[0]).unwrap();
+    assert_eq!(metadata.metadata["seed"], "7");
+    assert_eq!(stream(&fixed), all[..20]);
+    let header = mcap::read::LinearReader::new(&fixed)
+        .unwrap()
+        .next()
+        .unwrap()
+        .unwrap();
+    assert!(
+        matches!(&header, mcap::records::Record::Header(h) if h.profile == "test"),
+        "{header:?}"
+    );
+    let private = mcap::read::LinearReader::new(&fixed)
+        .unwrap()
+        .filter_map(Result::ok)
+        .filter(|r| matches!(r, mcap::records::Record::Unknown { opcode: 0x90, .. }))
+        .count();
+    assert_eq!(private, 1, "the private record is kept");
+
+    // The complete file keeps all 40, and the library refuses to write over its input.
+    let whole = dir.path().join("whole.mcap");
+    std::fs::write(&whole, &bytes).unwrap();
+    let report = qnav::record::repair(&whole, &output).unwrap();
+    assert!(report.complete && report.data_complete);
+    assert_eq!(
+        (report.messages, report.chunks, report.dropped_bytes),
+        (40, 2, 0)
+    );
+    assert_eq!(stream(&std::fs::read(&output).unwrap()), all);
+    let err = qnav::record::repair(&whole, &whole).unwrap_err();
+    assert!(
+        matches!(&err, qnav::Error::Config { field, .. } if field == "repair.output"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read(&whole).unwrap(), bytes);
+}

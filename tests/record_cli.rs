@@ -367,4 +367,245 @@ fn a_killed_run_leaves_a_file_readable_up_to_its_last_chunk() {
     assert!(!complete, "the file ends where the run was killed");
     assert!(count(&messages, "/tf") > 100, "{} messages", messages.len());
     assert_eq!(count(&messages, "/scene/walls"), 1);
+
+    // The repair keeps every message a streaming reader gets, in a file with a summary.
+    let out = ok(d, &["record", "repair", "big.mcap", "-o", "fixed.mcap"]);
+    assert!(out.contains("big.mcap: cut short: no footer"), "{out}");
+    assert!(
+        out.contains(&format!("kept: {} messages", messages.len())),
+        "{out}"
+    );
+    assert!(out.contains("dropped: the torn tail"), "{out}");
+    check_repaired(&d.join("fixed.mcap"), &messages, messages.len());
+}
+
+/// Records a short random drive in the tiny world to `name` (several episodes, so several
+/// chunks) and returns its bytes.
+fn record_drive(d: &Path, name: &str) -> Vec<u8> {
+    let mut args = SIM.to_vec();
+    args.extend_from_slice(&["random", "--mcap", name]);
+    ok(d, &args);
+    std::fs::read(d.join(name)).unwrap()
+}
+
+/// (start, end, messages) of every chunk of a complete file, in file order.
+fn chunks(bytes: &[u8]) -> Vec<(u64, u64, usize)> {
+    let summary = mcap::Summary::read(bytes).unwrap().unwrap();
+    let mut out: Vec<(u64, u64, usize)> = summary
+        .chunk_indexes
+        .iter()
+        .map(|c| {
+            let n = summary.stream_chunk(bytes, c).unwrap().count();
+            (
+                c.chunk_start_offset,
+                c.chunk_start_offset + c.chunk_length,
+                n,
+            )
+        })
+        .collect();
+    out.sort_unstable();
+    out
+}
+
+/// Messages in the chunks that end at or before byte `cut`.
+fn messages_before(chunks: &[(u64, u64, usize)], cut: u64) -> usize {
+    chunks.iter().filter(|c| c.1 <= cut).map(|c| c.2).sum()
+}
+
+/// Repairs `input` into `output` in `d`, requires success, returns stdout.
+fn repair(d: &Path, input: &str, output: &str) -> String {
+    ok(d, &["record", "repair", input, "-o", output])
+}
+
+/// Checks that `path` is a complete file whose messages are the first `n` of `original`, in
+/// order, and that it has the channels of the original.
+fn check_repaired(path: &Path, original: &[(String, u64, Vec<u8>)], n: usize) {
+    let bytes = std::fs::read(path).unwrap();
+    let summary = mcap::Summary::read(&bytes)
+        .unwrap()
+        .expect("a repaired file has a summary");
+    let stats = summary.stats.as_ref().expect("and statistics");
+    assert_eq!(stats.message_count, n as u64, "{}", path.display());
+    let (messages, complete) = read(path);
+    assert!(complete, "{}", path.display());
+    assert_eq!(messages.len(), n, "{}", path.display());
+    assert!(
+        messages == original[..n],
+        "{}: the messages are the original's first {n}, in order",
+        path.display()
+    );
+    if n > 0 {
+        assert_eq!(
+            summary.channels.len(),
+            10,
+            "every channel is declared in chunk 0"
+        );
+    }
+    // The chunks are indexed: the summary's chunks hold every message.
+    let indexed: usize = chunks(&bytes).iter().map(|c| c.2).sum();
+    assert_eq!(indexed, n);
+}
+
+#[test]
+fn repair_recovers_the_complete_chunks_of_a_file_cut_anywhere() {
+    let dir = setup();
+    let d = dir.path();
+    let bytes = record_drive(d, "a.mcap");
+    let (original, complete) = read(&d.join("a.mcap"));
+    assert!(complete);
+    let chunks = chunks(&bytes);
+    assert!(chunks.len() >= 3, "{} chunks", chunks.len());
+    let len = bytes.len() as u64;
+    let header_end = 8 + 9 + u64::from_le_bytes(bytes[9..17].try_into().unwrap());
+    let last = chunks[chunks.len() - 1];
+    let second = chunks[1];
+    // (where, byte, whether a record is torn there rather than the file ending between two)
+    let cuts = [
+        (
+            "in the middle of the last chunk",
+            (last.0 + last.1) / 2,
+            true,
+        ),
+        (
+            "in the middle of the second chunk",
+            (second.0 + second.1) / 2,
+            true,
+        ),
+        ("right after the second chunk", second.1, false),
+        ("inside the footer", len - 8 - 10, true),
+        ("inside the end magic", len - 3, true),
+        ("just after the header", header_end, false),
+        ("inside the header", header_end - 5, true),
+        ("just after the magic", 8, false),
+    ];
+    for (i, (what, cut, torn)) in cuts.iter().enumerate() {
+        let cut_name = format!("cut{i}.mcap");
+        let fixed_name = format!("fixed{i}.mcap");
+        std::fs::write(d.join(&cut_name), &bytes[..*cut as usize]).unwrap();
+        let n = messages_before(&chunks, *cut);
+        let out = repair(d, &cut_name, &fixed_name);
+        assert!(
+            out.contains(&format!("kept: {n} messages")),
+            "{what}: {out}"
+        );
+        assert!(!out.contains("complete already"), "{what}: {out}");
+        let dropped = if *torn {
+            "dropped: the torn tail"
+        } else {
+            "dropped: nothing"
+        };
+        assert!(out.contains(dropped), "{what}: {out}");
+        if *what == "in the middle of the last chunk" {
+            let torn = cut - last.0;
+            assert!(
+                out.contains(&format!("dropped: the torn tail, {torn} of {cut} bytes")),
+                "{what}: {out}"
+            );
+        }
+        check_repaired(&d.join(&fixed_name), &original, n);
+        if n == original.len() {
+            // Every chunk survived: the repaired file is the original, byte for byte.
+            assert!(
+                std::fs::read(d.join(&fixed_name)).unwrap() == bytes,
+                "{what}: the repaired file is the original"
+            );
+        }
+    }
+    assert!(
+        messages_before(&chunks, (last.0 + last.1) / 2) < original.len()
+            && messages_before(&chunks, (last.0 + last.1) / 2) > 0,
+        "the cut in the last chunk loses some messages, not all"
+    );
+}
+
+#[test]
+fn repairing_a_complete_file_keeps_every_message_and_the_bytes() {
+    let dir = setup();
+    let d = dir.path();
+    let bytes = record_drive(d, "a.mcap");
+    let (original, _) = read(&d.join("a.mcap"));
+    let out = repair(d, "a.mcap", "b.mcap");
+    assert!(out.contains("complete already"), "{out}");
+    assert!(
+        out.contains(&format!("kept: {} messages on 10 channels", original.len())),
+        "{out}"
+    );
+    assert!(out.contains("dropped: nothing"), "{out}");
+    check_repaired(&d.join("b.mcap"), &original, original.len());
+    assert!(std::fs::read(d.join("b.mcap")).unwrap() == bytes);
+    // An existing output is replaced.
+    std::fs::write(d.join("c.mcap"), b"old").unwrap();
+    repair(d, "a.mcap", "c.mcap");
+    check_repaired(&d.join("c.mcap"), &original, original.len());
+}
+
+/// The names in `d`, sorted.
+fn names(d: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn repair_refuses_what_is_not_mcap_and_its_own_input_and_writes_nothing() {
+    let dir = setup();
+    let d = dir.path();
+    let bytes = record_drive(d, "a.mcap");
+    std::fs::write(d.join("notes.mcap"), b"this is not a recording\n").unwrap();
+    std::fs::write(d.join("empty.mcap"), b"").unwrap();
+    std::fs::write(d.join("magic.mcap"), &bytes[..5]).unwrap();
+    let before = names(d);
+
+    let err = fails(d, &["record", "repair", "notes.mcap", "-o", "out.mcap"], 1);
+    assert!(
+        err.contains("notes.mcap") && err.contains("not an MCAP file"),
+        "{err}"
+    );
+    let err = fails(d, &["record", "repair", "empty.mcap", "-o", "out.mcap"], 1);
+    assert!(
+        err.contains("empty.mcap") && err.contains("the file is empty"),
+        "{err}"
+    );
+    let err = fails(d, &["record", "repair", "magic.mcap", "-o", "out.mcap"], 1);
+    assert!(
+        err.contains("magic.mcap") && err.contains("cut inside the MCAP magic"),
+        "{err}"
+    );
+    let err = fails(
+        d,
+        &["record", "repair", "missing.mcap", "-o", "out.mcap"],
+        1,
+    );
+    assert!(err.contains("missing.mcap"), "{err}");
+    for same in ["a.mcap", "./a.mcap"] {
+        let err = fails(d, &["record", "repair", "a.mcap", "-o", same], 2);
+        assert!(
+            err.contains("-o/--output") && err.contains("is the input file"),
+            "{err}"
+        );
+    }
+    std::os::unix::fs::symlink("a.mcap", d.join("link.mcap")).unwrap();
+    let err = fails(d, &["record", "repair", "a.mcap", "-o", "link.mcap"], 2);
+    assert!(err.contains("is the input file"), "{err}");
+    std::fs::remove_file(d.join("link.mcap")).unwrap();
+    let err = fails(
+        d,
+        &["record", "repair", "a.mcap", "-o", "no/dir/out.mcap"],
+        1,
+    );
+    assert!(
+        err.contains("no/dir/out.mcap") && err.contains("directory no/dir does not exist"),
+        "{err}"
+    );
+    let err = fails(d, &["record", "repair", "a.mcap"], 2);
+    assert!(err.contains("--output"), "{err}");
+
+    assert_eq!(names(d), before, "nothing written, no temporary file left");
+    assert!(
+        std::fs::read(d.join("a.mcap")).unwrap() == bytes,
+        "the input is untouched"
+    );
 }

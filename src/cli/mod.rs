@@ -6,6 +6,7 @@ mod eval;
 mod inspect;
 pub(crate) mod observe;
 mod plot;
+mod record;
 mod robot;
 mod sim;
 mod train;
@@ -47,6 +48,9 @@ pub enum Command {
     Plot(plot::PlotArgs),
     /// Measure simulation steps per second per backend, side by side.
     Bench(bench::BenchArgs),
+    /// Work on MCAP recordings: repair one that was cut short.
+    #[command(subcommand)]
+    Record(record::RecordCommand),
 }
 
 /// The library's config fields that a flag sets, for errors that name what the user typed.
@@ -85,6 +89,7 @@ const FLAGS: &[(&str, &str)] = &[
     ("bench.threads", "--threads"),
     ("bench.backends", "--backend"),
     ("live.address", "--live"),
+    ("repair.output", "-o/--output"),
 ];
 
 /// A library error about a config field, as an error about the flag that set it.
@@ -114,6 +119,7 @@ fn dispatch(cli: Cli) -> Result<()> {
         Command::Inspect(a) => inspect::run(a),
         Command::Plot(a) => plot::run(a),
         Command::Bench(a) => bench::run(a),
+        Command::Record(c) => record::run(c),
     }
 }
 
