@@ -4,6 +4,7 @@
 
 use crate::error::{Error, Result};
 use crate::robot::DiffDrive;
+use crate::robot::urdf::XacroArgs;
 use crate::world::World;
 use std::path::Path;
 
@@ -81,15 +82,20 @@ pub fn world(name_or_path: &str) -> Result<World> {
 
 /// Loads a robot from a URDF path, or a bundled robot by name (`diffbot`, `robots/diffbot.urdf`).
 pub fn robot(name_or_path: &str) -> Result<DiffDrive> {
+    robot_with_args(name_or_path, &XacroArgs::new())
+}
+
+/// [`robot`] with values for the description's `<xacro:arg>`s (the bundled robots declare none).
+pub fn robot_with_args(name_or_path: &str, args: &XacroArgs) -> Result<DiffDrive> {
     let path = Path::new(name_or_path);
     if path.is_file() {
-        return crate::robot::urdf::load(path);
+        return crate::robot::urdf::load_with_args(path, args);
     }
     match ROBOTS
         .iter()
         .find(|(name, p, _)| *name == name_or_path || *p == name_or_path)
     {
-        Some((_, p, text)) => crate::robot::urdf::parse(text, Path::new(p)),
+        Some((_, p, text)) => crate::robot::urdf::parse_with_args(text, Path::new(p), args),
         None => Err(not_found(
             "robot",
             name_or_path,

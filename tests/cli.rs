@@ -197,6 +197,80 @@ fn robot_check_reads_the_bundled_robot() {
 }
 
 #[test]
+fn xacro_args_reach_the_robot_on_the_command_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let burger = common::repo_path("tests/fixtures/urdf/turtlebot3_burger_namespaced.urdf");
+    let burger = burger.to_str().unwrap();
+    let out = ok(
+        d,
+        &["robot", "check", burger, "--xacro-arg", "namespace=tb3_"],
+    );
+    assert!(out.contains("base link tb3_base_link"), "{out}");
+    assert!(
+        out.contains("tb3_wheel_left_joint (left), tb3_wheel_right_joint (right); radius 0.0330 m, separation 0.1600 m"),
+        "{out}"
+    );
+    // The default, and a later value replacing an earlier one.
+    let out = ok(d, &["robot", "check", burger]);
+    assert!(out.contains("base link base_link"), "{out}");
+    let out = ok(
+        d,
+        &[
+            "robot",
+            "check",
+            burger,
+            "--xacro-arg",
+            "namespace=a_",
+            "--xacro-arg",
+            "namespace=b_",
+        ],
+    );
+    assert!(out.contains("base link b_base_link"), "{out}");
+    // Through a simulation, which loads the robot in the library.
+    let out = ok(
+        d,
+        &[
+            "sim",
+            "--robot",
+            burger,
+            "--xacro-arg",
+            "namespace=tb3_",
+            "--steps",
+            "5",
+        ],
+    );
+    assert!(out.contains("5 actions"), "{out}");
+    let err = fails(
+        d,
+        &["robot", "check", burger, "--xacro-arg", "namespace"],
+        2,
+    );
+    assert!(
+        err.contains("--xacro-arg: \"namespace\"; expected NAME=VALUE"),
+        "{err}"
+    );
+    let err = fails(
+        d,
+        &["sim", "--robot", burger, "--xacro-arg", "nmspace=tb3_"],
+        2,
+    );
+    assert!(
+        err.contains("--xacro-arg: `nmspace` is not an argument of") && err.contains("namespace"),
+        "{err}"
+    );
+    let err = fails(
+        d,
+        &["observe", "--pose", "1.5,0.6,0", "--xacro-arg", "x=1"],
+        2,
+    );
+    assert!(
+        err.contains("--xacro-arg: `x`") && err.contains("declares no"),
+        "{err}"
+    );
+}
+
+#[test]
 fn bad_input_is_a_clear_error_and_writes_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();

@@ -2,7 +2,7 @@
 
 use qnav::Error;
 use qnav::robot::DiffDrive;
-use qnav::robot::urdf::{load, parse};
+use qnav::robot::urdf::{XacroArgs, load, load_with_args, parse, parse_with_args};
 use std::path::{Path, PathBuf};
 
 fn repo(rel: &str) -> PathBuf {
@@ -318,16 +318,208 @@ fn with_four_lateral_wheels_the_left_right_pair_drives() {
 }
 
 #[test]
-fn xacro_file_is_rejected_with_the_command_to_run() {
+fn xacro_macros_are_rejected_with_the_command_to_run() {
+    // The <xacro:property> on line 4 is expanded; the <xacro:macro> on line 5 is not.
     let (loc, msg) = invalid("xacro_robot.urdf.xacro");
-    assert_eq!(loc, "line 4");
+    assert_eq!(loc, "line 5");
     contains_all(
         &msg,
         &[
-            "<xacro:property>",
-            "xacro files are not supported",
+            "<xacro:macro> is not supported",
+            "qnav expands only <xacro:arg>",
             "xacro xacro_robot.urdf.xacro > xacro_robot.urdf",
         ],
+    );
+}
+
+const BURGER: &str = "turtlebot3_burger_namespaced.urdf";
+
+fn burger_text() -> String {
+    std::fs::read_to_string(fixture(BURGER)).unwrap()
+}
+
+/// The burger fixture with `line` inserted as line `at` (1-based), parsed.
+fn burger_with_line(at: usize, line: &str) -> qnav::Result<DiffDrive> {
+    let text = burger_text();
+    let mut lines: Vec<&str> = text.lines().collect();
+    lines.insert(at - 1, line);
+    parse(&lines.join("\n"), Path::new(BURGER))
+}
+
+/// The (location, message) of an error that must be an `Invalid` about the burger fixture.
+#[track_caller]
+fn burger_invalid(result: qnav::Result<DiffDrive>) -> (String, String) {
+    match result {
+        Err(Error::Invalid {
+            path,
+            location,
+            message,
+        }) => {
+            assert_eq!(path, Path::new(BURGER));
+            (location, message)
+        }
+        other => panic!("expected Error::Invalid, got {other:?}"),
+    }
+}
+
+#[test]
+fn turtlebot3_burger_with_xacro_namespace_loads_with_the_default() {
+    let d = load_ok(&fixture(BURGER));
+    print(&d);
+    assert_eq!(d.name, "turtlebot3_burger");
+    assert_eq!(d.base_link, "base_link");
+    assert_eq!(d.left_wheel_joint, "wheel_left_joint");
+    assert_eq!(d.right_wheel_joint, "wheel_right_joint");
+    near(d.wheel_radius_m, 0.033, EXACT, "wheel radius");
+    // ${wheel_separation/2} and ${-(wheel_separation / 2)}, turned by ${-pi/2}: exact.
+    near(d.wheel_separation_m, 0.160, EXACT, "wheel separation");
+    near(d.axle_height_m, 0.033, EXACT, "axle height");
+    near(d.footprint.min_x_m, -0.102, 1e-6, "min x");
+    // Wheels reach y = 0.08 + 0.018 / 2.
+    near(d.footprint.max_y_m, 0.089, EXACT, "max y");
+    near(d.mass_kg, 1.001_732_92, 1e-9, "mass");
+    assert_eq!(d.sensor.link, "base_scan");
+    near(d.sensor.z_m, 0.182, 1e-6, "sensor z");
+    // The spec's URDF is the expanded text, line for line, for the full backend to read.
+    assert_eq!(d.urdf.lines().count(), burger_text().lines().count());
+    // Comments stay as they are: the fixture's mention `${namespace}` and `$(find ...)`.
+    for left in ["\"${", "$(arg", "<xacro:arg", "<xacro:property"] {
+        assert!(!d.urdf.contains(left), "`{left}` left in:\n{}", d.urdf);
+    }
+    assert!(
+        d.urdf
+            .contains(r#"<origin xyz="0.0 0.08 0.023" rpy="-1.5707963267948966 0 0"/>"#)
+    );
+    assert!(d.urdf.contains(r#"<origin xyz="0.0 -0.08 0.023""#));
+    assert!(
+        d.urdf
+            .contains(r#"<cylinder length="0.018" radius="0.033"/>"#)
+    );
+}
+
+#[test]
+fn a_namespace_argument_prefixes_every_link_and_joint() {
+    let args = XacroArgs::new().with("namespace", "tb3_");
+    let d = load_with_args(&fixture(BURGER), &args).unwrap();
+    assert_eq!(d.base_link, "tb3_base_link");
+    assert_eq!(d.left_wheel_joint, "tb3_wheel_left_joint");
+    assert_eq!(d.right_wheel_joint, "tb3_wheel_right_joint");
+    assert_eq!(d.sensor.link, "tb3_base_scan");
+    near(d.wheel_radius_m, 0.033, EXACT, "wheel radius");
+    near(d.wheel_separation_m, 0.160, EXACT, "wheel separation");
+    // In text as well as in attributes.
+    assert!(d.urdf.contains("<frame_name>tb3_base_scan</frame_name>"));
+    assert!(d.urdf.contains(r#"<gazebo reference="tb3_base_scan">"#));
+    // The same through parse_with_args, and through the bundled-or-path loader.
+    let text = burger_text();
+    assert_eq!(parse_with_args(&text, &fixture(BURGER), &args).unwrap(), d);
+    let path = fixture(BURGER).display().to_string();
+    assert_eq!(qnav::bundled::robot_with_args(&path, &args).unwrap(), d);
+}
+
+#[test]
+fn an_argument_the_file_does_not_declare_is_an_error_naming_it() {
+    let args: XacroArgs = [("nmspace", "tb3_")].into_iter().collect();
+    match load_with_args(&fixture(BURGER), &args) {
+        Err(Error::Config { field, message }) => {
+            assert_eq!(field, "xacro_args");
+            contains_all(&message, &["`nmspace`", BURGER, "namespace"]);
+        }
+        other => panic!("expected Error::Config, got {other:?}"),
+    }
+    match qnav::bundled::robot_with_args("diffbot", &args) {
+        Err(Error::Config { field, message }) => {
+            assert_eq!(field, "xacro_args");
+            contains_all(&message, &["`nmspace`", "declares no <xacro:arg>"]);
+        }
+        other => panic!("expected Error::Config, got {other:?}"),
+    }
+}
+
+#[test]
+fn each_unsupported_xacro_construct_is_an_error_with_its_line() {
+    // Line 15 is the blank line after the commented-out include.
+    for element in [
+        "xacro:macro",
+        "xacro:include",
+        "xacro:if",
+        "xacro:unless",
+        "xacro:call",
+        "xacro:element",
+        "xacro:insert_block",
+    ] {
+        let (loc, msg) =
+            burger_invalid(burger_with_line(15, &format!("  <{element} name=\"m\"/>")));
+        assert_eq!(loc, "line 15", "{element}");
+        contains_all(
+            &msg,
+            &[
+                &format!("<{element}> is not supported"),
+                "xacro turtlebot3_burger_namespaced.urdf > turtlebot3_burger_namespaced.expanded.urdf",
+            ],
+        );
+    }
+    let (loc, msg) = burger_invalid(burger_with_line(15, "  <xacro:wheel side=\"left\"/>"));
+    assert_eq!(loc, "line 15");
+    contains_all(&msg, &["<xacro:wheel> is not a xacro element qnav knows"]);
+}
+
+#[test]
+fn expressions_outside_the_arithmetic_are_errors_with_their_line() {
+    let deep = format!("{}1{}", "(".repeat(100), ")".repeat(100));
+    for (value, parts) in [
+        (
+            "${radians(90)}",
+            &["`${radians(90)}`", "calls a function"][..],
+        ),
+        ("${namespace + 'x'}", &["string literals"][..]),
+        ("${wheel_radius ** 2}", &["`**` is not supported"][..]),
+        (
+            "${wheel_diameter / 2}",
+            &["undefined property `wheel_diameter`"][..],
+        ),
+        (
+            "${wheel_diameter}",
+            &["undefined property `wheel_diameter`"][..],
+        ),
+        (
+            "0 ${wheel_radius",
+            &["`${wheel_radius` has no closing `}`"][..],
+        ),
+        (
+            "$(arg robot_name)",
+            &["`$(arg robot_name)`", "no <xacro:arg name=\"robot_name\">"][..],
+        ),
+        (
+            &*format!("${{{deep}}}"),
+            &["parentheses nest deeper than 64 levels"][..],
+        ),
+    ] {
+        let line = format!("  <xacro:property name=\"p\" value=\"{value}\"/>");
+        let (loc, msg) = burger_invalid(burger_with_line(15, &line));
+        assert_eq!(loc, "line 15", "{value}: {msg}");
+        contains_all(&msg, parts);
+    }
+}
+
+#[test]
+fn errors_after_the_expansion_point_at_the_line_in_the_file() {
+    let text = burger_text();
+    let target = r#"<cylinder length="${wheel_width}" radius="${wheel_radius}"/>"#;
+    let line = 1 + text.lines().position(|l| l.contains(target)).unwrap();
+    let bad = text.replacen(
+        target,
+        r#"<cylinder length="${wheel_width}" radius="${wheel_radius} 1"/>"#,
+        1,
+    );
+    let (loc, msg) = burger_invalid(parse(&bad, Path::new(BURGER)));
+    assert_eq!(
+        loc,
+        "link[wheel_left_link].collision[0].geometry.cylinder.radius"
+    );
+    contains_all(
+        &msg,
+        &["\"0.033 1\"", &format!("(line {line})"), "found 2 numbers"],
     );
 }
 

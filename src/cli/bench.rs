@@ -18,6 +18,9 @@ pub struct BenchArgs {
     /// Robot URDF or bundled name.
     #[arg(long, default_value = "diffbot")]
     robot: String,
+    /// Values for the robot description's xacro arguments.
+    #[command(flatten)]
+    xacro: super::XacroArgFlags,
     /// Backend: planar, full, reference, or all (reference first: it is the baseline).
     #[arg(long, default_value = "all")]
     backend: String,
@@ -84,6 +87,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
     let settings = BenchSettings {
         world: a.world,
         robot: a.robot,
+        xacro_args: a.xacro.args()?,
         backends: backends(&a.backend)?,
         dt_s: a.dt_s,
         substeps: a.substeps,

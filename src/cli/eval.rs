@@ -21,6 +21,10 @@ pub struct PolicyRunArgs {
     /// Robot URDF or bundled name (default: the one it was trained with).
     #[arg(long)]
     pub robot: Option<String>,
+    /// Values for the robot description's xacro arguments (default: those it was trained with,
+    /// unless --robot is given).
+    #[command(flatten)]
+    pub xacro: super::XacroArgFlags,
     /// Landmarks: on, or off (every reading the unknown colour).
     #[arg(long, value_enum, default_value_t = super::OnOff::On)]
     pub landmarks: super::OnOff,
@@ -52,6 +56,13 @@ impl PolicyRunArgs {
         let config = EvalConfig {
             world: crate::bundled::world(&world_name)?,
             robot: self.robot.clone().unwrap_or_else(|| policy.robot.clone()),
+            // A policy's robot is the one it was trained with, arguments and all; another
+            // --robot or any --xacro-arg starts from the file's defaults instead.
+            xacro_args: if self.robot.is_none() && self.xacro.xacro_arg.is_empty() {
+                policy.xacro_args.clone()
+            } else {
+                self.xacro.args()?
+            },
             backend: self.physics.backend,
             dynamics: self.physics.profile()?,
             landmarks: self.landmarks.is_on(),

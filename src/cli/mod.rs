@@ -54,6 +54,7 @@ pub enum Command {
 const FLAGS: &[(&str, &str)] = &[
     ("world", "--world"),
     ("robot", "--robot"),
+    ("xacro_args", "--xacro-arg"),
     ("backend", "--backend"),
     ("dynamics", "--dynamics"),
     ("repr.kind", "--repr"),
@@ -155,6 +156,37 @@ pub(crate) fn write_output(path: &std::path::Path, content: &[u8]) -> Result<()>
     crate::error::write_atomic(path, content)?;
     eprintln!("wrote {}", path.display());
     Ok(())
+}
+
+/// Values for a robot description's `<xacro:arg>`s, shared by every command with `--robot`.
+#[derive(Debug, clap::Args)]
+pub struct XacroArgFlags {
+    /// Set a xacro argument of the robot description, like `xacro FILE NAME:=VALUE`: e.g.
+    /// namespace=tb3_ (repeatable).
+    #[arg(long = "xacro-arg", value_name = "NAME=VALUE")]
+    pub xacro_arg: Vec<String>,
+}
+
+impl XacroArgFlags {
+    /// The arguments; a later value for a name replaces an earlier one, as on xacro's command
+    /// line.
+    pub fn args(&self) -> Result<crate::robot::urdf::XacroArgs> {
+        let mut args = crate::robot::urdf::XacroArgs::new();
+        for a in &self.xacro_arg {
+            match a.split_once('=') {
+                Some((name, value)) if !name.trim().is_empty() => {
+                    args.set(name.trim(), value);
+                }
+                _ => {
+                    return Err(Error::usage(
+                        "--xacro-arg",
+                        format!("{a:?}; expected NAME=VALUE like namespace=tb3_"),
+                    ));
+                }
+            }
+        }
+        Ok(args)
+    }
 }
 
 /// The backend and its dynamics, shared by every command that simulates.

@@ -19,6 +19,9 @@ pub struct ObserveArgs {
     /// Robot URDF or bundled name.
     #[arg(long, default_value = "diffbot")]
     robot: String,
+    /// Values for the robot description's xacro arguments.
+    #[command(flatten)]
+    xacro: super::XacroArgFlags,
     /// Robot pose x_m,y_m,heading_deg.
     #[arg(long, allow_hyphen_values = true)]
     pose: String,
@@ -42,7 +45,7 @@ pub struct ObserveArgs {
 /// Runs `qnav observe`.
 pub fn run(a: ObserveArgs) -> Result<()> {
     let world = crate::bundled::world(&a.world)?;
-    let robot = crate::bundled::robot(&a.robot)?;
+    let robot = crate::bundled::robot_with_args(&a.robot, &a.xacro.args()?)?;
     let pose = parse_pose("--pose", &a.pose)?;
     let mut config = ObserveConfig {
         sensors: SensorConfig {

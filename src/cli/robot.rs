@@ -15,14 +15,17 @@ pub enum RobotCommand {
         /// Print the spec as JSON.
         #[arg(long)]
         json: bool,
+        /// Values for the robot description's xacro arguments.
+        #[command(flatten)]
+        xacro: super::XacroArgFlags,
     },
 }
 
 /// Runs a robot subcommand.
 pub fn run(cmd: RobotCommand) -> Result<()> {
     match cmd {
-        RobotCommand::Check { robot, json } => {
-            let r = crate::bundled::robot(&robot)?;
+        RobotCommand::Check { robot, json, xacro } => {
+            let r = crate::bundled::robot_with_args(&robot, &xacro.args()?)?;
             if json {
                 let mut v = serde_json::to_value(&r).unwrap_or_default();
                 if let Some(m) = v.as_object_mut() {

@@ -27,6 +27,9 @@ pub struct SimArgs {
     /// Robot URDF or bundled name.
     #[arg(long, default_value = "diffbot")]
     robot: String,
+    /// Values for the robot description's xacro arguments.
+    #[command(flatten)]
+    xacro: super::XacroArgFlags,
     /// Backend and dynamics.
     #[command(flatten)]
     physics: super::PhysicsArgs,
@@ -158,7 +161,7 @@ pub(crate) fn finish_recording<T>(
 /// Runs `qnav sim`.
 pub fn run(a: SimArgs) -> Result<()> {
     let world = crate::bundled::world(&a.world)?;
-    let robot = crate::bundled::robot(&a.robot)?;
+    let robot = crate::bundled::robot_with_args(&a.robot, &a.xacro.args()?)?;
     let policy = a.policy;
     let dynamics = a.physics.profile()?;
     let actions = load_actions(a.actions.as_deref())?;

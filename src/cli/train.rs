@@ -28,6 +28,9 @@ pub struct TrainArgs {
     /// Robot URDF or bundled name.
     #[arg(long, default_value = "diffbot")]
     pub robot: String,
+    /// Values for the robot description's xacro arguments.
+    #[command(flatten)]
+    pub xacro: super::XacroArgFlags,
     /// Representation.
     #[arg(long, value_enum, default_value_t = ReprKind::ColorGrlpr)]
     pub repr: ReprKind,
@@ -157,6 +160,7 @@ impl TrainArgs {
         Ok(TrainConfig {
             world: self.world.clone(),
             robot: self.robot.clone(),
+            xacro_args: self.xacro.args()?,
             backend: self.physics.backend,
             dynamics: self.physics.profile()?,
             spec: AgentSpec {

@@ -45,6 +45,9 @@ pub enum WorldCommand {
         /// Robot URDF or bundled name, for --pose.
         #[arg(long, default_value = "diffbot")]
         robot: String,
+        /// Values for the robot description's xacro arguments, for --pose.
+        #[command(flatten)]
+        xacro: super::XacroArgFlags,
         /// Where RLPR's segments come from, for --pose.
         #[arg(long, value_enum, default_value_t = crate::repr::SegmentSource::default())]
         segments: crate::repr::SegmentSource,
@@ -92,8 +95,9 @@ pub fn run(cmd: WorldCommand) -> Result<()> {
             output,
             pose,
             robot,
+            xacro,
             segments,
-        } => render(&world, &output, pose.as_deref(), &robot, segments),
+        } => render(&world, &output, pose.as_deref(), &robot, &xacro, segments),
     }
 }
 
@@ -203,6 +207,7 @@ fn render(
     output: &std::path::Path,
     pose: Option<&str>,
     robot: &str,
+    xacro: &super::XacroArgFlags,
     segments: crate::repr::SegmentSource,
 ) -> Result<()> {
     let w = crate::bundled::world(name)?;
@@ -215,7 +220,7 @@ fn render(
     );
     if let Some(p) = pose {
         let pose = parse_pose("--pose", p)?;
-        let robot = crate::bundled::robot(robot)?;
+        let robot = crate::bundled::robot_with_args(robot, &xacro.args()?)?;
         let mut config = ObserveConfig {
             backend: BackendKind::Reference,
             ..ObserveConfig::default()

@@ -18,6 +18,8 @@ pub struct EvalConfig {
     pub world: World,
     /// Robot (name or path).
     pub robot: String,
+    /// Values for the robot description's `<xacro:arg>`s.
+    pub xacro_args: crate::robot::urdf::XacroArgs,
     /// Backend.
     pub backend: BackendKind,
     /// Dynamics.
@@ -39,6 +41,7 @@ impl EvalConfig {
         Ok(Self {
             world: crate::bundled::world(&config.world)?,
             robot: config.robot.clone(),
+            xacro_args: config.xacro_args.clone(),
             backend: config.backend,
             dynamics: config.dynamics.clone(),
             landmarks: true,
@@ -67,7 +70,7 @@ pub struct Evaluation {
 impl Evaluation {
     /// Builds the environment the policy is evaluated in.
     pub fn new(policy: &PolicyFile, config: &EvalConfig) -> Result<Self> {
-        let robot = crate::bundled::robot(&config.robot)?;
+        let robot = crate::bundled::robot_with_args(&config.robot, &config.xacro_args)?;
         let mut spec = policy.spec.clone();
         spec.repr.landmarks = spec.repr.landmarks && config.landmarks;
         spec.env.goal = config.goal;

@@ -77,6 +77,12 @@ pub struct PolicyFile {
     pub world: String,
     /// Robot trained with (name or path as given).
     pub robot: String,
+    /// The values its description's `<xacro:arg>`s were given.
+    #[serde(
+        default,
+        skip_serializing_if = "crate::robot::urdf::XacroArgs::is_empty"
+    )]
+    pub xacro_args: crate::robot::urdf::XacroArgs,
     /// Seed of the training run.
     pub seed: u64,
     /// Representation, sensors, actions, episode rules.

@@ -22,6 +22,7 @@ use crate::env::{ClosingObserver, EpisodeObserver, NavEnv, NullObserver, Outcome
 use crate::error::{Error, Result};
 use crate::learn::QLambdaParams;
 use crate::rng::{Stream, stream};
+use crate::robot::urdf::XacroArgs;
 use crate::sim::{BackendKind, DynamicsProfile};
 use crate::world::free_space::FreeSpace;
 use rand::Rng;
@@ -38,6 +39,9 @@ pub struct TrainConfig {
     pub world: String,
     /// Robot (name or path).
     pub robot: String,
+    /// Values for the robot description's `<xacro:arg>`s.
+    #[serde(default, skip_serializing_if = "XacroArgs::is_empty")]
+    pub xacro_args: XacroArgs,
     /// Backend.
     pub backend: BackendKind,
     /// Dynamics profile.
@@ -76,6 +80,7 @@ impl TrainConfig {
         Ok(Self {
             world: world.to_owned(),
             robot: "diffbot".to_owned(),
+            xacro_args: XacroArgs::new(),
             backend: BackendKind::Planar,
             dynamics: DynamicsProfile::resolve("paper")?,
             spec: AgentSpec {
@@ -221,7 +226,7 @@ pub fn train_recorded(
         ));
     }
     let world = crate::bundled::world(&config.world)?;
-    let robot = crate::bundled::robot(&config.robot)?;
+    let robot = crate::bundled::robot_with_args(&config.robot, &config.xacro_args)?;
     crate::world::file::check_clearance(
         &world,
         robot.radius_m(),
@@ -357,6 +362,7 @@ pub fn train_recorded(
                 version: VERSION,
                 world: config.world.clone(),
                 robot: config.robot.clone(),
+                xacro_args: config.xacro_args.clone(),
                 seed: config.seed,
                 spec: config.spec.clone(),
                 params: config.params.clone(),

@@ -26,6 +26,9 @@ pub struct BenchSettings {
     pub world: String,
     /// Robot (bundled name or URDF file).
     pub robot: String,
+    /// Values for the robot description's `<xacro:arg>`s.
+    #[serde(skip_serializing_if = "crate::robot::urdf::XacroArgs::is_empty")]
+    pub xacro_args: crate::robot::urdf::XacroArgs,
     /// Backends, in the order they run.
     pub backends: Vec<BackendKind>,
     /// Physics step, seconds.
@@ -60,6 +63,7 @@ impl Default for BenchSettings {
         Self {
             world: "office".to_owned(),
             robot: "diffbot".to_owned(),
+            xacro_args: crate::robot::urdf::XacroArgs::new(),
             backends: vec![
                 BackendKind::Reference,
                 BackendKind::Planar,
@@ -160,7 +164,7 @@ pub fn run(settings: &BenchSettings, progress: &mut dyn FnMut(&Progress)) -> Res
         None => None,
     };
     let world = crate::bundled::world(&settings.world)?;
-    let robot = crate::bundled::robot(&settings.robot)?;
+    let robot = crate::bundled::robot_with_args(&settings.robot, &settings.xacro_args)?;
     let config = workloads::sensor_config(settings, &robot);
     config.validate("bench sensors")?;
     let sensors = Sensors::new(&config, &robot, &world, SensorNoise::default());

@@ -1,11 +1,15 @@
-//! Reads a plain URDF of any differential-drive robot into a [`DiffDrive`].
+//! Reads a URDF of any differential-drive robot into a [`DiffDrive`]: plain URDF, or URDF with the
+//! small part of xacro that namespaced descriptions use (see [`XacroArgs`]).
 //!
 //! This is the only module that touches `urdf-rs` (and the `quick-xml` under it): the rest of qnav
 //! sees a [`DiffDrive`] and never a URDF type, so a change of urdf-rs (whose 0.9 line is pinned by
 //! rapier3d-urdf) stays here.
 //!
-//! Reading happens in three steps:
+//! Reading happens in four steps:
 //!
+//! 0. The xacro subset (`xacro`, with `xacro_expr` for the arithmetic in `${...}`): arguments,
+//!    properties and substitutions are expanded in place, line for line, and every other xacro
+//!    construct is an error with its line.
 //! 1. A scan of the raw XML (modules `xml_scan`, `xml_syntax` and `xml_rules`) that urdf-rs 0.9
 //!    does not do itself: well-formedness with line numbers, a nesting-depth limit, xacro and
 //!    `$(...)` leftovers, numbers that urdf-rs would silently misread, and the required attributes
@@ -24,6 +28,8 @@ mod diagnose;
 mod sensor;
 mod tree;
 mod wheels;
+mod xacro;
+mod xacro_expr;
 mod xml_rules;
 mod xml_scan;
 mod xml_syntax;
@@ -33,14 +39,23 @@ use crate::error::{Error, Result};
 use nalgebra::{Point3, Vector3};
 use std::path::Path;
 use tree::Model;
+pub use xacro::XacroArgs;
 
-/// Reads a URDF file and extracts the differential drive from it.
+/// Reads a URDF file and extracts the differential drive from it, every `<xacro:arg>` taking its
+/// default.
 ///
-/// The file must be plain URDF (xacro already expanded). Errors name the file, the item (like
-/// `joint[wheel_left_joint].axis`) and what was expected.
+/// Errors name the file, the item (like `joint[wheel_left_joint].axis`) or the line, and what
+/// was expected.
 pub fn load(path: &Path) -> Result<DiffDrive> {
+    load_with_args(path, &XacroArgs::new())
+}
+
+/// [`load`] with values for the file's `<xacro:arg>`s, like `xacro FILE namespace:=tb3_`.
+///
+/// An argument the file does not declare is an error on the config field `xacro_args`.
+pub fn load_with_args(path: &Path, args: &XacroArgs) -> Result<DiffDrive> {
     let text = crate::error::read_to_string(path)?;
-    parse(&text, path)
+    parse_with_args(&text, path, args)
 }
 
 /// Extracts the differential drive from URDF text; `path` is used only in error messages.
@@ -51,6 +66,13 @@ pub fn load(path: &Path) -> Result<DiffDrive> {
 /// (right). Everything else with collision geometry (casters, bumpers, sensors) only widens the
 /// footprint.
 pub fn parse(text: &str, path: &Path) -> Result<DiffDrive> {
+    parse_with_args(text, path, &XacroArgs::new())
+}
+
+/// [`parse`] with values for the text's `<xacro:arg>`s. The spec's `urdf` is the expanded text.
+pub fn parse_with_args(text: &str, path: &Path, args: &XacroArgs) -> Result<DiffDrive> {
+    let text = xacro::expand(text, path, args)?;
+    let text = text.as_ref();
     xml_scan::check(text, path)?;
     let robot = urdf_rs::read_from_string(text).map_err(|e| {
         Error::invalid(
@@ -235,10 +257,10 @@ mod tests {
         );
         assert!(e.contains("joint[j].axis") && e.contains("1 0 0"), "{e}");
         let e = err(
-            "<!-- <xacro:include/> $(find x) --><robot name='r'><xacro:property name='a' value='1'/></robot>",
+            "<!-- <xacro:include/> $(find x) --><robot name='r'><xacro:include filename='a'/></robot>",
         );
         assert!(
-            e.contains("<xacro:property>") && e.contains("xacro t.urdf"),
+            e.contains("<xacro:include> is not supported") && e.contains("xacro t.urdf"),
             "{e}"
         );
     }

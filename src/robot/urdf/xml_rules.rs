@@ -17,13 +17,6 @@ const JOINT_TYPES: [&str; 7] = [
 ];
 
 impl Scan<'_> {
-    fn file_name(&self) -> String {
-        self.path.file_name().map_or_else(
-            || "robot.urdf.xacro".to_string(),
-            |f| f.to_string_lossy().into_owned(),
-        )
-    }
-
     /// The element's tags from below `<robot>` down to it, if it is inside the root.
     fn chain<'s>(&'s self, tag: &'s str) -> Option<Vec<&'s str>> {
         let first = self.stack.first()?;
@@ -86,22 +79,15 @@ impl Scan<'_> {
             }
         }
         if let Some(macro_name) = tag.strip_prefix("xacro:") {
-            let name = self.file_name();
-            let out = name.strip_suffix(".xacro").map_or_else(
-                || format!("{}.urdf", name.trim_end_matches(".urdf")),
-                str::to_string,
-            );
-            let out = if out == name {
-                format!("{out}.urdf")
-            } else {
-                out
-            };
+            // The expansion before this scan removes or rejects every xacro element; one left here
+            // is in a file read without it.
             return Err(Error::invalid(
                 self.path,
                 format!("line {line}"),
                 format!(
-                    "<xacro:{macro_name}> is a xacro element: xacro files are not supported; \
-                     expected plain URDF: run `xacro {name} > {out}` first and load {out}"
+                    "<xacro:{macro_name}> is a xacro element left unexpanded; expected plain \
+                     URDF: {}",
+                    super::xacro::xacro_command(self.path)
                 ),
             ));
         }
@@ -121,9 +107,9 @@ impl Scan<'_> {
                         self.path,
                         format!("{}.{name}", self.location(&label)),
                         format!(
-                            "unexpanded substitution `{sub}` (line {}): the file has not been \
-                             through xacro; expected plain values: run xacro on the source \
-                             .xacro file, or write the value in",
+                            "unexpanded substitution `{sub}` (line {}): qnav expands only \
+                             `$(arg NAME)` and `${{...}}` arithmetic; expected plain values: run \
+                             xacro on the source .xacro file, or write the value in",
                             self.line(pos)
                         ),
                     ));

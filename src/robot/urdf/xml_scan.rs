@@ -3,7 +3,8 @@
 //! urdf-rs reads numbers leniently (`"1 2 x 3"` becomes `[1, 2, 3]`, `nan` and `inf` pass), its
 //! XML errors have no line numbers ("Elements not properly nested"), it reports a missing
 //! attribute as "missing field `velocity`" without the element, and it ignores xacro elements, so
-//! an unexpanded xacro file would load as a robot with parts missing. This scan, in one pass over
+//! a xacro construct the expansion before this scan missed would load as a robot with parts
+//! missing. This scan, in one pass over
 //! the text with comments skipped, turns each of those into a message with the item and the line.
 //!
 //! The tokens come from quick-xml, the copy urdf-rs itself builds on. This module adds what a
