@@ -263,7 +263,7 @@ fn ctrl_c_stops_at_an_episode_boundary_and_resume_gives_the_uninterrupted_run() 
             out,
         ]
     };
-    let mut child = qnav_cmd(d, &args("stopped"))
+    let child = qnav_cmd(d, &args("stopped"))
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
@@ -304,13 +304,11 @@ fn ctrl_c_stops_at_an_episode_boundary_and_resume_gives_the_uninterrupted_run() 
     );
     ok(d, &[&args("stopped")[..], &["--resume"]].concat());
     ok(d, &args("whole"));
-    for file in ["curve.csv"] {
-        assert_eq!(
-            std::fs::read_to_string(d.join("stopped").join(file)).unwrap(),
-            std::fs::read_to_string(d.join("whole").join(file)).unwrap(),
-            "{file}: stopped and resumed is the uninterrupted run"
-        );
-    }
+    assert_eq!(
+        std::fs::read_to_string(d.join("stopped/curve.csv")).unwrap(),
+        std::fs::read_to_string(d.join("whole/curve.csv")).unwrap(),
+        "stopped and resumed is the uninterrupted run"
+    );
     let values = |run: &str| {
         let p: serde_json::Value = serde_json::from_str(
             &std::fs::read_to_string(d.join(run).join("policy.qnav")).unwrap(),
