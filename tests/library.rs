@@ -223,3 +223,40 @@ fn values_read_back_from_a_policy_file_are_the_values_written() {
         );
     }
 }
+
+#[test]
+fn a_policy_is_evaluated_from_anywhere_and_refuses_zero_tilings() {
+    let dir = tiny_dir();
+    let d = dir.path();
+    ok(
+        d,
+        &[
+            "train",
+            "--quiet",
+            "--world",
+            "tiny.toml",
+            "--repr",
+            "color-grlpr",
+            "--episodes",
+            "20",
+            "--test-every",
+            "20",
+            "--out",
+            "run",
+        ],
+    );
+    // From another directory, the policy still finds the world it was trained in.
+    let elsewhere = tempfile::tempdir().unwrap();
+    let policy = d.join("run/policy.qnav").display().to_string();
+    let out = ok(elsewhere.path(), &["eval", "--policy", &policy]);
+    assert!(out.contains("tiny"), "{out}");
+    let mut p: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&policy).unwrap()).unwrap();
+    p["value"]["tilings"] = serde_json::json!(0);
+    std::fs::write(d.join("zero.qnav"), p.to_string()).unwrap();
+    let err = fails(d, &["eval", "--policy", "zero.qnav"], 1);
+    assert!(
+        err.contains("zero.qnav") && err.contains("0 tilings"),
+        "{err}"
+    );
+}

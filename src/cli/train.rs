@@ -118,6 +118,18 @@ pub struct TrainArgs {
     pub mcap_dir: Option<PathBuf>,
 }
 
+/// A path that names a file, made absolute, so that a run's policy finds its world and robot
+/// from any directory; a bundled name stays a name.
+fn absolute_if_file(name_or_path: &str) -> String {
+    let path = Path::new(name_or_path);
+    if path.is_file()
+        && let Ok(abs) = std::path::absolute(path)
+    {
+        return abs.display().to_string();
+    }
+    name_or_path.to_owned()
+}
+
 /// The most seeds one `--seeds` runs: each holds a world, a backend and a value function in memory.
 const MAX_SEEDS: u64 = 1024;
 
@@ -168,8 +180,8 @@ impl TrainArgs {
         };
         params.validate()?;
         Ok(TrainConfig {
-            world: self.world.clone(),
-            robot: self.robot.clone(),
+            world: absolute_if_file(&self.world),
+            robot: absolute_if_file(&self.robot),
             xacro_args: self.xacro.args()?,
             backend: self.physics.backend,
             dynamics: self.physics.profile()?,

@@ -412,6 +412,15 @@ impl TryFrom<ValueFile> for ValueFunction {
                 q,
             } => {
                 check_rows(tiles.len(), &q, actions)?;
+                if tilings == 0 {
+                    return Err("0 tilings; expected at least 1 active tile per state".into());
+                }
+                if tiles.len() > capacity {
+                    return Err(format!(
+                        "{} tiles in an index of capacity {capacity}",
+                        tiles.len()
+                    ));
+                }
                 let n = tiles.len();
                 let index: TileIndex = tiles
                     .into_iter()
