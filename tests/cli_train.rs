@@ -68,7 +68,7 @@ fn a_run_writes_curve_summary_and_policy_and_is_deterministic() {
         "test_collisions",
         "wall_time_s",
         "basic_actions",
-        "state_action_pairs",
+        "state_action_pairs_this_session",
     ] {
         assert!(s.get(k).is_some(), "summary.json lacks {k}: {s}");
     }

@@ -322,3 +322,76 @@ fn ctrl_c_stops_at_an_episode_boundary_and_resume_gives_the_uninterrupted_run() 
         "the same values, bit for bit"
     );
 }
+
+#[test]
+#[cfg(unix)]
+fn kills_at_random_instants_then_resume_give_the_uninterrupted_run() {
+    use rand::{Rng, SeedableRng};
+    let dir = tiny_dir();
+    let d = dir.path();
+    let args = |out: &'static str| {
+        vec![
+            "train",
+            "--quiet",
+            "--world",
+            "tiny.toml",
+            "--repr",
+            "color-rlpr",
+            "--test-every",
+            "25",
+            "--episodes",
+            "1500",
+            "--seed",
+            "9",
+            "--out",
+            out,
+        ]
+    };
+    ok(d, &args("whole"));
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+    let mut kills = 0;
+    for _ in 0..4 {
+        let mut run = args("killed");
+        if d.join("killed/policy.qnav").exists() {
+            run.push("--resume");
+        }
+        let mut child = qnav_cmd(d, &run)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        // Somewhere after a few more tests, at a random instant within an episode or a write.
+        let rows = |p: &std::path::Path| {
+            std::fs::read_to_string(p.join("killed/curve.csv")).map_or(0, |c| c.lines().count())
+        };
+        let target = (rows(d) + rng.random_range(1..5)).min(20);
+        let t0 = std::time::Instant::now();
+        while rows(d) < target && child.try_wait().unwrap().is_none() {
+            assert!(t0.elapsed().as_secs() < 120, "the run made no progress");
+            std::thread::sleep(std::time::Duration::from_millis(1));
+        }
+        std::thread::sleep(std::time::Duration::from_micros(
+            rng.random_range(0..20_000),
+        ));
+        if child.try_wait().unwrap().is_none() {
+            child.kill().unwrap(); // SIGKILL: no handler runs
+            kills += 1;
+        }
+        child.wait().unwrap();
+    }
+    ok(d, &[&args("killed")[..], &["--resume"]].concat());
+    assert!(kills > 0, "no run was killed; the test proves nothing");
+    assert_eq!(
+        std::fs::read_to_string(d.join("killed/curve.csv")).unwrap(),
+        std::fs::read_to_string(d.join("whole/curve.csv")).unwrap(),
+        "{kills} kills, then resume: the uninterrupted curve"
+    );
+    let values = |run: &str| {
+        let p: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(d.join(run).join("policy.qnav")).unwrap(),
+        )
+        .unwrap();
+        p["value"].clone()
+    };
+    assert_eq!(values("killed"), values("whole"));
+}

@@ -283,7 +283,7 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
         let dir = &run.dir;
         let figures = draw_run(s, dir)?;
         outln!(
-            "{}: {} episodes in {:.1} s ({:.0} episodes/s, {:.0} basic actions/s); final test {}/{}; collisions: {} training, {} test; {} states, {} state-action pairs -> {}",
+            "{}: {} episodes in {:.1} s ({:.0} episodes/s, {:.0} basic actions/s); final test {}/{}; collisions: {} training, {} test; {} states, {} state-action pairs this session -> {}",
             s.name,
             s.episodes,
             s.wall_time_s,
@@ -294,7 +294,7 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
             s.train_collisions,
             s.test_collisions,
             s.states,
-            s.state_action_pairs,
+            s.state_action_pairs_this_session,
             display(dir)
         )?;
         outln!(

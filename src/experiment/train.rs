@@ -130,8 +130,9 @@ pub struct Summary {
     pub qualitative_actions: u64,
     /// Distinct states seen (tabular) or non-zero tiles (tile-coded).
     pub states: usize,
-    /// Distinct (observation, action) pairs taken in training this session.
-    pub state_action_pairs: usize,
+    /// Distinct (observation, action) pairs taken in training since this process started the run
+    /// (a resumed run counts only what it trained after resuming; the pairs are not kept).
+    pub state_action_pairs_this_session: usize,
     /// Episode of the first test with every start successful.
     pub first_full_success: Option<u64>,
     /// Episode since which every test has been fully successful.
@@ -494,7 +495,7 @@ fn make_summary(
         basic_actions_per_s: c.basic_actions as f64 / wall,
         qualitative_actions: c.qualitative_actions,
         states: agent.value.states(),
-        state_action_pairs: pairs,
+        state_action_pairs_this_session: pairs,
         first_full_success: c.first_full_success,
         full_success_since: c.full_success_since,
         best_test: c.best,
