@@ -395,3 +395,45 @@ fn kills_at_random_instants_then_resume_give_the_uninterrupted_run() {
     };
     assert_eq!(values("killed"), values("whole"));
 }
+
+#[test]
+#[cfg(unix)]
+fn ctrl_c_during_a_recorded_drive_leaves_a_whole_recording() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let child = qnav_cmd(
+        d,
+        &[
+            "sim",
+            "--world",
+            "office",
+            "--steps",
+            "100000000",
+            "--mcap",
+            "drive.mcap",
+        ],
+    )
+    .stdout(Stdio::null())
+    .stderr(Stdio::piped())
+    .spawn()
+    .unwrap();
+    let mcap = d.join("drive.mcap");
+    let t0 = std::time::Instant::now();
+    while std::fs::metadata(&mcap).map_or(0, |m| m.len()) < 200_000 {
+        assert!(t0.elapsed().as_secs() < 120, "the recording never grew");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{err}");
+    let bytes = std::fs::read(&mcap).unwrap();
+    let summary = mcap::Summary::read(&bytes).unwrap();
+    assert!(
+        summary.is_some_and(|s| s.stats.is_some_and(|st| st.message_count > 0)),
+        "a summary and footer, with the messages so far"
+    );
+}

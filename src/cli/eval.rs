@@ -115,6 +115,7 @@ pub fn run(a: EvalArgs) -> Result<()> {
         ))
     })?;
     let mut null = NullObserver;
+    super::stop_on_signal();
     let r = evaluation.run(
         &config,
         match recorder.as_mut() {
@@ -123,6 +124,15 @@ pub fn run(a: EvalArgs) -> Result<()> {
         },
     );
     let r = super::sim::finish_recording(recorder, &a.record, r)?;
+    if crate::experiment::stop::requested() {
+        return Err(crate::Error::Interrupted {
+            message: format!(
+                "{} of {} runs done; no figure or JSON written",
+                r.test.runs,
+                world.starts.len()
+            ),
+        });
+    }
     let t = &r.test;
     if a.json {
         let runs: Vec<serde_json::Value> = t

@@ -143,6 +143,22 @@ pub(crate) fn write_line(args: std::fmt::Arguments<'_>) -> Result<()> {
         .map_err(|e| Error::io("stdout", e))
 }
 
+/// Ctrl-C or SIGTERM: runs stop at their next episode boundary (a drive at its next action) and
+/// commit what they did; a second signal stops at once.
+pub(crate) fn stop_on_signal() {
+    let handler = || {
+        if crate::experiment::stop::requested() {
+            std::process::exit(130);
+        }
+        crate::experiment::stop::request();
+        eprintln!(
+            "\nqnav: stopping after the current episode (what is done is kept); press Ctrl-C again to stop at once"
+        );
+    };
+    // Only fails if a handler is set already (a second `run` in one process): that one serves.
+    let _ = ctrlc::set_handler(handler);
+}
+
 /// A switch given as `on` or `off`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum OnOff {

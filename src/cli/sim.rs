@@ -187,6 +187,7 @@ pub fn run(a: SimArgs) -> Result<()> {
         .record
         .recorder(|| RecordingSetup::for_drive(&world, &sim, &sensors))?;
     let mut null = NullObserver;
+    super::stop_on_signal();
     let records = drive_observed(
         &mut sim,
         &sensors,
@@ -201,6 +202,15 @@ pub fn run(a: SimArgs) -> Result<()> {
         },
     );
     let records = finish_recording(recorder, &a.record, records)?;
+    if crate::experiment::stop::requested() {
+        return Err(crate::Error::Interrupted {
+            message: format!(
+                "stopped after {} of {} actions; no CSV or SVG written",
+                summarize(&records).steps,
+                a.steps
+            ),
+        });
+    }
     let s = summarize(&records);
     let last = records.last().map_or(starts[0], |r| r.pose);
     outln!(

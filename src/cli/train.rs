@@ -273,7 +273,7 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
         parallelism: None,
         recorder: recording.as_ref().map(|r| r as &dyn EpisodeRecorder),
     };
-    stop_on_signal();
+    super::stop_on_signal();
     let summaries = train_seeds(&runs, &options, &|i, p| on_progress(&bars[i], p));
     bars.iter().for_each(ProgressBar::finish);
     let summaries = summaries?;
@@ -327,22 +327,6 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
         outln!("all seeds: {}", display(&path))?;
     }
     Ok(dirs)
-}
-
-/// Ctrl-C or SIGTERM: the runs stop at their next episode boundary and commit; a second signal
-/// stops at once.
-fn stop_on_signal() {
-    let handler = || {
-        if crate::experiment::stop::requested() {
-            std::process::exit(130);
-        }
-        crate::experiment::stop::request();
-        eprintln!(
-            "\nqnav: stopping after the current episode (the run is kept); press Ctrl-C again to stop at once"
-        );
-    };
-    // Only fails if a handler is set already (a second `run` in one process): that one serves.
-    let _ = ctrlc::set_handler(handler);
 }
 
 fn display(p: &Path) -> String {

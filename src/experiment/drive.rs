@@ -140,6 +140,10 @@ pub fn drive_observed(
         time_s,
     );
     for step in 1..=steps {
+        // Asked to stop (Ctrl-C): the drive so far is the result, and a recording stays whole.
+        if super::stop::requested() {
+            break;
+        }
         let action = match policy {
             DrivePolicy::Forward => BasicAction::Forward,
             DrivePolicy::Random => BasicAction::ALL[rng_policy.random_range(0..3)],

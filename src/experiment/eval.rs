@@ -116,6 +116,10 @@ impl Evaluation {
         let mut runs = Vec::new();
         let mut trajectories = Vec::new();
         for (i, start) in config.world.starts.iter().enumerate() {
+            // Asked to stop (Ctrl-C): the runs so far are the result, and a recording stays whole.
+            if super::stop::requested() {
+                break;
+            }
             runs.push(test_episode(
                 &mut self.env,
                 &mut self.agent,
