@@ -388,3 +388,62 @@ fn render_with_a_pose_shades_the_rlpr_regions() {
         6
     );
 }
+
+#[test]
+fn observe_and_render_refuse_poses_in_walls_or_off_the_map_as_sim_does() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // 0.05 m from the office's left wall: inside the robot's radius.
+    for cmd in [
+        vec!["observe", "--pose", "0.05,0.6,0"],
+        vec![
+            "world",
+            "render",
+            "office",
+            "-o",
+            "r.svg",
+            "--pose",
+            "0.05,0.6,0",
+        ],
+        vec!["sim", "--pose", "0.05,0.6,0"],
+    ] {
+        let err = fails(d, &cmd, 2);
+        assert!(
+            err.contains("--pose") && err.contains("walls[13]") && err.contains("radius"),
+            "{cmd:?}: {err}"
+        );
+    }
+    for cmd in [
+        vec!["observe", "--pose", "100,100,0"],
+        vec!["observe", "--pose", "-3,0.6,0", "--json"],
+        vec![
+            "world",
+            "render",
+            "office",
+            "-o",
+            "r.svg",
+            "--pose",
+            "100,100,0",
+        ],
+        vec!["sim", "--pose", "100,100,0"],
+    ] {
+        let err = fails(d, &cmd, 2);
+        assert!(
+            err.contains("--pose") && err.contains("off the map"),
+            "{cmd:?}: {err}"
+        );
+    }
+    assert!(!d.join("r.svg").exists());
+    // The library names the config field.
+    let world = qnav::bundled::world("office").unwrap();
+    let robot = qnav::bundled::robot("diffbot").unwrap();
+    let e = qnav::observe_at(
+        &world,
+        &robot,
+        qnav::geom::Pose2::new(100.0, 100.0, 0.0),
+        &qnav::ObserveConfig::default(),
+    )
+    .err()
+    .unwrap();
+    assert!(e.to_string().starts_with("observe.pose: "), "{e}");
+}

@@ -833,3 +833,54 @@ fn a_byte_order_mark_does_not_shift_lines() {
         "{e}"
     );
 }
+
+/// The diffbot's URDF text with `edit` applied, parsed as `edited.urdf`; must fail with an
+/// `Invalid` naming that file. Returns (location, message).
+#[track_caller]
+fn diffbot_invalid(edit: impl Fn(String) -> String) -> (String, String) {
+    let text = edit(std::fs::read_to_string(repo("robots/diffbot.urdf")).unwrap());
+    match parse(&text, Path::new("edited.urdf")) {
+        Ok(d) => panic!("the edited diffbot should not load, got {d:?}"),
+        Err(Error::Invalid {
+            path,
+            location,
+            message,
+        }) => {
+            assert_eq!(path, Path::new("edited.urdf"));
+            (location, message)
+        }
+        Err(other) => panic!("expected Error::Invalid, got {other:?}"),
+    }
+}
+
+#[test]
+fn a_huge_wheel_radius_is_an_error_naming_the_link() {
+    let (loc, msg) = diffbot_invalid(|t| t.replace("radius=\"0.033\"", "radius=\"1e308\""));
+    assert!(loc.starts_with("link[wheel_"), "{loc}");
+    contains_all(&msg, &["wheel radius 1e308 m", "(0, 10] m"]);
+    assert!(!msg.contains("inf"), "{msg}");
+    let (loc, msg) = diffbot_invalid(|t| t.replace("radius=\"0.033\"", "radius=\"12\""));
+    assert!(loc.starts_with("link[wheel_"), "{loc}");
+    contains_all(&msg, &["wheel radius 12 m", "(0, 10] m"]);
+}
+
+#[test]
+fn a_negative_wheel_velocity_limit_is_an_error_not_no_limit() {
+    let (loc, msg) = diffbot_invalid(|t| t.replacen("velocity=\"6.5\"", "velocity=\"-3\"", 1));
+    assert_eq!(loc, "joint[wheel_left_joint].limit.velocity");
+    contains_all(&msg, &["-3 rad/s", "negative", "> 0 rad/s"]);
+}
+
+#[test]
+fn a_robot_without_any_collision_is_an_error() {
+    let strip = |mut t: String| {
+        while let Some(a) = t.find("<collision>") {
+            let b = t[a..].find("</collision>").unwrap() + a + "</collision>".len();
+            t.replace_range(a..b, "");
+        }
+        t
+    };
+    let (loc, msg) = diffbot_invalid(strip);
+    assert_eq!(loc, "link[*].collision");
+    contains_all(&msg, &["no <collision>", "full backend"]);
+}

@@ -208,3 +208,86 @@ fn errors_name_the_item_under_a_commented_header() {
     let msg = error_of(&text);
     assert_mentions(&msg, &["walls[1]", "lanmark"]);
 }
+
+#[test]
+fn a_point_with_three_numbers_is_an_error_not_a_dropped_third() {
+    let msg = error_of(&GOOD.replace("a = [0.0, 2.0]", "a = [0.0, 2.0, 0.0]"));
+    assert_mentions(&msg, &["walls[3].a", "3 numbers", "expected [x_m, y_m]"]);
+    let msg = error_of(&GOOD.replace("center = [1.0, 1.0]", "center = [1.0]"));
+    assert_mentions(&msg, &["goal.center", "expected [x_m, y_m]"]);
+    let poly = GOOD.replace(
+        "center = [1.0, 1.0]\nradius_m = 0.3",
+        "polygon = [[0.5, 0.5], [1.5, 0.5, 9], [1.5, 1.5]]",
+    );
+    assert_mentions(
+        &error_of(&poly),
+        &["goal.polygon[1]", "expected [x_m, y_m]"],
+    );
+}
+
+#[test]
+fn starts_off_the_map_or_in_the_goal_are_errors() {
+    let msg = error_of(&GOOD.replace("x = 0.5", "x = 5.0"));
+    assert_mentions(&msg, &["starts[0]", "off the map", "bounding box"]);
+    let msg = error_of(&GOOD.replace("y = 0.5", "y = -3.0"));
+    assert_mentions(&msg, &["starts[0]", "off the map"]);
+    let msg = error_of(&GOOD.replace("x = 0.5\ny = 0.5", "x = 1.1\ny = 1.0"));
+    assert_mentions(&msg, &["starts[0]", "inside the goal"]);
+    // The second start is named by its index.
+    let two = format!("{GOOD}[[starts]]\nx = 1.0\ny = 0.9\nheading_deg = 0\n");
+    assert_mentions(&error_of(&two), &["starts[1]", "inside the goal"]);
+}
+
+#[test]
+fn a_goal_off_the_map_is_an_error() {
+    let msg = error_of(&GOOD.replace("center = [1.0, 1.0]", "center = [5.0, 1.0]"));
+    assert_mentions(&msg, &["goal.center", "off the map", "bounding box"]);
+    let poly = GOOD.replace(
+        "center = [1.0, 1.0]\nradius_m = 0.3",
+        "polygon = [[1.0, 1.0], [1.5, 1.0], [3.0, 1.5]]",
+    );
+    assert_mentions(&error_of(&poly), &["goal.polygon[2]", "off the map"]);
+}
+
+#[test]
+fn huge_numbers_are_refused_with_the_precision_limit() {
+    let limit = format!("{:e} m", qnav::world::file::MAX_COORDINATE_M);
+    let msg = error_of(&GOOD.replace("radius_m = 0.3", "radius_m = 1e308"));
+    assert_mentions(&msg, &["goal.radius_m", "1e308", &limit, "f32"]);
+    let msg = error_of(&GOOD.replace("b = [2.0, 2.0]", "b = [1e308, 2.0]"));
+    assert_mentions(&msg, &["walls[1].b", "1e308", &limit, "f32"]);
+    let msg = error_of(&GOOD.replace("a = [0.0, 0.0]", "a = [-2e4, 0.0]"));
+    assert_mentions(&msg, &["walls[0].a", &limit]);
+    let msg = error_of(&GOOD.replace("y = 0.5", "y = 1e308"));
+    assert_mentions(&msg, &["starts[0].y", &limit]);
+    let msg = error_of(&GOOD.replace("heading_deg = 0", "heading_deg = 1e308"));
+    assert_mentions(&msg, &["starts[0].heading_deg", "360"]);
+    for field in ["wall_height_m", "wall_thickness_m", "robot_radius_m"] {
+        let msg = error_of(&format!("{field} = 1e308\n{GOOD}"));
+        assert_mentions(&msg, &[field, &limit]);
+    }
+    // A world of up to the limit loads.
+    let big = GOOD
+        .replace("b = [2.0, 0.0]", "b = [1e4, 0.0]")
+        .replace("a = [2.0, 0.0]", "a = [1e4, 0.0]");
+    assert!(parse(&big, Path::new("t.toml")).is_ok());
+}
+
+#[test]
+fn control_characters_in_the_name_or_description_are_errors() {
+    let msg = error_of(&GOOD.replace("name = \"t\"", "name = \"t\\u001b[2J\""));
+    assert_mentions(&msg, &["name", "control character U+001B"]);
+    let msg = error_of(&GOOD.replace(
+        "name = \"t\"",
+        "name = \"t\"\ndescription = \"bell \\u0007\"",
+    ));
+    assert_mentions(&msg, &["description", "U+0007"]);
+    let msg = error_of(&GOOD.replace("name = \"t\"", "name = \"two\\nlines\""));
+    assert_mentions(&msg, &["name", "U+000A"]);
+    // A description may span lines.
+    let text = GOOD.replace(
+        "name = \"t\"",
+        "name = \"t\"\ndescription = \"\"\"\nline one\n\tline two\n\"\"\"",
+    );
+    assert!(parse(&text, Path::new("t.toml")).is_ok());
+}

@@ -89,6 +89,7 @@ const FLAGS: &[(&str, &str)] = &[
     ("drive.starts", "--start"),
     ("drive.start", "--start"),
     ("drive.pose", "--pose/--start"),
+    ("observe.pose", "--pose"),
     ("bench.dt_s", "--dt"),
     ("bench.substeps", "--substeps"),
     ("bench.landmark_rays", "--landmark-rays"),

@@ -287,6 +287,44 @@ pub fn summarize(records: &[DriveRecord]) -> DriveSummary {
     }
 }
 
+/// Checks that the robot can stand at `pose`: on the map (inside the walls' bounding box) and at
+/// least its radius from every wall. `field` is the config field the pose came from, for the
+/// error (`drive.pose` for `qnav sim`, `observe.pose` for `qnav observe`).
+pub fn check_pose(
+    world: &crate::world::World,
+    robot: &crate::robot::DiffDrive,
+    pose: &Pose2,
+    field: &str,
+) -> Result<()> {
+    let p = pose.position();
+    if let Some((lo, hi)) = world.wall_bounds()
+        && !world.on_map(&p)
+    {
+        return Err(Error::config(
+            field,
+            format!(
+                "the pose ({:.3}, {:.3}) is off the map of {}; expected a position inside the walls' \
+                 bounding box x {:.3}..{:.3}, y {:.3}..{:.3}",
+                p.x, p.y, world.name, lo.x, hi.x, lo.y, hi.y
+            ),
+        ));
+    }
+    if let Some((d, w)) = world.nearest_wall(&p)
+        && d < robot.radius_m()
+    {
+        return Err(Error::config(
+            field,
+            format!(
+                "the pose ({:.3}, {:.3}) is {d:.3} m from walls[{w}]; expected at least the robot's radius {:.3} m",
+                p.x,
+                p.y,
+                robot.radius_m()
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// The start poses of a drive: `pose` alone, or the world's starts from index `start` on, round
 /// (restarts go through them in that order). Each must leave the robot clear of the walls.
 pub fn drive_starts(
@@ -310,19 +348,6 @@ pub fn drive_starts(
             ));
         }
     };
-    let first = starts[0];
-    if let Some((d, w)) = world.nearest_wall(&first.position())
-        && d < robot.radius_m()
-    {
-        return Err(Error::config(
-            "drive.pose",
-            format!(
-                "the start ({:.3}, {:.3}) is {d:.3} m from walls[{w}]; expected at least the robot's radius {:.3} m",
-                first.x_m,
-                first.y_m,
-                robot.radius_m()
-            ),
-        ));
-    }
+    check_pose(world, robot, &starts[0], "drive.pose")?;
     Ok(starts)
 }

@@ -54,13 +54,15 @@ pub struct Observed {
     pub backend: &'static str,
 }
 
-/// Observes `world` with `robot` standing at `pose`.
+/// Observes `world` with `robot` standing at `pose`. A pose off the map or closer to a wall than
+/// the robot's radius is an error on `observe.pose`, as `qnav sim` refuses it as a start.
 pub fn observe_at(
     world: &World,
     robot: &DiffDrive,
     pose: Pose2,
     config: &ObserveConfig,
 ) -> Result<Observed> {
+    crate::experiment::drive::check_pose(world, robot, &pose, "observe.pose")?;
     config.sensors.validate("sensors")?;
     let sensors = Sensors::new(&config.sensors, robot, world, config.noise.clone());
     let encoder = Encoder::new(config.repr.clone(), robot, world, &sensors)?;

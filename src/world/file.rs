@@ -23,6 +23,11 @@
 //! y = 0.6
 //! heading_deg = 0.0
 //! ```
+//!
+//! Points are exactly `[x_m, y_m]`; every number in metres lies within [`MAX_COORDINATE_M`];
+//! headings within [`MAX_HEADING_DEG`]; starts and the goal lie inside the walls' bounding box,
+//! starts outside the goal; the name and description hold no control characters (the
+//! description may span lines).
 
 use super::{Goal, LandmarkId, Wall, World};
 use crate::error::{Error, Result};
@@ -40,6 +45,15 @@ pub const DEFAULT_WALL_THICKNESS_M: f64 = 0.05;
 pub const DEFAULT_ROBOT_RADIUS_M: f64 = 0.1;
 /// Walls shorter than this are rejected as zero-length, metres.
 pub const MIN_WALL_LENGTH_M: f64 = 1e-6;
+/// The largest coordinate or length a world may have, metres: every number in metres must satisfy
+/// |v| <= this. The `full` backend simulates in rapier3d's `f32`, whose spacing at 1e4 m is
+/// already about a millimetre; far beyond it, positions lose the resolution a drive needs (one
+/// wall at 1e6 m moves a 20-step drive's end from (2.19, 0.60) to (1.92, 0.27), because the
+/// scene's extent coarsens rapier's broad phase and contact tolerances). A world of 10 km on a
+/// side is far larger than any room or building the simulator is meant for.
+pub const MAX_COORDINATE_M: f64 = 1e4;
+/// The largest start heading, degrees: |heading_deg| <= this (a full turn either way).
+pub const MAX_HEADING_DEG: f64 = 360.0;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -73,8 +87,8 @@ fn default_robot_radius() -> f64 {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct WallFile {
-    a: [f64; 2],
-    b: [f64; 2],
+    a: Vec<f64>,
+    b: Vec<f64>,
     landmark: Option<LandmarkId>,
     color: Option<String>,
 }
@@ -90,9 +104,9 @@ struct StartFile {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct GoalFile {
-    center: Option<[f64; 2]>,
+    center: Option<Vec<f64>>,
     radius_m: Option<f64>,
-    polygon: Option<Vec<[f64; 2]>>,
+    polygon: Option<Vec<Vec<f64>>>,
 }
 
 /// Reads and validates a world file.
@@ -139,16 +153,37 @@ fn locate(text: &str, offset: usize) -> (String, String) {
     (item, format!(" (line {line}, column {column})"))
 }
 
-fn finite2(v: [f64; 2], path: &Path, location: &str) -> Result<P2> {
-    if v.iter().all(|x| x.is_finite()) {
-        Ok(P2::new(v[0], v[1]))
-    } else {
-        Err(Error::invalid(
+/// A point written as `[x_m, y_m]`: exactly two finite numbers within [`MAX_COORDINATE_M`].
+/// (Read as a list, not a `[f64; 2]`: serde would silently drop a third number.)
+fn point(v: &[f64], path: &Path, location: &str) -> Result<P2> {
+    let &[x, y] = v else {
+        return Err(Error::invalid(
             path,
             location,
-            format!("{v:?} is not a finite point; expected [x, y] in metres"),
-        ))
+            format!(
+                "{v:?} has {} numbers; expected [x_m, y_m], two numbers in metres",
+                v.len()
+            ),
+        ));
+    };
+    if !(x.is_finite() && y.is_finite()) {
+        return Err(Error::invalid(
+            path,
+            location,
+            format!("{v:?} is not a finite point; expected [x_m, y_m] in metres"),
+        ));
     }
+    if x.abs() > MAX_COORDINATE_M || y.abs() > MAX_COORDINATE_M {
+        return Err(Error::invalid(
+            path,
+            location,
+            format!(
+                "{v:?} is too far out; expected [x_m, y_m] with both within +-{MAX_COORDINATE_M:e} m \
+                 (the full backend's f32 physics loses precision beyond)"
+            ),
+        ));
+    }
+    Ok(P2::new(x, y))
 }
 
 fn finite(v: f64, path: &Path, location: &str, what: &str) -> Result<f64> {
@@ -163,8 +198,25 @@ fn finite(v: f64, path: &Path, location: &str, what: &str) -> Result<f64> {
     }
 }
 
-fn positive(v: f64, path: &Path, location: &str, what: &str) -> Result<f64> {
+/// A finite number of metres within +-[`MAX_COORDINATE_M`].
+fn metres(v: f64, path: &Path, location: &str, what: &str) -> Result<f64> {
     let v = finite(v, path, location, what)?;
+    if v.abs() > MAX_COORDINATE_M {
+        return Err(Error::invalid(
+            path,
+            location,
+            format!(
+                "{v:?} m is too large; expected {what} of at most {MAX_COORDINATE_M:e} m in \
+                 magnitude (the full backend's f32 physics loses precision beyond)"
+            ),
+        ));
+    }
+    Ok(v)
+}
+
+/// A positive number of metres within [`MAX_COORDINATE_M`].
+fn positive(v: f64, path: &Path, location: &str, what: &str) -> Result<f64> {
+    let v = metres(v, path, location, what)?;
     if v > 0.0 {
         Ok(v)
     } else {
@@ -198,6 +250,14 @@ fn validate(file: WorldFile, path: &Path) -> Result<World> {
     if file.name.trim().is_empty() {
         return Err(Error::invalid(path, "name", "empty; expected a name"));
     }
+    check_text(&file.name, false, path, "name", "a name")?;
+    check_text(
+        &file.description,
+        true,
+        path,
+        "description",
+        "a description",
+    )?;
 
     if file.walls.is_empty() {
         return Err(Error::invalid(
@@ -209,15 +269,15 @@ fn validate(file: WorldFile, path: &Path) -> Result<World> {
     let mut walls = Vec::with_capacity(file.walls.len());
     let mut landmark_owner: BTreeMap<LandmarkId, usize> = BTreeMap::new();
     for (i, w) in file.walls.iter().enumerate() {
-        let a = finite2(w.a, path, &format!("walls[{i}].a"))?;
-        let b = finite2(w.b, path, &format!("walls[{i}].b"))?;
+        let a = point(&w.a, path, &format!("walls[{i}].a"))?;
+        let b = point(&w.b, path, &format!("walls[{i}].b"))?;
         if (b - a).norm() < MIN_WALL_LENGTH_M {
             return Err(Error::invalid(
                 path,
                 format!("walls[{i}].b"),
                 format!(
-                    "wall has zero length (a == b == {:?}); expected two distinct ends",
-                    w.a
+                    "wall has zero length (a == b == [{}, {}]); expected two distinct ends",
+                    a.x, a.y
                 ),
             ));
         }
@@ -261,14 +321,17 @@ fn validate(file: WorldFile, path: &Path) -> Result<World> {
 
     let mut starts = Vec::with_capacity(file.starts.len());
     for (i, s) in file.starts.iter().enumerate() {
-        let x = finite(s.x, path, &format!("starts[{i}].x"), "metres")?;
-        let y = finite(s.y, path, &format!("starts[{i}].y"), "metres")?;
-        let h = finite(
-            s.heading_deg,
-            path,
-            &format!("starts[{i}].heading_deg"),
-            "degrees",
-        )?;
+        let x = metres(s.x, path, &format!("starts[{i}].x"), "metres")?;
+        let y = metres(s.y, path, &format!("starts[{i}].y"), "metres")?;
+        let location = format!("starts[{i}].heading_deg");
+        let h = finite(s.heading_deg, path, &location, "degrees")?;
+        if h.abs() > MAX_HEADING_DEG {
+            return Err(Error::invalid(
+                path,
+                location,
+                format!("{h:?} degrees; expected a heading within +-{MAX_HEADING_DEG} degrees"),
+            ));
+        }
         starts.push(Pose2::new(x, y, crate::geom::wrap_angle(h.to_radians())));
     }
     if starts.is_empty() {
@@ -289,6 +352,8 @@ fn validate(file: WorldFile, path: &Path) -> Result<World> {
         starts,
         goal,
     };
+    check_goal_on_map(&world, path)?;
+    check_starts_on_map(&world, path)?;
     check_clearance(&world, robot_radius_m, path, "robot_radius_m")?;
     check_goal_reachable(&world, path)?;
     Ok(world)
@@ -297,14 +362,14 @@ fn validate(file: WorldFile, path: &Path) -> Result<World> {
 fn validate_goal(g: GoalFile, path: &Path) -> Result<Goal> {
     match (g.center, g.radius_m, g.polygon) {
         (Some(c), Some(r), None) => {
-            let center = finite2(c, path, "goal.center")?;
+            let center = point(&c, path, "goal.center")?;
             let radius_m = positive(r, path, "goal.radius_m", "a radius in metres")?;
             Ok(Goal::Circle { center, radius_m })
         }
         (None, None, Some(poly)) => {
             let mut points = Vec::with_capacity(poly.len());
             for (i, p) in poly.iter().enumerate() {
-                points.push(finite2(*p, path, &format!("goal.polygon[{i}]"))?);
+                points.push(point(p, path, &format!("goal.polygon[{i}]"))?);
             }
             if points.len() < 3 || polygon_area(&points).abs() < 1e-9 {
                 return Err(Error::invalid(
@@ -340,6 +405,89 @@ fn validate_goal(g: GoalFile, path: &Path) -> Result<Goal> {
             "both a disc and a polygon; expected either center and radius_m, or polygon",
         )),
     }
+}
+
+/// Refuses text with control characters (an escape sequence would reach the terminal raw when
+/// the text is printed). A description may span lines and hold tabs.
+fn check_text(text: &str, multi_line: bool, path: &Path, location: &str, what: &str) -> Result<()> {
+    let bad = text
+        .chars()
+        .find(|&c| c.is_control() && !(multi_line && matches!(c, '\n' | '\t' | '\r')));
+    match bad {
+        None => Ok(()),
+        Some(c) => Err(Error::invalid(
+            path,
+            location,
+            format!(
+                "{text:?} contains the control character U+{:04X}; expected {what} of printable \
+                 characters",
+                c as u32
+            ),
+        )),
+    }
+}
+
+/// The goal must lie on the map: a disc's centre, and every vertex of a polygon, inside the box
+/// around the walls.
+fn check_goal_on_map(world: &World, path: &Path) -> Result<()> {
+    let Some((lo, hi)) = world.wall_bounds() else {
+        return Ok(());
+    };
+    let points: Vec<(String, P2)> = match &world.goal {
+        Goal::Circle { center, .. } => vec![("goal.center".to_owned(), *center)],
+        Goal::Polygon { points } => points
+            .iter()
+            .enumerate()
+            .map(|(i, p)| (format!("goal.polygon[{i}]"), *p))
+            .collect(),
+    };
+    for (location, p) in points {
+        if !world.on_map(&p) {
+            return Err(Error::invalid(
+                path,
+                location,
+                format!(
+                    "the goal point ({}, {}) is off the map; expected it inside the walls' \
+                     bounding box x {}..{}, y {}..{}",
+                    p.x, p.y, lo.x, hi.x, lo.y, hi.y
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Every start must lie on the map (inside the box around the walls) and outside the goal.
+fn check_starts_on_map(world: &World, path: &Path) -> Result<()> {
+    let Some((lo, hi)) = world.wall_bounds() else {
+        return Ok(());
+    };
+    for (i, s) in world.starts.iter().enumerate() {
+        let p = s.position();
+        if !world.on_map(&p) {
+            return Err(Error::invalid(
+                path,
+                format!("starts[{i}]"),
+                format!(
+                    "start ({}, {}) is off the map; expected it inside the walls' bounding box \
+                     x {}..{}, y {}..{}",
+                    p.x, p.y, lo.x, hi.x, lo.y, hi.y
+                ),
+            ));
+        }
+        if world.goal.contains(&p) {
+            return Err(Error::invalid(
+                path,
+                format!("starts[{i}]"),
+                format!(
+                    "start ({}, {}) is inside the goal; expected a start from which the robot \
+                     still has to reach the goal",
+                    p.x, p.y
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Checks that every start pose is at least `radius_m` from every wall. `what` names where the

@@ -155,6 +155,26 @@ impl World {
         (lo, hi)
     }
 
+    /// Axis-aligned bounds of the walls alone, the map: (min corner, max corner); `None` for a
+    /// world without walls.
+    pub fn wall_bounds(&self) -> Option<(P2, P2)> {
+        let mut ends = self.walls.iter().flat_map(|w| [w.segment.a, w.segment.b]);
+        let first = ends.next()?;
+        Some(ends.fold((first, first), |(lo, hi), p| {
+            (
+                P2::new(lo.x.min(p.x), lo.y.min(p.y)),
+                P2::new(hi.x.max(p.x), hi.y.max(p.y)),
+            )
+        }))
+    }
+
+    /// Whether a point lies on the map: inside (or on the edge of) the walls' bounding box. A
+    /// world without walls has no map, and every point is on it.
+    pub fn on_map(&self, p: &P2) -> bool {
+        self.wall_bounds()
+            .is_none_or(|(lo, hi)| (lo.x..=hi.x).contains(&p.x) && (lo.y..=hi.y).contains(&p.y))
+    }
+
     /// Distance from a point to the nearest wall, and that wall; `None` for a world without walls.
     pub fn nearest_wall(&self, p: &P2) -> Option<(f64, WallIndex)> {
         self.walls

@@ -3,7 +3,7 @@
 
 use super::tree::Model;
 use super::wheels::{AXIS_TOLERANCE_DEG, Candidate, Wheel};
-use super::{fmt_num, fmt_vec};
+use super::{MAX_WHEEL_RADIUS_M, fmt_num, fmt_vec};
 use crate::error::{Error, Result};
 use nalgebra::Vector3;
 
@@ -11,6 +11,18 @@ impl Model<'_> {
     /// Checks that the chosen wheels make a differential drive: parallel axes, equal radii,
     /// opposite each other, touching the ground at the same height.
     pub(super) fn check_pair(&self, l: &Wheel, r: &Wheel) -> Result<()> {
+        for w in [l, r] {
+            if !(w.radius > 0.0 && w.radius <= MAX_WHEEL_RADIUS_M) {
+                return Err(self.err(
+                    format!("link[{}]", self.link(w.link).name),
+                    format!(
+                        "wheel radius {} m; expected a finite radius in (0, {}] m",
+                        fmt_num(w.radius),
+                        fmt_num(MAX_WHEEL_RADIUS_M)
+                    ),
+                ));
+            }
+        }
         let cos_tol = AXIS_TOLERANCE_DEG.to_radians().cos();
         let lj = &self.joint(l.joint).name;
         let rj = &self.joint(r.joint).name;

@@ -95,6 +95,10 @@ fn fmt_num(v: f64) -> String {
     if !v.is_finite() {
         return format!("{v}");
     }
+    if v.abs() >= 1e6 {
+        // `{:.3}` would print all 309 digits of 1e308.
+        return format!("{v:e}");
+    }
     let s = format!("{v:.3}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
     if s == "-0" {
@@ -113,8 +117,13 @@ fn contains_ci(name: &str, word: &str) -> bool {
     name.to_ascii_lowercase().contains(word)
 }
 
+/// The largest wheel radius accepted, metres. A robot this simulator is for has wheels of
+/// centimetres; beyond 10 m a radius is a typo (or 1e308, whose sums overflow to `inf`).
+pub(super) const MAX_WHEEL_RADIUS_M: f64 = 10.0;
+
 impl Model<'_> {
     fn diff_drive(&self) -> Result<DiffDrive> {
+        self.has_collisions()?;
         let (left, right) = self.drive_wheels()?;
         let mass_kg = self.mass()?;
 
@@ -134,11 +143,26 @@ impl Model<'_> {
         let (footprint, height_m) = self.footprint([&left, &right], &origin)?;
         let sensor = self.sensor(&origin, &footprint, height_m);
 
-        let speeds: Vec<f64> = [&left, &right]
-            .iter()
-            .map(|w| self.joint(w.joint).limit.velocity)
-            .filter(|v| v.is_finite() && *v > 0.0)
-            .collect();
+        let mut speeds = Vec::new();
+        for w in [&left, &right] {
+            let joint = self.joint(w.joint);
+            let v = joint.limit.velocity;
+            if v.is_nan() || v < 0.0 {
+                return Err(self.err(
+                    format!("joint[{}].limit.velocity", joint.name),
+                    format!(
+                        "velocity limit {} rad/s is {}; expected the wheel's top speed > 0 rad/s \
+                         (or no <limit> for none)",
+                        fmt_num(v),
+                        if v < 0.0 { "negative" } else { "not a number" }
+                    ),
+                ));
+            }
+            // urdf-rs gives 0 for a joint without <limit>: no limit, as is infinity.
+            if v.is_finite() && v > 0.0 {
+                speeds.push(v);
+            }
+        }
         let max_wheel_speed_radps = speeds.into_iter().reduce(f64::min);
 
         Ok(DiffDrive {
@@ -156,6 +180,25 @@ impl Model<'_> {
             sensor,
             urdf: String::new(),
         })
+    }
+}
+
+impl Model<'_> {
+    /// A robot needs collision geometry: the footprint the planar and reference backends collide
+    /// with and the start clearance are built from `<collision>` shapes (a visual is read only
+    /// for a wheel's radius), and the full backend builds its rapier bodies from collisions alone.
+    /// Without any, the footprint would be the two wheels and, on `full`, nothing touches the
+    /// ground.
+    fn has_collisions(&self) -> Result<()> {
+        if self.robot.links.iter().any(|l| !l.collision.is_empty()) {
+            return Ok(());
+        }
+        Err(self.err(
+            "link[*].collision",
+            "the robot has no <collision> element on any link; expected collision geometry \
+             (<box>, <cylinder>, <sphere> or <capsule>) for the chassis and the wheels: qnav's \
+             footprint and the full backend's physics bodies come from collisions, not visuals",
+        ))
     }
 }
 
