@@ -171,8 +171,9 @@ fn resolve_links(path: &std::path::Path) -> Result<PathBuf> {
     ))
 }
 
-fn replace_regular(path: &std::path::Path, content: &[u8]) -> Result<()> {
-    use std::io::Write;
+/// The temporary file an atomic write of `path` goes through: hidden, beside it (so that the
+/// rename stays on one file system), named for the writing process (`.NAME.tmpPID`).
+pub fn temp_path_beside(path: &std::path::Path) -> Result<PathBuf> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
@@ -180,11 +181,16 @@ fn replace_regular(path: &std::path::Path, content: &[u8]) -> Result<()> {
     let file_name = path
         .file_name()
         .ok_or_else(|| Error::invalid(path, "-", "expected a file path, not a directory"))?;
-    let tmp = dir.join(format!(
+    Ok(dir.join(format!(
         ".{}.tmp{}",
         file_name.to_string_lossy(),
         std::process::id()
-    ));
+    )))
+}
+
+fn replace_regular(path: &std::path::Path, content: &[u8]) -> Result<()> {
+    use std::io::Write;
+    let tmp = temp_path_beside(path)?;
     let write = || -> std::io::Result<()> {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(content)?;

@@ -18,7 +18,7 @@ use crate::error::{Error, Result};
 use mcap::records::{Record, op};
 use std::collections::BTreeSet;
 use std::io::{self, BufWriter, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// What [`repair`] kept and dropped.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -79,7 +79,7 @@ pub fn repair(input: &Path, output: &Path) -> Result<RepairReport> {
     let bytes = std::fs::read(input).map_err(|e| Error::io(input, e))?;
     check_magic(input, &bytes)?;
 
-    let tmp = temp_path(output)?;
+    let tmp = crate::error::temp_path_beside(output)?;
     let file = std::fs::File::create(&tmp).map_err(|e| {
         let why = match output.parent() {
             Some(d) if !d.as_os_str().is_empty() && !d.is_dir() => {
@@ -127,21 +127,6 @@ fn same_file(a: &Path, b: &Path) -> bool {
     matches!((canon(a), canon(b)), (Some(x), Some(y)) if x == y)
 }
 
-/// The temporary file beside `output`, like [`crate::error::write_atomic`]'s.
-fn temp_path(output: &Path) -> Result<PathBuf> {
-    let dir = match output.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let name = output
-        .file_name()
-        .ok_or_else(|| Error::invalid(output, "-", "expected a file path, not a directory"))?;
-    Ok(dir.join(format!(
-        ".{}.tmp{}",
-        name.to_string_lossy(),
-        std::process::id()
-    )))
-}
 
 /// Fails unless `bytes` begin with the MCAP magic.
 fn check_magic(input: &Path, bytes: &[u8]) -> Result<()> {

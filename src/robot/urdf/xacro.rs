@@ -16,7 +16,6 @@
 
 use super::xacro_expr;
 use crate::error::{Error, Result};
-use quick_xml::Reader;
 use quick_xml::events::{BytesStart, Event};
 use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
@@ -205,18 +204,8 @@ impl Expander<'_> {
     /// Walks the document; false if it stopped at malformed XML, which the scan reports.
     fn run(&mut self) -> Result<bool> {
         let text = self.text;
-        // Offsets below are into `text`: quick-xml skips a byte-order mark without counting it.
-        let bom_len = if text.starts_with('\u{feff}') {
-            '\u{feff}'.len_utf8()
-        } else {
-            0
-        };
-        let mut reader = Reader::from_str(&text[bom_len..]);
-        // As in the scan, so that both stop at the same markup.
-        let config = reader.config_mut();
-        config.check_end_names = false;
-        config.allow_unmatched_ends = true;
-        config.allow_dangling_amp = true;
+        // As in the scan, so that both stop at the same markup; offsets are into `text`.
+        let (mut reader, bom_len) = super::xml_scan::lenient_reader(text);
         // An open `<xacro:arg>` or `<xacro:property>` whose end tag must come next: (tag, line).
         let mut open: Option<(String, usize)> = None;
         loop {

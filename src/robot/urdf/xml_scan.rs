@@ -23,6 +23,25 @@ use quick_xml::events::{BytesEnd, BytesStart, Event};
 use std::borrow::Cow;
 use std::path::Path;
 
+/// A quick-xml reader over `text` that leaves judgement to qnav, and the length of the
+/// byte-order mark it skipped. quick-xml drops a leading mark without counting it in its offsets;
+/// adding the length back keeps every offset an offset into `text`. Stray and mismatched end tags
+/// are reported by the scan, with the line of the open element, which quick-xml's own check does
+/// not give; a lone `&` in text is urdf-rs's to judge: the scan checks markup only.
+pub(super) fn lenient_reader(text: &str) -> (Reader<&[u8]>, usize) {
+    let bom_len = if text.starts_with('\u{feff}') {
+        '\u{feff}'.len_utf8()
+    } else {
+        0
+    };
+    let mut reader = Reader::from_str(&text[bom_len..]);
+    let config = reader.config_mut();
+    config.check_end_names = false;
+    config.allow_unmatched_ends = true;
+    config.allow_dangling_amp = true;
+    (reader, bom_len)
+}
+
 /// How deeply elements may nest, the root `<robot>` counting as 1. A URDF needs 5
 /// (`robot/link/collision/geometry/box`) and vendor blocks such as `<gazebo>` plugins a few more,
 /// so 256 never stops a real robot, while it keeps urdf-rs's recursive reading, which gets the
@@ -101,22 +120,7 @@ impl<'a> Scan<'a> {
     }
 
     fn run(&mut self) -> Result<()> {
-        let text = self.text;
-        // quick-xml drops a leading byte-order mark without counting it in its offsets; dropping
-        // it here keeps every offset below an offset into `text`.
-        let bom_len = if text.starts_with('\u{feff}') {
-            '\u{feff}'.len_utf8()
-        } else {
-            0
-        };
-        let mut reader = Reader::from_str(&text[bom_len..]);
-        let config = reader.config_mut();
-        // Stray and mismatched end tags are reported below, with the line of the open element,
-        // which quick-xml's own check does not give.
-        config.check_end_names = false;
-        config.allow_unmatched_ends = true;
-        // A lone `&` in text is urdf-rs's to judge: this scan checks markup only.
-        config.allow_dangling_amp = true;
+        let (mut reader, bom_len) = lenient_reader(self.text);
         loop {
             let at = bom_len + reader.buffer_position() as usize;
             let event = match reader.read_event() {
