@@ -127,7 +127,6 @@ fn same_file(a: &Path, b: &Path) -> bool {
     matches!((canon(a), canon(b)), (Some(x), Some(y)) if x == y)
 }
 
-
 /// Fails unless `bytes` begin with the MCAP magic.
 fn check_magic(input: &Path, bytes: &[u8]) -> Result<()> {
     let magic = mcap::MAGIC;
