@@ -14,4 +14,5 @@ pub mod run_lock;
 pub mod seeds;
 pub mod setup;
 pub mod stop;
+pub mod summary;
 pub mod train;

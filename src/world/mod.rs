@@ -1,8 +1,10 @@
 //! Worlds: wall segments (each wall may be a landmark), start poses and a goal region. Plain data;
 //! reading, writing and checking the `worlds/*.toml` files lives in [`file`].
 
+mod checks;
 pub mod file;
 pub mod free_space;
+mod save;
 pub mod transform;
 
 use crate::geom::{P2, Pose2, Segment2, polygon_contains};
