@@ -15,6 +15,7 @@ mod cli_train;
 mod dynamics;
 mod free_space;
 mod full_backend;
+mod fuzz;
 mod issue_5_full_robot_frozen_after_reset;
 mod learning;
 mod learning_long;
