@@ -80,6 +80,8 @@ fn a_run_writes_curve_summary_and_policy_and_is_deterministic() {
         )
         .unwrap();
         p["counters"]["wall_time_s"] = 0.into();
+        // The checksum covers the wall time too.
+        p.as_object_mut().unwrap().remove("checksum");
         p
     };
     assert_eq!(policy("a")["format"], "qnav-policy");

@@ -115,7 +115,7 @@ fn library_errors_name_the_field_and_the_command_line_names_the_flag() {
     assert!(!dir.path().join("x").exists(), "nothing written");
 }
 
-/// Trains a tiny tabular policy and returns its file's JSON.
+/// Trains a tiny tabular policy and returns its file's JSON, without the checksum.
 fn tiny_policy(d: &std::path::Path) -> serde_json::Value {
     ok(
         d,
@@ -134,7 +134,11 @@ fn tiny_policy(d: &std::path::Path) -> serde_json::Value {
             "run",
         ],
     );
-    serde_json::from_str(&std::fs::read_to_string(d.join("run/policy.qnav")).unwrap()).unwrap()
+    let mut p: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("run/policy.qnav")).unwrap()).unwrap();
+    // Edited on purpose: without its checksum, as the checksum error tells a user to do.
+    p.as_object_mut().unwrap().remove("checksum");
+    p
 }
 
 #[test]
@@ -257,6 +261,35 @@ fn a_policy_is_evaluated_from_anywhere_and_refuses_zero_tilings() {
     let err = fails(d, &["eval", "--policy", "zero.qnav"], 1);
     assert!(
         err.contains("zero.qnav") && err.contains("0 tilings"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_damaged_policy_is_refused_by_its_checksum() {
+    let dir = tiny_dir();
+    let d = dir.path();
+    tiny_policy(d);
+    let path = d.join("run/policy.qnav");
+    let text = std::fs::read_to_string(&path).unwrap();
+    ok(d, &["eval", "--policy", "run/policy.qnav"]);
+    // One digit of one action value changed: still a valid policy, but not the one written.
+    let at = text.find("\"q\":[[").unwrap() + 6;
+    let digit = text[at..]
+        .find(|c: char| c.is_ascii_digit() && c != '0')
+        .unwrap()
+        + at;
+    let mut damaged = text.clone();
+    let flipped = if &text[digit..=digit] == "9" {
+        "8"
+    } else {
+        "9"
+    };
+    damaged.replace_range(digit..=digit, flipped);
+    std::fs::write(d.join("damaged.qnav"), damaged).unwrap();
+    let err = fails(d, &["eval", "--policy", "damaged.qnav"], 1);
+    assert!(
+        err.contains("damaged.qnav: checksum:") && err.contains("damaged or edited"),
         "{err}"
     );
 }

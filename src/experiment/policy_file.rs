@@ -99,11 +99,35 @@ pub struct PolicyFile {
     pub value: ValueFunction,
 }
 
+/// The field a policy file's checksum is stored in.
+const CHECKSUM: &str = "checksum";
+
+/// FNV-1a over the file's body, as `fnv1a64:` and 16 hex digits: enough to catch damage, not
+/// meant to resist tampering.
+fn checksum(body: &str) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in body.bytes() {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("fnv1a64:{h:016x}")
+}
+
 impl PolicyFile {
     /// Writes the file atomically.
+    /// The file ends with a checksum of everything before it, so that a damaged file (a flipped
+    /// digit that still parses) is refused instead of silently evaluated.
     pub fn save(&self, path: &Path) -> Result<()> {
-        let text = serde_json::to_string(self)
+        let body = serde_json::to_string(self)
             .map_err(|e| Error::invalid(path, "-", format!("cannot serialise the policy: {e}")))?;
+        let Some(open) = body.strip_suffix('}') else {
+            return Err(Error::invalid(
+                path,
+                "-",
+                "the policy did not serialise to an object",
+            ));
+        };
+        let text = format!("{open},\"{CHECKSUM}\":\"{}\"}}", checksum(&body));
         crate::error::write_atomic(path, text.as_bytes())
     }
 
@@ -130,8 +154,28 @@ impl PolicyFile {
                 ));
             }
         }
+        let mut head = head;
+        let stored = head
+            .as_object_mut()
+            .and_then(|o| o.remove(CHECKSUM))
+            .map(|c| c.as_str().map(str::to_owned));
         let file: Self =
             serde_json::from_value(head).map_err(|e| Error::invalid(path, "-", e.to_string()))?;
+        // Files from before the checksum have none; a file with one must match it. The body is
+        // written again exactly as `save` wrote it: the same fields in the same order, and every
+        // number reads back to the value it was written from (`float_roundtrip`).
+        if let Some(stored) = stored {
+            let body = serde_json::to_string(&file)
+                .map_err(|e| Error::invalid(path, "-", e.to_string()))?;
+            if stored.as_deref() != Some(checksum(&body).as_str()) {
+                return Err(Error::invalid(
+                    path,
+                    CHECKSUM,
+                    "the content does not match its checksum: the file was damaged or edited; \
+                     train again, or delete the checksum field to load an edited file anyway",
+                ));
+            }
+        }
         file.spec.validate().map_err(|e| e.in_file(path, "spec"))?;
         file.params
             .validate()
