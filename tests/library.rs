@@ -167,7 +167,8 @@ fn a_policy_with_a_bad_spec_is_reported_as_that_file_and_field() {
 fn a_policy_whose_values_do_not_fit_its_representation_fails_to_load() {
     let dir = tiny_dir();
     let d = dir.path();
-    let mut p = tiny_policy(d);
+    let base = tiny_policy(d);
+    let mut p = base.clone();
     // A tabular value function under a tile-coded representation used to score 0/20, exit 0.
     p["spec"]["repr"]["kind"] = serde_json::json!("color-grlpr");
     std::fs::write(d.join("mixed.qnav"), p.to_string()).unwrap();
@@ -180,6 +181,16 @@ fn a_policy_whose_values_do_not_fit_its_representation_fails_to_load() {
         err.contains("mixed.qnav: value:") && err.contains("tile-coded"),
         "{err}"
     );
+    // A value function for 1000 actions where the robot has 3.
+    let mut p = base;
+    p["value"]["actions"] = serde_json::json!(1000);
+    std::fs::write(d.join("wide.qnav"), p.to_string()).unwrap();
+    let err = fails(
+        d,
+        &["eval", "--policy", "wide.qnav", "--world", "tiny.toml"],
+        1,
+    );
+    assert!(err.contains("wide.qnav") && err.contains("1000"), "{err}");
 }
 
 #[test]
