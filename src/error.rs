@@ -91,16 +91,6 @@ impl Error {
         };
         match self {
             Error::Config { field, message } => Error::invalid(path, join(&field), message),
-            // Sensor and action specs checked on their own name their part as the "file".
-            Error::Invalid {
-                path: part,
-                location,
-                message,
-            } if SPEC_PARTS.iter().any(|p| part == std::path::Path::new(p)) => Error::invalid(
-                path,
-                join(&format!("{}.{location}", part.display())),
-                message,
-            ),
             e => e,
         }
     }
@@ -113,9 +103,6 @@ impl Error {
         }
     }
 }
-
-/// The names that the spec's parts give as their source when checked on their own.
-const SPEC_PARTS: [&str; 2] = ["sensors", "actions"];
 
 /// The library's result type.
 pub type Result<T, E = Error> = std::result::Result<T, E>;

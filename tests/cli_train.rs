@@ -7,12 +7,6 @@ use common::{ok, qnav};
 
 use std::path::Path;
 
-fn setup() -> tempfile::TempDir {
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("tiny.toml"), common::TINY_WORLD).unwrap();
-    dir
-}
-
 fn train(dir: &Path, out: &str, episodes: &str, extra: &[&str]) -> String {
     let mut args = vec![
         "train",
@@ -36,7 +30,7 @@ fn train(dir: &Path, out: &str, episodes: &str, extra: &[&str]) -> String {
 
 #[test]
 fn a_run_writes_curve_summary_and_policy_and_is_deterministic() {
-    let dir = setup();
+    let dir = common::tiny_dir();
     let d = dir.path();
     let stdout = train(d, "a", "150", &[]);
     assert!(
@@ -106,7 +100,7 @@ fn a_run_writes_curve_summary_and_policy_and_is_deterministic() {
 
 #[test]
 fn resume_continues_exactly_where_the_run_stopped() {
-    let dir = setup();
+    let dir = common::tiny_dir();
     let d = dir.path();
     train(d, "whole", "200", &[]);
     train(d, "parts", "100", &[]);
@@ -152,7 +146,7 @@ fn resume_continues_exactly_where_the_run_stopped() {
 
 #[test]
 fn eval_reports_runs_and_draws_them() {
-    let dir = setup();
+    let dir = common::tiny_dir();
     let d = dir.path();
     train(d, "r", "300", &[]);
     let v: serde_json::Value = serde_json::from_str(&ok(
@@ -219,7 +213,7 @@ fn eval_reports_runs_and_draws_them() {
 
 #[test]
 fn plot_draws_one_curve_per_run() {
-    let dir = setup();
+    let dir = common::tiny_dir();
     let d = dir.path();
     ok(
         d,
@@ -253,7 +247,7 @@ fn plot_draws_one_curve_per_run() {
 
 #[test]
 fn bad_training_input_is_refused_clearly() {
-    let dir = setup();
+    let dir = common::tiny_dir();
     let d = dir.path();
     for (args, needle) in [
         (vec!["--repr", "colour-rlpr"], "color-grlpr"),
@@ -286,7 +280,7 @@ fn bad_training_input_is_refused_clearly() {
 
 #[test]
 fn an_action_spec_file_sets_the_basic_actions() {
-    let dir = setup();
+    let dir = common::tiny_dir();
     let d = dir.path();
     std::fs::write(d.join("a.toml"), "physics_dt_s = 0.05\nturn_deg = 15.0\n").unwrap();
     train(d, "a", "50", &["--actions", "a.toml"]);
@@ -322,7 +316,7 @@ fn an_action_spec_file_sets_the_basic_actions() {
 /// of every K-th episode: each file is the policy as it was at that test.
 #[test]
 fn best_policy_and_checkpoints_are_kept() {
-    let dir = setup();
+    let dir = common::tiny_dir();
     let d = dir.path();
     train(d, "r", "300", &["--checkpoint-every", "100"]);
     let read = |p: &str| -> serde_json::Value {
@@ -388,7 +382,7 @@ fn best_policy_and_checkpoints_are_kept() {
 /// the one that holds every colour in one tile. By default N comes from the world: 8 here.
 #[test]
 fn inspect_shows_which_tilings_decide_with_landmarks_off() {
-    let dir = setup();
+    let dir = common::tiny_dir();
     let d = dir.path();
     let trained = |offsets: &str| -> Vec<usize> {
         let out = format!("g-{offsets}");

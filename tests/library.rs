@@ -7,12 +7,6 @@ use crate::common;
 use common::{fails, ok};
 use qnav::{Error, ReprKind, SeedsOptions, TrainConfig, seed_runs, train_seeds};
 
-fn tiny_dir() -> tempfile::TempDir {
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("tiny.toml"), common::TINY_WORLD).unwrap();
-    dir
-}
-
 fn tiny_config(dir: &std::path::Path) -> TrainConfig {
     let world = dir.join("tiny.toml").display().to_string();
     TrainConfig {
@@ -24,7 +18,7 @@ fn tiny_config(dir: &std::path::Path) -> TrainConfig {
 
 #[test]
 fn train_seeds_gives_the_runs_of_the_command_line_and_guards_them() {
-    let dir = tiny_dir();
+    let dir = common::tiny_dir();
     let d = dir.path();
     let base = tiny_config(d);
     let runs = seed_runs(&base, &[3, 4], &d.join("lib"));
@@ -96,7 +90,7 @@ fn library_errors_name_the_field_and_the_command_line_names_the_flag() {
         matches!(&e, Error::Config { field, .. } if field == "repr.near_depth_d"),
         "{e:?}"
     );
-    let dir = tiny_dir();
+    let dir = common::tiny_dir();
     let err = fails(
         dir.path(),
         &[
@@ -143,7 +137,7 @@ fn tiny_policy(d: &std::path::Path) -> serde_json::Value {
 
 #[test]
 fn a_policy_with_a_bad_spec_is_reported_as_that_file_and_field() {
-    let dir = tiny_dir();
+    let dir = common::tiny_dir();
     let d = dir.path();
     let mut p = tiny_policy(d);
     p["spec"]["repr"]["near_depth_d"] = serde_json::json!(-1.0);
@@ -165,7 +159,7 @@ fn a_policy_with_a_bad_spec_is_reported_as_that_file_and_field() {
 
 #[test]
 fn a_policy_whose_values_do_not_fit_its_representation_fails_to_load() {
-    let dir = tiny_dir();
+    let dir = common::tiny_dir();
     let d = dir.path();
     let base = tiny_policy(d);
     let mut p = base.clone();
@@ -241,7 +235,7 @@ fn values_read_back_from_a_policy_file_are_the_values_written() {
 
 #[test]
 fn a_policy_is_evaluated_from_anywhere_and_refuses_zero_tilings() {
-    let dir = tiny_dir();
+    let dir = common::tiny_dir();
     let d = dir.path();
     ok(
         d,
@@ -278,7 +272,7 @@ fn a_policy_is_evaluated_from_anywhere_and_refuses_zero_tilings() {
 
 #[test]
 fn a_damaged_policy_is_refused_by_its_checksum() {
-    let dir = tiny_dir();
+    let dir = common::tiny_dir();
     let d = dir.path();
     tiny_policy(d);
     let path = d.join("run/policy.qnav");

@@ -7,12 +7,6 @@ use crate::common;
 use common::{fails, ok, qnav};
 use std::path::Path;
 
-fn setup() -> tempfile::TempDir {
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("tiny.toml"), common::TINY_WORLD).unwrap();
-    dir
-}
-
 /// (topic, log time, data) of every message, and whether the file read to its end.
 fn read(path: &Path) -> (Vec<(String, u64, Vec<u8>)>, bool) {
     let bytes = std::fs::read(path).unwrap();
@@ -56,7 +50,7 @@ const SIM: [&str; 8] = [
 
 #[test]
 fn sim_records_every_action_the_same_way_twice_and_leaves_the_csv_alone() {
-    let dir = setup();
+    let dir = common::tiny_dir();
     let d = dir.path();
     let run = |extra: &[&str]| {
         let mut args = SIM.to_vec();
@@ -100,7 +94,7 @@ fn sim_records_every_action_the_same_way_twice_and_leaves_the_csv_alone() {
 
 #[test]
 fn eval_records_every_test_run_one_after_another() {
-    let dir = setup();
+    let dir = common::tiny_dir();
     let d = dir.path();
     ok(
         d,
@@ -166,7 +160,7 @@ fn ok_stderr(dir: &Path, args: &[&str]) -> String {
 
 #[test]
 fn train_records_every_kth_episode_to_its_own_file() {
-    let dir = setup();
+    let dir = common::tiny_dir();
     let d = dir.path();
     ok(
         d,
@@ -223,7 +217,7 @@ fn strs(v: &[String]) -> Vec<&str> {
 
 #[test]
 fn bad_recording_paths_fail_at_once_and_leave_nothing() {
-    let dir = setup();
+    let dir = common::tiny_dir();
     let d = dir.path();
     let sim = |mcap: &str| -> Vec<String> {
         let mut v: Vec<String> = SIM.iter().map(std::string::ToString::to_string).collect();
@@ -321,14 +315,14 @@ fn bad_recording_paths_fail_at_once_and_leave_nothing() {
 #[cfg(not(feature = "live"))]
 #[test]
 fn live_needs_the_live_feature() {
-    let dir = setup();
+    let dir = common::tiny_dir();
     let err = fails(dir.path(), &["sim", "--world", "tiny.toml", "--live"], 2);
     assert!(err.contains("--features live"), "{err}");
 }
 
 #[test]
 fn a_killed_run_leaves_a_file_readable_up_to_its_last_chunk() {
-    let dir = setup();
+    let dir = common::tiny_dir();
     let d = dir.path();
     let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_qnav"))
         .current_dir(d)
@@ -448,7 +442,7 @@ fn check_repaired(path: &Path, original: &[(String, u64, Vec<u8>)], n: usize) {
 
 #[test]
 fn repair_recovers_the_complete_chunks_of_a_file_cut_anywhere() {
-    let dir = setup();
+    let dir = common::tiny_dir();
     let d = dir.path();
     let bytes = record_drive(d, "a.mcap");
     let (original, complete) = read(&d.join("a.mcap"));
@@ -520,7 +514,7 @@ fn repair_recovers_the_complete_chunks_of_a_file_cut_anywhere() {
 
 #[test]
 fn repairing_a_complete_file_keeps_every_message_and_the_bytes() {
-    let dir = setup();
+    let dir = common::tiny_dir();
     let d = dir.path();
     let bytes = record_drive(d, "a.mcap");
     let (original, _) = read(&d.join("a.mcap"));
@@ -551,7 +545,7 @@ fn names(d: &Path) -> Vec<String> {
 
 #[test]
 fn repair_refuses_what_is_not_mcap_and_its_own_input_and_writes_nothing() {
-    let dir = setup();
+    let dir = common::tiny_dir();
     let d = dir.path();
     let bytes = record_drive(d, "a.mcap");
     std::fs::write(d.join("notes.mcap"), b"this is not a recording\n").unwrap();

@@ -7,6 +7,10 @@ use crate::common;
 use common::{fails, ok};
 use std::process::{Command, Stdio};
 
+fn ms(n: u64) -> std::time::Duration {
+    std::time::Duration::from_millis(n)
+}
+
 fn qnav_cmd(dir: &std::path::Path, args: &[&str]) -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_qnav"));
     c.current_dir(dir).args(args);
@@ -49,15 +53,9 @@ fn a_full_disk_on_stdout_is_an_error_not_a_panic() {
     );
 }
 
-fn tiny_dir() -> tempfile::TempDir {
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("tiny.toml"), common::TINY_WORLD).unwrap();
-    dir
-}
-
 #[test]
 fn a_run_of_no_episodes_is_refused_before_anything_is_written() {
-    let dir = tiny_dir();
+    let dir = common::tiny_dir();
     let err = fails(
         dir.path(),
         &[
@@ -80,7 +78,7 @@ fn a_run_of_no_episodes_is_refused_before_anything_is_written() {
 
 #[test]
 fn resuming_a_finished_run_says_so() {
-    let dir = tiny_dir();
+    let dir = common::tiny_dir();
     let d = dir.path();
     let args = [
         "train",
@@ -109,7 +107,7 @@ fn resuming_a_finished_run_says_so() {
 
 #[test]
 fn too_many_seeds_say_what_the_limit_is() {
-    let dir = tiny_dir();
+    let dir = common::tiny_dir();
     let err = fails(
         dir.path(),
         &[
@@ -128,7 +126,7 @@ fn too_many_seeds_say_what_the_limit_is() {
 
 #[test]
 fn a_second_run_on_a_directory_in_use_fails_naming_the_holder() {
-    let dir = tiny_dir();
+    let dir = common::tiny_dir();
     let d = dir.path();
     let mut first = qnav_cmd(
         d,
@@ -149,14 +147,9 @@ fn a_second_run_on_a_directory_in_use_fails_naming_the_holder() {
     .unwrap();
     let lock = d.join("r/.lock");
     let pid = first.id().to_string();
-    let t0 = std::time::Instant::now();
-    while std::fs::read_to_string(&lock).unwrap_or_default() != pid {
-        assert!(
-            t0.elapsed().as_secs() < 60,
-            "the first run never took the lock"
-        );
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
+    common::wait_until("the first run never took the lock", 60, ms(20), || {
+        std::fs::read_to_string(&lock).unwrap_or_default() == pid
+    });
     let err = fails(
         d,
         &[
@@ -179,7 +172,7 @@ fn a_second_run_on_a_directory_in_use_fails_naming_the_holder() {
 
 #[test]
 fn a_run_killed_between_its_policy_and_its_curve_row_resumes_to_the_same_curve() {
-    let dir = tiny_dir();
+    let dir = common::tiny_dir();
     let d = dir.path();
     let args = [
         "train",
@@ -243,7 +236,7 @@ fn outputs_through_a_link_or_to_a_device_keep_what_they_are() {
 #[test]
 #[cfg(unix)]
 fn ctrl_c_stops_at_an_episode_boundary_and_resume_gives_the_uninterrupted_run() {
-    let dir = tiny_dir();
+    let dir = common::tiny_dir();
     let d = dir.path();
     let args = |out: &'static str| {
         vec![
@@ -269,17 +262,14 @@ fn ctrl_c_stops_at_an_episode_boundary_and_resume_gives_the_uninterrupted_run() 
         .spawn()
         .unwrap();
     let curve = d.join("stopped/curve.csv");
-    let t0 = std::time::Instant::now();
     // After the first test, somewhere between two tests.
-    while std::fs::read_to_string(&curve)
-        .unwrap_or_default()
-        .lines()
-        .count()
-        < 2
-    {
-        assert!(t0.elapsed().as_secs() < 120, "no test was written");
-        std::thread::sleep(std::time::Duration::from_millis(5));
-    }
+    common::wait_until("no test was written", 120, ms(5), || {
+        std::fs::read_to_string(&curve)
+            .unwrap_or_default()
+            .lines()
+            .count()
+            >= 2
+    });
     std::thread::sleep(std::time::Duration::from_millis(37));
     let killed = Command::new("kill")
         .args(["-INT", &child.id().to_string()])
@@ -309,13 +299,7 @@ fn ctrl_c_stops_at_an_episode_boundary_and_resume_gives_the_uninterrupted_run() 
         std::fs::read_to_string(d.join("whole/curve.csv")).unwrap(),
         "stopped and resumed is the uninterrupted run"
     );
-    let values = |run: &str| {
-        let p: serde_json::Value = serde_json::from_str(
-            &std::fs::read_to_string(d.join(run).join("policy.qnav")).unwrap(),
-        )
-        .unwrap();
-        p["value"].clone()
-    };
+    let values = |run: &str| common::policy_values(&d.join(run));
     assert_eq!(
         values("stopped"),
         values("whole"),
@@ -327,7 +311,7 @@ fn ctrl_c_stops_at_an_episode_boundary_and_resume_gives_the_uninterrupted_run() 
 #[cfg(unix)]
 fn kills_at_random_instants_then_resume_give_the_uninterrupted_run() {
     use rand::{Rng, SeedableRng};
-    let dir = tiny_dir();
+    let dir = common::tiny_dir();
     let d = dir.path();
     let args = |out: &'static str| {
         vec![
@@ -365,11 +349,9 @@ fn kills_at_random_instants_then_resume_give_the_uninterrupted_run() {
             std::fs::read_to_string(p.join("killed/curve.csv")).map_or(0, |c| c.lines().count())
         };
         let target = (rows(d) + rng.random_range(1..5)).min(20);
-        let t0 = std::time::Instant::now();
-        while rows(d) < target && child.try_wait().unwrap().is_none() {
-            assert!(t0.elapsed().as_secs() < 120, "the run made no progress");
-            std::thread::sleep(std::time::Duration::from_millis(1));
-        }
+        common::wait_until("the run made no progress", 120, ms(1), || {
+            rows(d) >= target || child.try_wait().unwrap().is_some()
+        });
         std::thread::sleep(std::time::Duration::from_micros(
             rng.random_range(0..20_000),
         ));
@@ -386,13 +368,7 @@ fn kills_at_random_instants_then_resume_give_the_uninterrupted_run() {
         std::fs::read_to_string(d.join("whole/curve.csv")).unwrap(),
         "{kills} kills, then resume: the uninterrupted curve"
     );
-    let values = |run: &str| {
-        let p: serde_json::Value = serde_json::from_str(
-            &std::fs::read_to_string(d.join(run).join("policy.qnav")).unwrap(),
-        )
-        .unwrap();
-        p["value"].clone()
-    };
+    let values = |run: &str| common::policy_values(&d.join(run));
     assert_eq!(values("killed"), values("whole"));
 }
 
@@ -418,11 +394,9 @@ fn ctrl_c_during_a_recorded_drive_leaves_a_whole_recording() {
     .spawn()
     .unwrap();
     let mcap = d.join("drive.mcap");
-    let t0 = std::time::Instant::now();
-    while std::fs::metadata(&mcap).map_or(0, |m| m.len()) < 200_000 {
-        assert!(t0.elapsed().as_secs() < 120, "the recording never grew");
-        std::thread::sleep(std::time::Duration::from_millis(10));
-    }
+    common::wait_until("the recording never grew", 120, ms(10), || {
+        std::fs::metadata(&mcap).map_or(0, |m| m.len()) >= 200_000
+    });
     Command::new("kill")
         .args(["-INT", &child.id().to_string()])
         .status()

@@ -28,8 +28,9 @@ impl AgentSpec {
     /// Checks every part; errors name the field (`repr.near_depth_d`, `env.max_repeats`).
     pub fn validate(&self) -> Result<()> {
         self.repr.validate()?;
-        self.actions.validate("actions")?;
-        self.sensors.validate("sensors")?;
+        // Their checks name a source and a field; within a spec the part is the field's head.
+        as_field("actions", self.actions.validate("actions"))?;
+        as_field("sensors", self.sensors.validate("sensors"))?;
         for (field, v) in [
             ("env.max_basic_actions", self.env.max_basic_actions),
             ("env.max_repeats", self.env.max_repeats),
@@ -67,6 +68,16 @@ impl AgentSpec {
         }
         Ok(())
     }
+}
+
+/// A part's check as a config-field error (`sensors.lidar_rays`).
+fn as_field(part: &str, checked: Result<()>) -> Result<()> {
+    checked.map_err(|e| match e {
+        crate::Error::Invalid {
+            location, message, ..
+        } => crate::Error::config(format!("{part}.{location}"), message),
+        e => e,
+    })
 }
 
 /// Builds an environment.

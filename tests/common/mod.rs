@@ -153,3 +153,31 @@ pub fn fails(dir: &std::path::Path, args: &[&str], code: i32) -> String {
     );
     String::from_utf8_lossy(&out.stderr).into_owned()
 }
+
+/// A temporary directory holding `tiny.toml` ([`TINY_WORLD`]).
+pub fn tiny_dir() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().expect("temp dir");
+    std::fs::write(dir.path().join("tiny.toml"), TINY_WORLD).expect("write tiny.toml");
+    dir
+}
+
+/// The value function of the policy in run directory `run`, as JSON.
+pub fn policy_values(run: &std::path::Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(run.join("policy.qnav")).expect("read policy.qnav");
+    let p: serde_json::Value = serde_json::from_str(&text).expect("policy JSON");
+    p["value"].clone()
+}
+
+/// Polls `done` every `poll` until it holds; fails naming `what` after `limit_s` seconds.
+pub fn wait_until(
+    what: &str,
+    limit_s: u64,
+    poll: std::time::Duration,
+    mut done: impl FnMut() -> bool,
+) {
+    let t0 = std::time::Instant::now();
+    while !done() {
+        assert!(t0.elapsed().as_secs() < limit_s, "{what}");
+        std::thread::sleep(poll);
+    }
+}
