@@ -25,6 +25,7 @@ mod record_cli;
 mod record_live;
 mod reliability;
 mod repr;
+mod reproduce;
 mod rlpr_golden;
 mod rlpr_properties;
 mod robot_urdf;

@@ -292,3 +292,51 @@ fn settings_missing_from_old_files_keep_their_old_meaning() {
         qnav::learn::policy::TieBreak::Random
     );
 }
+
+#[test]
+fn near_grlpr_sees_only_the_immediate_surroundings_of_grlpr() {
+    let rig = Rig::new("office");
+    let near = rig.encoder(ReprConfig::new(ReprKind::NearGrlpr));
+    let full = rig.encoder(ReprConfig::new(ReprKind::ColorGrlpr));
+    // Poses on a grid: pairs with the same landmark readings and the same bits of R9..R13 but
+    // different outer bits are one state to near-grlpr and two to color-grlpr.
+    let mut seen: Vec<(qnav::repr::Encoding, Vec<u64>, Vec<u64>)> = Vec::new();
+    let mut pairs = 0;
+    for i in 0..40 {
+        for j in 0..20 {
+            for h in 0..4 {
+                let pose = Pose2::new(
+                    0.3 + 0.25 * f64::from(i),
+                    0.3 + 0.25 * f64::from(j),
+                    f64::from(h) * std::f64::consts::FRAC_PI_2,
+                );
+                if rig
+                    .world
+                    .nearest_wall(&pose.position())
+                    .is_none_or(|(d, _)| d < 0.2)
+                {
+                    continue;
+                }
+                let obs = rig.observe(pose);
+                let e = full.encode(&obs);
+                let (tn, tf) = (tiles(&near.encode(&obs).encoded), tiles(&e.encoded));
+                assert_eq!(tn.len(), tf.len(), "near-grlpr has GRLPR's N tilings");
+                for (o, on, of) in &seen {
+                    if o.landmarks == e.landmarks
+                        && o.rlpr.0 >> 6 == e.rlpr.0 >> 6
+                        && o.rlpr != e.rlpr
+                    {
+                        pairs += 1;
+                        assert_eq!(on, &tn, "the outer regions are not part of near-grlpr");
+                        assert_ne!(of, &tf, "color-grlpr tells them apart");
+                    }
+                }
+                seen.push((e, tn, tf));
+            }
+        }
+    }
+    assert!(
+        pairs > 0,
+        "the grid has poses that differ only outside the immediate surroundings"
+    );
+}

@@ -15,6 +15,7 @@ mod inspect;
 pub(crate) mod observe;
 mod plot;
 mod record;
+mod reproduce;
 mod robot;
 mod sim;
 mod train;
@@ -52,6 +53,8 @@ pub enum Command {
     Eval(eval::EvalArgs),
     /// What a policy's decisions are made of: unseen observations, and each tiling's share.
     Inspect(inspect::InspectArgs),
+    /// The paper's Section 5 in one command: every table and figure, with a report.
+    Reproduce(reproduce::ReproduceArgs),
     /// Draw learning curves of runs.
     Plot(plot::PlotArgs),
     /// Measure simulation steps per second per backend, side by side.
@@ -72,6 +75,15 @@ const FLAGS: &[(&str, &str)] = &[
     ("repr.kind", "--repr"),
     ("repr.near_depth_d", "--near-depth"),
     ("repr.grlpr_colors", "--grlpr-colors"),
+    (
+        "repr.coordinates",
+        "--coord-tilings/--coord-tile/--coord-heading-tile",
+    ),
+    ("repr.coordinates.tile_heading_deg", "--coord-heading-tile"),
+    ("repr.distance", "--distance-tilings/--distance-tile"),
+    ("parallelism", "--threads"),
+    ("reproduce.seeds", "--seeds"),
+    ("reproduce.parts", "--only"),
     ("params.alpha", "--alpha"),
     ("params.gamma", "--gamma"),
     ("params.lambda", "--lambda"),
@@ -128,6 +140,7 @@ fn dispatch(cli: Cli) -> Result<()> {
         Command::Train(a) => train::run(a).map(|_| ()),
         Command::Eval(a) => eval::run(a),
         Command::Inspect(a) => inspect::run(a),
+        Command::Reproduce(a) => reproduce::run(a),
         Command::Plot(a) => plot::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Record(c) => record::run(c),

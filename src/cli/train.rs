@@ -7,10 +7,10 @@ use crate::experiment::policy_file::PolicyFile;
 use crate::experiment::record_every::RecordEvery;
 use crate::experiment::seeds::{SeedRun, SeedsOptions, guard_fresh, seed_runs, train_seeds};
 use crate::experiment::setup::AgentSpec;
-use crate::experiment::train::{EpisodeRecorder, Progress, TrainConfig, run_name};
+use crate::experiment::train::{EpisodeRecorder, Progress, TestNoise, TrainConfig, run_name};
 use crate::learn::QLambdaParams;
 use crate::learn::policy::TieBreak;
-use crate::repr::{ReprConfig, ReprKind, SegmentSource};
+use crate::repr::{CoordinateTiling, DistanceTiling, ReprConfig, ReprKind, SegmentSource};
 use crate::sensors::SensorConfig;
 use crate::tiles::Displacement;
 use clap::Args;
@@ -106,6 +106,15 @@ pub struct TrainArgs {
     /// multiple of --test-every).
     #[arg(long, value_name = "K")]
     pub checkpoint_every: Option<u64>,
+    /// Metric baselines' tilings (the paper reports their best over a parameter sweep).
+    #[command(flatten)]
+    pub metric: MetricTilingArgs,
+    /// Noise of the periodic tests: fresh for every test, or the first test's repeated.
+    #[arg(long, value_enum, default_value_t = TestNoise::Fresh)]
+    pub test_noise: TestNoise,
+    /// Runs trained at once with --seeds (default: one per core).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -158,6 +167,45 @@ fn parse_seeds(s: &str) -> Result<Vec<u64>> {
     Ok((a..b).collect())
 }
 
+/// The tile settings of `coordinates` and `color-distance`.
+#[derive(Debug, Args)]
+pub struct MetricTilingArgs {
+    /// coordinates: number of tilings.
+    #[arg(long, default_value_t = CoordinateTiling::default().tilings)]
+    pub coord_tilings: usize,
+    /// coordinates: tile width in x and y, metres.
+    #[arg(long, default_value_t = CoordinateTiling::default().tile_m)]
+    pub coord_tile: f64,
+    /// coordinates: tile width in heading, degrees (360 a multiple of it).
+    #[arg(long, default_value_t = CoordinateTiling::default().tile_heading_deg)]
+    pub coord_heading_tile: f64,
+    /// color-distance: number of tilings.
+    #[arg(long, default_value_t = DistanceTiling::default().tilings)]
+    pub distance_tilings: usize,
+    /// color-distance: tile width of the distances, metres.
+    #[arg(long, default_value_t = DistanceTiling::default().tile_m)]
+    pub distance_tile: f64,
+    /// color-distance: rays whose distances are used (0: the landmark rays).
+    #[arg(long, default_value_t = DistanceTiling::default().rays)]
+    pub distance_rays: usize,
+}
+
+impl MetricTilingArgs {
+    /// Sets `repr`'s metric tilings.
+    pub fn apply(&self, repr: &mut ReprConfig) {
+        repr.coordinates = CoordinateTiling {
+            tilings: self.coord_tilings,
+            tile_m: self.coord_tile,
+            tile_heading_deg: self.coord_heading_tile,
+        };
+        repr.distance = DistanceTiling {
+            rays: self.distance_rays,
+            tilings: self.distance_tilings,
+            tile_m: self.distance_tile,
+        };
+    }
+}
+
 impl TrainArgs {
     /// The validated configuration for one seed.
     pub fn config(&self, seed: u64) -> Result<TrainConfig> {
@@ -166,6 +214,7 @@ impl TrainArgs {
         repr.segments = self.segments;
         repr.grlpr_offsets = self.grlpr_offsets;
         repr.near_depth_d = self.near_depth;
+        self.metric.apply(&mut repr);
         repr.grlpr_colors = match self.grlpr_colors {
             Some(n) => n,
             None => crate::repr::colors_expected(&crate::bundled::world(&self.world)?),
@@ -201,6 +250,7 @@ impl TrainArgs {
             seed,
             random_starts: self.random_starts,
             checkpoint_every: self.checkpoint_every,
+            test_noise: self.test_noise,
         })
     }
 }
@@ -230,6 +280,9 @@ fn on_progress(pb: &ProgressBar, p: Progress) {
 
 /// Runs `qnav train`; returns the run directories.
 pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
+    if a.threads == Some(0) {
+        return Err(Error::usage("--threads", "0; expected at least 1"));
+    }
     let multi = MultiProgress::new();
     let runs: Vec<SeedRun> = match &a.seeds {
         Some(s) => seed_runs(&a.config(0)?, &parse_seeds(s)?, &a.out),
@@ -270,7 +323,7 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
         .collect();
     let options = SeedsOptions {
         resume: a.resume,
-        parallelism: None,
+        parallelism: a.threads,
         recorder: recording.as_ref().map(|r| r as &dyn EpisodeRecorder),
     };
     super::stop_on_signal();

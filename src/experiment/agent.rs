@@ -204,11 +204,13 @@ pub struct TestResult {
     pub per_run: Vec<EpisodeResult>,
 }
 
-/// Runs the greedy policy from each start once (test episodes use seeds apart from training's).
+/// Runs the greedy policy from each start once, as test runs `first_run`, `first_run + 1`, ...
+/// (test episodes use seeds apart from training's).
 pub fn test_all(
     env: &mut NavEnv,
     agent: &mut Agent,
     seed: u64,
+    first_run: u64,
     starts: &[Pose2],
 ) -> Result<TestResult> {
     let mut per_run = Vec::with_capacity(starts.len());
@@ -217,7 +219,7 @@ pub fn test_all(
             env,
             agent,
             seed ^ 0x7e57_7e57,
-            i as u64,
+            first_run + i as u64,
             *start,
             &mut NullObserver,
         )?);

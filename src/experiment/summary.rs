@@ -4,10 +4,10 @@
 use super::agent::Agent;
 use super::policy_file::{BestTest, TrainCounters};
 use super::train::{TrainConfig, run_name};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The figures of a run (`summary.json`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
     /// The configuration.
     pub config: TrainConfig,
@@ -47,7 +47,7 @@ pub struct Summary {
     /// The best test (its policy is `best-policy.qnav`).
     pub best_test: Option<BestTest>,
     /// Stopped by a signal before `episodes` were done (everything done is committed).
-    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub interrupted: bool,
 }
 

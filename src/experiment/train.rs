@@ -64,6 +64,37 @@ pub struct TrainConfig {
     /// `test_every`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub checkpoint_every: Option<u64>,
+    /// Whether each test draws new noise or every test repeats the first one's. Runs written
+    /// before it was a setting repeated it.
+    #[serde(default = "TestNoise::legacy")]
+    pub test_noise: TestNoise,
+}
+
+/// The noise of the periodic greedy tests.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum TestNoise {
+    /// Every test draws noise of its own: a curve shows the policy, not one lucky or unlucky draw
+    /// repeated at every point.
+    #[default]
+    Fresh,
+    /// Every test repeats the noise of the first (qnav before this setting).
+    Repeated,
+}
+
+impl TestNoise {
+    fn legacy() -> Self {
+        TestNoise::Repeated
+    }
+
+    /// The episode number of the first run of the test after `episodes` training episodes, for
+    /// `starts` starts: tests never share a noise draw with each other unless repeated.
+    pub fn first_run(self, episodes: u64, starts: usize) -> u64 {
+        match self {
+            TestNoise::Fresh => episodes.saturating_mul(starts as u64),
+            TestNoise::Repeated => 0,
+        }
+    }
 }
 
 impl TrainConfig {
@@ -97,6 +128,7 @@ impl TrainConfig {
             seed: 0,
             random_starts: false,
             checkpoint_every: None,
+            test_noise: TestNoise::Fresh,
         })
     }
 }
@@ -311,7 +343,10 @@ pub fn train_recorded(
         let due =
             counters.episodes % config.test_every == 0 || counters.episodes == config.episodes;
         if due {
-            let test = test_all(&mut env, &mut agent, config.seed, &world.starts)?;
+            let first_run = config
+                .test_noise
+                .first_run(counters.episodes, world.starts.len());
+            let test = test_all(&mut env, &mut agent, config.seed, first_run, &world.starts)?;
             counters.test_collisions += test.collisions as u64;
             if test.successes == test.runs {
                 counters.first_full_success.get_or_insert(counters.episodes);

@@ -71,10 +71,42 @@ fn tick_step(span: f64) -> f64 {
 
 /// Draws curves as an SVG line chart.
 pub fn render_curves(curves: &[Curve], metric: Metric, title: &str) -> String {
+    render_banded(curves, &[], metric, title)
+}
+
+/// The mean of several runs' curves with its 95 % band over them (Student's t, kept inside the
+/// runs' own range so that a bounded count never shows beyond its bounds), at the episodes they
+/// all have.
+pub fn mean_band(curves: &[Curve], label: String) -> (Curve, Vec<(f64, f64)>) {
+    let mean = mean_curve(curves, label);
+    let band = (0..mean.points.len())
+        .map(|i| {
+            let ys: Vec<f64> = curves.iter().map(|c| c.points[i].1).collect();
+            let (min, max) = ys
+                .iter()
+                .fold((f64::MAX, f64::MIN), |(a, b), y| (a.min(*y), b.max(*y)));
+            crate::experiment::stats::mean_ci(&ys)
+                .map_or((0.0, 0.0), |m| (m.lo.max(min), m.hi.min(max)))
+        })
+        .collect();
+    (mean, band)
+}
+
+/// Draws curves as an SVG line chart, curve `i` over a shaded band `bands[i]` (its (low, high)
+/// at each point) where one is given.
+pub fn render_banded(
+    curves: &[Curve],
+    bands: &[Vec<(f64, f64)>],
+    metric: Metric,
+    title: &str,
+) -> String {
     let (w, h) = (900.0, 520.0);
     let (left, right, top, bottom) = (70.0, 210.0, 40.0, 60.0);
     let xs = curves.iter().flat_map(|c| c.points.iter().map(|p| p.0));
-    let ys = curves.iter().flat_map(|c| c.points.iter().map(|p| p.1));
+    let ys = curves
+        .iter()
+        .flat_map(|c| c.points.iter().map(|p| p.1))
+        .chain(bands.iter().flatten().map(|b| b.1));
     let x_max = xs.fold(1.0f64, f64::max);
     let y_max = ys.fold(1.0f64, f64::max);
     let y_max = if metric == Metric::Successes {
@@ -138,6 +170,25 @@ pub fn render_curves(curves: &[Curve], metric: Metric, title: &str) -> String {
         (top + h - bottom) / 2.0,
         metric.axis()
     );
+    for (i, (c, band)) in curves.iter().zip(bands).enumerate() {
+        let color = PALETTE[i % PALETTE.len()];
+        let upper = c.points.iter().zip(band).map(|((x, _), (_, hi))| (*x, *hi));
+        let lower = c
+            .points
+            .iter()
+            .zip(band)
+            .rev()
+            .map(|((x, _), (lo, _))| (*x, lo.max(0.0)));
+        let outline: Vec<String> = upper
+            .chain(lower)
+            .map(|(x, y)| format!("{:.1},{:.1}", px(x), py(y)))
+            .collect();
+        let _ = writeln!(
+            s,
+            r#"<polygon points="{}" fill="{color}" fill-opacity="0.18" stroke="none"/>"#,
+            outline.join(" ")
+        );
+    }
     for (i, c) in curves.iter().enumerate() {
         let color = PALETTE[i % PALETTE.len()];
         let pts: Vec<String> = c

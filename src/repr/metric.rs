@@ -1,9 +1,53 @@
 //! The metric baselines of the paper's Sec. 5.1: coordinates, and colours with ray distances.
 
-use super::{CoordinateTiling, DistanceTiling};
 use crate::geom::Pose2;
 use crate::sensors::Observation;
 use crate::tiles::{Tile, TileCoder};
+use serde::{Deserialize, Serialize};
+
+/// Tile coding of (x, y, heading).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CoordinateTiling {
+    /// Number of tilings.
+    pub tilings: usize,
+    /// Tile width in x and y, metres.
+    pub tile_m: f64,
+    /// Tile width in heading, degrees (360 must be a multiple).
+    pub tile_heading_deg: f64,
+}
+
+impl Default for CoordinateTiling {
+    fn default() -> Self {
+        Self {
+            tilings: 8,
+            tile_m: 0.5,
+            tile_heading_deg: 30.0,
+        }
+    }
+}
+
+/// Tile coding of ray distances for `color-distance`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DistanceTiling {
+    /// Number of rays: 0 uses the landmark rays; n > 0 takes n lidar rays evenly spaced.
+    pub rays: usize,
+    /// Number of tilings.
+    pub tilings: usize,
+    /// Tile width, metres.
+    pub tile_m: f64,
+}
+
+impl Default for DistanceTiling {
+    fn default() -> Self {
+        Self {
+            rays: 0,
+            tilings: 8,
+            tile_m: 0.5,
+        }
+    }
+}
 
 /// Active tiles of (x, y, heading); heading wraps around.
 pub fn coordinate_tiles(tc: &TileCoder, c: &CoordinateTiling, pose: &Pose2) -> Vec<Tile> {

@@ -9,6 +9,7 @@
 //! | `color-rlpr` | Eq. 6 | key: (psi_a, psi'_b) |
 //! | `color-grlpr` | Sec. 4.3 | psi_a tile-coded with N tilings, psi'_b exact |
 //! | `near-rlpr` | Sec. 5.2 ablation | key: (psi_a, tau(R9..R13)) |
+//! | `near-grlpr` | Sec. 5.2 ablation | psi_a tile-coded as GRLPR, with only tau(R9..R13) |
 //!
 //! With landmarks off every landmark reading becomes one "unknown" colour that no world uses, so a
 //! policy runs in landmark-free or unknown worlds.
@@ -17,6 +18,7 @@ pub mod metric;
 pub mod rlpr;
 pub mod segments;
 
+pub use metric::{CoordinateTiling, DistanceTiling};
 pub use rlpr::{REGION_NAMES, Regions, RlprBits, RlprCounts, rlpr};
 pub use segments::SegmentSource;
 
@@ -49,17 +51,21 @@ pub enum ReprKind {
     ColorGrlpr,
     /// psi_a with only the near regions R9..R13.
     NearRlpr,
+    /// psi_a tile-coded as in GRLPR, with only the near regions R9..R13: the ablation's
+    /// generalising form, which can act without landmarks as GRLPR does.
+    NearGrlpr,
 }
 
 impl ReprKind {
     /// All kinds, in the table's order.
-    pub const ALL: [ReprKind; 6] = [
+    pub const ALL: [ReprKind; 7] = [
         ReprKind::Coordinates,
         ReprKind::ColorOnly,
         ReprKind::ColorDistance,
         ReprKind::ColorRlpr,
         ReprKind::ColorGrlpr,
         ReprKind::NearRlpr,
+        ReprKind::NearGrlpr,
     ];
 
     /// The name used in files and on the command line.
@@ -71,6 +77,7 @@ impl ReprKind {
             ReprKind::ColorRlpr => "color-rlpr",
             ReprKind::ColorGrlpr => "color-grlpr",
             ReprKind::NearRlpr => "near-rlpr",
+            ReprKind::NearGrlpr => "near-grlpr",
         }
     }
 
@@ -94,7 +101,7 @@ impl ReprKind {
     pub fn uses_rlpr(self) -> bool {
         matches!(
             self,
-            ReprKind::ColorRlpr | ReprKind::ColorGrlpr | ReprKind::NearRlpr
+            ReprKind::ColorRlpr | ReprKind::ColorGrlpr | ReprKind::NearRlpr | ReprKind::NearGrlpr
         )
     }
 
@@ -102,52 +109,11 @@ impl ReprKind {
     pub fn is_tile_coded(self) -> bool {
         matches!(
             self,
-            ReprKind::Coordinates | ReprKind::ColorDistance | ReprKind::ColorGrlpr
+            ReprKind::Coordinates
+                | ReprKind::ColorDistance
+                | ReprKind::ColorGrlpr
+                | ReprKind::NearGrlpr
         )
-    }
-}
-
-/// Tile coding of (x, y, heading).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct CoordinateTiling {
-    /// Number of tilings.
-    pub tilings: usize,
-    /// Tile width in x and y, metres.
-    pub tile_m: f64,
-    /// Tile width in heading, degrees (360 must be a multiple).
-    pub tile_heading_deg: f64,
-}
-
-impl Default for CoordinateTiling {
-    fn default() -> Self {
-        Self {
-            tilings: 8,
-            tile_m: 0.5,
-            tile_heading_deg: 30.0,
-        }
-    }
-}
-
-/// Tile coding of ray distances for `color-distance`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct DistanceTiling {
-    /// Number of rays: 0 uses the landmark rays; n > 0 takes n lidar rays evenly spaced.
-    pub rays: usize,
-    /// Number of tilings.
-    pub tilings: usize,
-    /// Tile width, metres.
-    pub tile_m: f64,
-}
-
-impl Default for DistanceTiling {
-    fn default() -> Self {
-        Self {
-            rays: 0,
-            tilings: 8,
-            tile_m: 0.5,
-        }
     }
 }
 
@@ -424,6 +390,16 @@ impl Encoder {
         }
     }
 
+    /// GRLPR's tiles: the colour vector tile-coded, `bits` exact.
+    fn grlpr_tiles(&self, landmarks: &[Option<LandmarkId>], bits: u16) -> Encoded {
+        let n = self.config.grlpr_colors as f64;
+        let floats: Vec<f64> = landmarks
+            .iter()
+            .map(|l| self.grlpr_index(*l) as f64 / n)
+            .collect();
+        Encoded::Tiles(self.tiles.tiles(&floats, &[], &[i64::from(bits)]))
+    }
+
     /// Encodes an observation.
     pub fn encode(&self, obs: &Observation) -> Encoding {
         let counts = self.rlpr(obs);
@@ -441,14 +417,8 @@ impl Encoder {
                 k.push(u32::from(bits.0 >> 6));
                 Encoded::Key(ObsKey(k))
             }
-            ReprKind::ColorGrlpr => {
-                let n = self.config.grlpr_colors as f64;
-                let floats: Vec<f64> = landmarks
-                    .iter()
-                    .map(|l| self.grlpr_index(*l) as f64 / n)
-                    .collect();
-                Encoded::Tiles(self.tiles.tiles(&floats, &[], &[i64::from(bits.0)]))
-            }
+            ReprKind::ColorGrlpr => self.grlpr_tiles(&landmarks, bits.0),
+            ReprKind::NearGrlpr => self.grlpr_tiles(&landmarks, bits.0 >> 6),
             ReprKind::Coordinates => Encoded::Tiles(metric::coordinate_tiles(
                 &self.tiles,
                 &self.config.coordinates,

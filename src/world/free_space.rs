@@ -80,6 +80,33 @@ impl FreeSpace {
         self.cells.len() as f64 * self.cell_m * self.cell_m
     }
 
+    /// The share of the reachable cells that `points` pass through: how much of the world a set
+    /// of trajectories explored.
+    pub fn visited_share<'a>(&self, points: impl IntoIterator<Item = &'a P2>) -> f64 {
+        if self.cells.is_empty() {
+            return 0.0;
+        }
+        let mut visited = vec![false; self.cells.len()];
+        for p in points {
+            let cell = (
+                ((p.x - self.origin.x) / self.cell_m).floor(),
+                ((p.y - self.origin.y) / self.cell_m).floor(),
+            );
+            if cell.0 < 0.0 || cell.1 < 0.0 {
+                continue;
+            }
+            let cell = (cell.0 as usize, cell.1 as usize);
+            // Cells are sorted by (row, column).
+            if let Ok(k) = self
+                .cells
+                .binary_search_by_key(&(cell.1, cell.0), |&(i, j)| (j, i))
+            {
+                visited[k] = true;
+            }
+        }
+        visited.iter().filter(|v| **v).count() as f64 / self.cells.len() as f64
+    }
+
     /// A random pose in free space: a random reachable cell, a random point in it that keeps the
     /// clearance, and a random heading. `None` if nothing is reachable.
     pub fn sample<R: Rng + ?Sized>(&self, world: &World, rng: &mut R) -> Option<Pose2> {

@@ -1,0 +1,233 @@
+//! Running a plan's cells: training runs first, longest first so that the last to finish is a
+//! short one, then the evaluations; each on the first free thread. A finished cell is skipped,
+//! an interrupted training run resumed; the first failure is returned after every other cell has
+//! had its turn, so one bad cell does not waste the rest.
+
+use super::evals;
+use super::plan::{Plan, Training};
+use crate::error::{Error, Result};
+use crate::experiment::stop;
+use crate::experiment::train::{Summary, TrainConfig, train};
+use std::path::Path;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+
+/// Progress of a whole reproduction, in work units: a training episode is one, an evaluation
+/// [`EVAL_UNITS`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Work {
+    /// Units done (finished cells count from the start).
+    pub done: u64,
+    /// Units in all.
+    pub total: u64,
+    /// Training runs finished, of `trainings`.
+    pub trained: usize,
+    /// Training runs.
+    pub trainings: usize,
+    /// Evaluations finished, of `evals`.
+    pub evaluated: usize,
+    /// Evaluations.
+    pub evals: usize,
+}
+
+/// An evaluation's weight against a training episode (20 greedy runs of up to 1,500 basic
+/// actions cost about as much as 50 training episodes).
+pub const EVAL_UNITS: u64 = 50;
+
+/// Cost of a training run relative to others: tile-coded kinds take about twice as long a step.
+fn cost(t: &Training) -> u64 {
+    let factor = if t.config.spec.repr.kind.is_tile_coded() {
+        2
+    } else {
+        1
+    };
+    t.config.episodes * factor
+}
+
+/// The run directory of `t`.
+pub fn run_dir(out: &Path, t: &Training) -> std::path::PathBuf {
+    out.join("runs").join(&t.key)
+}
+
+/// The summary of a finished run in `dir` with configuration `config`, if it is finished.
+pub fn finished(dir: &Path, config: &TrainConfig) -> Result<Option<Summary>> {
+    let (summary_path, config_path) = (dir.join("summary.json"), dir.join("config.json"));
+    if !dir.join("policy.qnav").exists() || !summary_path.exists() {
+        return Ok(None);
+    }
+    let have: TrainConfig = serde_json::from_str(&crate::error::read_to_string(&config_path)?)
+        .map_err(|e| Error::invalid(&config_path, "-", e.to_string()))?;
+    if &have != config {
+        return Err(Error::invalid(
+            &config_path,
+            "-",
+            "this run was trained with another configuration than the reproduction's; move it away",
+        ));
+    }
+    let s: Summary = serde_json::from_str(&crate::error::read_to_string(&summary_path)?)
+        .map_err(|e| Error::invalid(&summary_path, "-", e.to_string()))?;
+    Ok((s.episodes >= config.episodes && !s.interrupted).then_some(s))
+}
+
+/// Episodes the run in `dir` has committed (its summary's), 0 if none.
+fn episodes_committed(dir: &Path) -> u64 {
+    std::fs::read_to_string(dir.join("summary.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|v| v["episodes"].as_u64())
+        .filter(|_| dir.join("policy.qnav").exists())
+        .unwrap_or(0)
+}
+
+/// Runs `work(i)` for every index in `order` on `threads` threads; returns the failures by index.
+fn pool(
+    order: &[usize],
+    threads: usize,
+    work: &(dyn Fn(usize) -> Result<()> + Sync),
+) -> Vec<(usize, Error)> {
+    let next = AtomicUsize::new(0);
+    let failures = Mutex::new(Vec::new());
+    std::thread::scope(|scope| {
+        for _ in 0..threads.min(order.len()).max(1) {
+            scope.spawn(|| {
+                while !stop::requested() {
+                    let Some(&i) = order.get(next.fetch_add(1, Ordering::Relaxed)) else {
+                        break;
+                    };
+                    if let Err(e) = work(i) {
+                        failures
+                            .lock()
+                            .unwrap_or_else(std::sync::PoisonError::into_inner)
+                            .push((i, e));
+                    }
+                }
+            });
+        }
+    });
+    let mut failures = failures
+        .into_inner()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    failures.sort_by_key(|(i, _)| *i);
+    failures
+}
+
+/// Runs every cell of `plan` that is not finished.
+pub fn run_all(
+    plan: &Plan,
+    out: &Path,
+    threads: usize,
+    progress: &(dyn Fn(Work) + Sync),
+) -> Result<()> {
+    let runs = out.join("runs");
+    let mut done = 0;
+    let mut trained = 0;
+    let mut pending = Vec::new();
+    // Episodes an unfinished run has committed: counted as done, and where its progress resumes.
+    let mut committed = vec![0; plan.trainings.len()];
+    for (i, t) in plan.trainings.iter().enumerate() {
+        let dir = run_dir(out, t);
+        match finished(&dir, &t.config)? {
+            Some(_) => {
+                done += t.config.episodes;
+                trained += 1;
+            }
+            None => {
+                committed[i] = episodes_committed(&dir);
+                done += committed[i];
+                pending.push(i);
+            }
+        }
+    }
+    let mut evaluated = 0;
+    let mut pending_evals = Vec::new();
+    for (i, e) in plan.evals.iter().enumerate() {
+        if evals::load(out, e)?.is_some() {
+            done += EVAL_UNITS;
+            evaluated += 1;
+        } else {
+            pending_evals.push(i);
+        }
+    }
+    let total = plan
+        .trainings
+        .iter()
+        .map(|t| t.config.episodes)
+        .sum::<u64>()
+        + EVAL_UNITS * plan.evals.len() as u64;
+    let state = Mutex::new(Work {
+        done,
+        total,
+        trained,
+        trainings: plan.trainings.len(),
+        evaluated,
+        evals: plan.evals.len(),
+    });
+    let report = |f: &dyn Fn(&mut Work)| {
+        let mut w = state
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        f(&mut w);
+        progress(*w);
+    };
+    report(&|_| {});
+
+    pending.sort_by_key(|&i| std::cmp::Reverse(cost(&plan.trainings[i])));
+    let train_one = |i: usize| -> Result<()> {
+        let t = &plan.trainings[i];
+        let dir = run_dir(out, t);
+        let resume = dir.join("policy.qnav").exists();
+        let seen = AtomicU64::new(if resume { committed[i] } else { 0 });
+        let s = train(&t.config, &dir, resume, &|p| {
+            let before = seen.swap(p.episode, Ordering::Relaxed);
+            let step = p.episode.saturating_sub(before);
+            report(&|w| w.done += step);
+        })?;
+        if !s.interrupted {
+            report(&|w| w.trained += 1);
+        }
+        Ok(())
+    };
+    let mut failures = pool(&pending, threads, &train_one);
+    if stop::requested() {
+        return Err(interrupted());
+    }
+    // Evaluations of runs that failed to train are left for the error to explain.
+    let failed: Vec<&str> = failures
+        .iter()
+        .map(|(i, _)| plan.trainings[*i].key.as_str())
+        .collect();
+    pending_evals.retain(|&i| !failed.contains(&plan.evals[i].run.as_str()));
+    let eval_one = |i: usize| -> Result<()> {
+        let cell = &plan.evals[i];
+        let t = plan.training(&cell.run).ok_or_else(|| {
+            Error::config(
+                "reproduce.plan",
+                format!("{} has no training run", cell.key),
+            )
+        })?;
+        if evals::run(out, &runs, cell, t)?.is_some() {
+            report(&|w| {
+                w.done += EVAL_UNITS;
+                w.evaluated += 1;
+            });
+        }
+        Ok(())
+    };
+    let eval_failures = pool(&pending_evals, threads, &eval_one);
+    if stop::requested() {
+        return Err(interrupted());
+    }
+    failures.extend(eval_failures);
+    match failures.into_iter().next() {
+        Some((_, e)) => Err(e),
+        None => Ok(()),
+    }
+}
+
+fn interrupted() -> Error {
+    Error::Interrupted {
+        message: "every finished cell is kept and an unfinished training run is committed at its \
+                  last episode; run the same command again to continue"
+            .into(),
+    }
+}

@@ -1,0 +1,36 @@
+//! PNG renderings of the SVG figures, for viewers and documents that do not show SVG. Text is set
+//! in DejaVu Sans, bundled (`assets/fonts`, its licence beside it), so a figure looks the same on
+//! a machine without fonts.
+
+use resvg::{tiny_skia, usvg};
+use std::sync::{Arc, OnceLock};
+
+/// The fonts: DejaVu Sans, also standing in for the figures' other families.
+fn fonts() -> Arc<usvg::fontdb::Database> {
+    static FONTS: OnceLock<Arc<usvg::fontdb::Database>> = OnceLock::new();
+    FONTS
+        .get_or_init(|| {
+            let mut db = usvg::fontdb::Database::new();
+            db.load_font_data(include_bytes!("../../assets/fonts/DejaVuSans.ttf").to_vec());
+            db.set_sans_serif_family("DejaVu Sans");
+            Arc::new(db)
+        })
+        .clone()
+}
+
+/// Renders an SVG document to PNG bytes at its own size, on white.
+pub fn render(svg: &str) -> Result<Vec<u8>, String> {
+    let options = usvg::Options {
+        fontdb: fonts(),
+        ..Default::default()
+    };
+    let tree = usvg::Tree::from_str(svg, &options).map_err(|e| format!("SVG not readable: {e}"))?;
+    let size = tree.size().to_int_size();
+    let mut pixmap = tiny_skia::Pixmap::new(size.width().max(1), size.height().max(1))
+        .ok_or_else(|| format!("no image of {}x{} pixels", size.width(), size.height()))?;
+    pixmap.fill(tiny_skia::Color::WHITE);
+    resvg::render(&tree, tiny_skia::Transform::default(), &mut pixmap.as_mut());
+    pixmap
+        .encode_png()
+        .map_err(|e| format!("PNG not written: {e}"))
+}
