@@ -103,27 +103,31 @@ fn read(path: &std::path::Path) -> String {
 }
 
 #[test]
-fn a_quick_reproduction_runs_end_to_end_and_resumes_to_the_same_results() {
+fn a_quick_reproduction_runs_end_to_end_and_an_interrupted_one_resumes_to_the_same_results() {
     let dir = tempfile::tempdir().unwrap();
-    let args = [
-        "reproduce",
-        "--quick",
-        "--seeds",
-        "1",
-        "--only",
-        "fig8",
-        "--out",
-        "r",
-    ];
-    let out = ok(dir.path(), &args);
+    let args = |out: &'static str| {
+        [
+            "reproduce",
+            "--quick",
+            "--seeds",
+            "1",
+            "--only",
+            "fig8",
+            "--out",
+            out,
+        ]
+    };
+    let out = ok(dir.path(), &args("r"));
     assert!(out.contains("REPORT.md"), "{out}");
     let r = dir.path().join("r");
     let results = read(&r.join("results.json"));
     let v: serde_json::Value = serde_json::from_str(&results).unwrap();
     assert_eq!(v["settings"]["seeds"], 1);
     assert_eq!(v["fig8"]["trained"]["runs_per_cell"], 20);
-    assert!(v["table1"].is_null(), "only what was asked for");
-    assert!(v["ablation"].is_null());
+    assert!(
+        v["table1"].is_null() && v["ablation"].is_null(),
+        "only what was asked for"
+    );
     let report = read(&r.join("REPORT.md"));
     for part in ["Fig. 8", "qnav's choices", "Quick mode"] {
         assert!(report.contains(part), "REPORT.md lacks {part}");
@@ -135,10 +139,47 @@ fn a_quick_reproduction_runs_end_to_end_and_resumes_to_the_same_results() {
         "a PNG beside each SVG"
     );
     assert!(report.contains("corridors_color-grlpr_seed-0_corridors-off-nogoal-best-noise0.svg"));
-    // Again: nothing is trained, and the results are the same to the byte.
-    let again = ok(dir.path(), &args);
-    assert!(again.contains("REPORT.md"));
+    // Again: nothing is left to do, and the results are the same to the byte.
+    ok(dir.path(), &args("r"));
     assert_eq!(read(&r.join("results.json")), results);
+
+    // Stopped by Ctrl-C in its first training run, then continued: the same results.
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_qnav"))
+        .current_dir(dir.path())
+        .args(args("s"))
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let curve = dir
+        .path()
+        .join("s/runs/corridors/color-grlpr/seed-0/curve.csv");
+    crate::common::wait_until(
+        "no test was written",
+        120,
+        std::time::Duration::from_millis(5),
+        || {
+            std::fs::read_to_string(&curve)
+                .unwrap_or_default()
+                .lines()
+                .count()
+                >= 2
+        },
+    );
+    let killed = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let status = child.wait_with_output().unwrap().status;
+    assert_eq!(status.code(), Some(130), "interrupted");
+    assert!(
+        !dir.path().join("s/results.json").exists(),
+        "no results from an unfinished reproduction"
+    );
+    ok(dir.path(), &args("s"));
+    assert_eq!(read(&dir.path().join("s/results.json")), results);
+
     // Other settings on the same directory are refused, naming the flag.
     let err = fails(
         dir.path(),
