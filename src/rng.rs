@@ -19,6 +19,8 @@ pub enum Stream {
     Policy = 3,
     /// Choice of start poses.
     Starts = 4,
+    /// Randomised dynamics per training episode.
+    Randomize = 5,
 }
 
 /// The RNG of one stream of the run with seed `seed`.

@@ -19,6 +19,7 @@ mod reproduce;
 mod robot;
 mod sim;
 mod train;
+mod transfer;
 mod world;
 
 use crate::error::{Error, Result};
@@ -55,6 +56,8 @@ pub enum Command {
     Inspect(inspect::InspectArgs),
     /// The paper's Section 5 in one command: every table and figure, with a report.
     Reproduce(reproduce::ReproduceArgs),
+    /// Study transfer to other dynamics, robots, backends and sensing: a grid of greedy runs.
+    Transfer(transfer::TransferArgs),
     /// Draw learning curves of runs.
     Plot(plot::PlotArgs),
     /// Measure simulation steps per second per backend, side by side.
@@ -83,6 +86,11 @@ const FLAGS: &[(&str, &str)] = &[
     ("repr.distance", "--distance-tilings/--distance-tile"),
     ("parallelism", "--threads"),
     ("reproduce.seeds", "--seeds"),
+    ("transfer.policies", "--policy"),
+    ("transfer.profiles", "--dynamics/--backend"),
+    ("transfer.noise_seeds", "--seeds"),
+    ("transfer.sweep", "--sweep"),
+    ("randomize", "--randomize"),
     ("reproduce.parts", "--only"),
     ("params.alpha", "--alpha"),
     ("params.gamma", "--gamma"),
@@ -141,6 +149,7 @@ fn dispatch(cli: Cli) -> Result<()> {
         Command::Eval(a) => eval::run(a),
         Command::Inspect(a) => inspect::run(a),
         Command::Reproduce(a) => reproduce::run(a),
+        Command::Transfer(a) => transfer::run(a),
         Command::Plot(a) => plot::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Record(c) => record::run(c),

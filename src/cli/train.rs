@@ -112,6 +112,10 @@ pub struct TrainArgs {
     /// Noise of the periodic tests: fresh for every test, or the first test's repeated.
     #[arg(long, value_enum, default_value_t = TestNoise::Fresh)]
     pub test_noise: TestNoise,
+    /// Draw a dynamics field per training episode from LO..HI, like wheel_slip_frac=0..0.2
+    /// (repeatable; domain randomisation). Tests run under --dynamics itself.
+    #[arg(long, value_name = "FIELD=LO..HI")]
+    pub randomize: Vec<String>,
     /// Runs trained at once with --seeds (default: one per core).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
@@ -251,6 +255,11 @@ impl TrainArgs {
             random_starts: self.random_starts,
             checkpoint_every: self.checkpoint_every,
             test_noise: self.test_noise,
+            randomize: self
+                .randomize
+                .iter()
+                .map(|r| crate::sim::randomize::Randomize::parse(r))
+                .collect::<Result<_>>()?,
         })
     }
 }

@@ -18,3 +18,4 @@ pub mod stats;
 pub mod stop;
 pub mod summary;
 pub mod train;
+pub mod transfer;

@@ -68,6 +68,10 @@ pub struct TrainConfig {
     /// before it was a setting repeated it.
     #[serde(default = "TestNoise::legacy")]
     pub test_noise: TestNoise,
+    /// Dynamics fields drawn per training episode (domain randomisation); tests run under
+    /// `dynamics` itself.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub randomize: Vec<crate::sim::randomize::Randomize>,
 }
 
 /// The noise of the periodic greedy tests.
@@ -129,6 +133,7 @@ impl TrainConfig {
             random_starts: false,
             checkpoint_every: None,
             test_noise: TestNoise::Fresh,
+            randomize: Vec::new(),
         })
     }
 }
@@ -206,6 +211,9 @@ pub fn train_recorded(
     config.spec.validate()?;
     if config.episodes == 0 {
         return Err(Error::config("episodes", "0; expected at least 1"));
+    }
+    for r in &config.randomize {
+        r.validate(&config.dynamics)?;
     }
     if config.test_every == 0 {
         return Err(Error::config("test_every", "0; expected at least 1"));
@@ -319,7 +327,31 @@ pub fn train_recorded(
             Some(o) => o,
             None => &mut null,
         };
-        let r = train_episode(&mut env, &mut agent, config.seed, episode, start, looking)?;
+        // Randomised dynamics: this episode in an environment of its own draw.
+        let mut drawn = None;
+        if !config.randomize.is_empty() {
+            let mut rng = stream(
+                crate::env::episode_seed(config.seed, episode),
+                Stream::Randomize,
+            );
+            let dynamics =
+                crate::sim::randomize::draw(&config.dynamics, &config.randomize, &mut rng)?;
+            drawn = Some(build_env(
+                &config.spec,
+                &world,
+                &robot,
+                config.backend,
+                &dynamics,
+            )?);
+        }
+        let r = train_episode(
+            drawn.as_mut().unwrap_or(&mut env),
+            &mut agent,
+            config.seed,
+            episode,
+            start,
+            looking,
+        )?;
         pairs.extend(agent.last_pairs());
         if let Some(o) = observer {
             o.close()?;

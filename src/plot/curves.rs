@@ -100,6 +100,39 @@ pub fn render_banded(
     metric: Metric,
     title: &str,
 ) -> String {
+    let axes = Axes {
+        x: "training episodes",
+        y: metric.axis(),
+        whole_numbers: metric == Metric::Successes,
+    };
+    render_xy(curves, bands, &axes, title)
+}
+
+/// The axes of a line chart.
+#[derive(Debug, Clone, Copy)]
+pub struct Axes<'a> {
+    /// Label of the x axis.
+    pub x: &'a str,
+    /// Label of the y axis.
+    pub y: &'a str,
+    /// Whether y counts whole things (its top and ticks are whole numbers).
+    pub whole_numbers: bool,
+}
+
+/// A tick label: whole numbers as such, others with at most three decimals.
+fn tick(v: f64) -> String {
+    let s = format!("{v:.3}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" { "0".into() } else { s.into() }
+}
+
+/// Draws curves over bands (as [`render_banded`]) on any axes.
+pub fn render_xy(
+    curves: &[Curve],
+    bands: &[Vec<(f64, f64)>],
+    axes: &Axes<'_>,
+    title: &str,
+) -> String {
     let (w, h) = (900.0, 520.0);
     let (left, right, top, bottom) = (70.0, 210.0, 40.0, 60.0);
     let xs = curves.iter().flat_map(|c| c.points.iter().map(|p| p.0));
@@ -107,9 +140,10 @@ pub fn render_banded(
         .iter()
         .flat_map(|c| c.points.iter().map(|p| p.1))
         .chain(bands.iter().flatten().map(|b| b.1));
-    let x_max = xs.fold(1.0f64, f64::max);
+    let x_max = xs.fold(f64::MIN, f64::max);
+    let x_max = if x_max > 0.0 { x_max } else { 1.0 };
     let y_max = ys.fold(1.0f64, f64::max);
-    let y_max = if metric == Metric::Successes {
+    let y_max = if axes.whole_numbers {
         y_max.ceil()
     } else {
         y_max * 1.05
@@ -137,15 +171,11 @@ pub fn render_banded(
             top,
             h - bottom,
             h - bottom + 16.0,
-            x
+            tick(x)
         );
         x += step;
     }
-    let ystep = tick_step(y_max).max(if metric == Metric::Successes {
-        1.0
-    } else {
-        0.0
-    });
+    let ystep = tick_step(y_max).max(if axes.whole_numbers { 1.0 } else { 0.0 });
     let mut y = 0.0;
     while y <= y_max + 1e-9 {
         let _ = writeln!(
@@ -155,20 +185,21 @@ pub fn render_banded(
             w - right,
             left - 6.0,
             py(y) + 4.0,
-            y
+            tick(y)
         );
         y += ystep;
     }
     let _ = writeln!(
         s,
-        r##"<rect x="{left}" y="{top}" width="{}" height="{}" fill="none" stroke="#444"/><text x="{}" y="{}" font-size="13" text-anchor="middle" fill="#222">training episodes</text><text x="18" y="{}" font-size="13" text-anchor="middle" fill="#222" transform="rotate(-90 18 {})">{}</text>"##,
+        r##"<rect x="{left}" y="{top}" width="{}" height="{}" fill="none" stroke="#444"/><text x="{}" y="{}" font-size="13" text-anchor="middle" fill="#222">{}</text><text x="18" y="{}" font-size="13" text-anchor="middle" fill="#222" transform="rotate(-90 18 {})">{}</text>"##,
         w - left - right,
         h - top - bottom,
         (left + w - right) / 2.0,
         h - 16.0,
+        xml(axes.x),
         (top + h - bottom) / 2.0,
         (top + h - bottom) / 2.0,
-        metric.axis()
+        xml(axes.y)
     );
     for (i, (c, band)) in curves.iter().zip(bands).enumerate() {
         let color = PALETTE[i % PALETTE.len()];

@@ -3,6 +3,7 @@
 //! directly, with no font or rendering library, so they look the same on every machine.
 
 pub mod curves;
+pub mod heatmap;
 pub mod png;
 pub mod rlpr_overlay;
 pub mod sensor_overlay;

@@ -9,6 +9,7 @@
 pub mod dynamics;
 pub mod full;
 pub mod planar;
+pub mod randomize;
 pub mod rays;
 pub mod reference;
 pub mod wall_boxes;

@@ -80,7 +80,7 @@ fn episodes_committed(dir: &Path) -> u64 {
 }
 
 /// Runs `work(i)` for every index in `order` on `threads` threads; returns the failures by index.
-fn pool(
+pub(crate) fn pool(
     order: &[usize],
     threads: usize,
     work: &(dyn Fn(usize) -> Result<()> + Sync),

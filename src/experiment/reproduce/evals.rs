@@ -84,28 +84,18 @@ fn dense(path: &[Pose2]) -> Vec<P2> {
     pts
 }
 
-/// Runs `cell` (its run must be trained) and writes its record, and its figure when drawn. An
-/// evaluation cut short by a stop request writes nothing and returns `None`.
-pub fn run(
-    out: &Path,
-    runs_dir: &Path,
-    cell: &EvalCell,
-    training: &Training,
-) -> Result<Option<EvalRecord>> {
-    let policy_path = runs_dir.join(&training.key).join(cell.which.file());
-    let policy = PolicyFile::load(&policy_path)?;
-    let mut config = EvalConfig::for_run(&training.config)?;
-    config.world = crate::bundled::world(&cell.world)?;
-    config.landmarks = cell.landmarks;
-    config.goal = cell.goal;
-    config.max_basic_actions = cell.max_basic_actions;
-    config.seed = cell.noise_seed;
-    let result = evaluate(&policy, &config)?;
+/// Runs `policy` greedily under `config` from every start and measures the runs as `key`, with
+/// the runs' trajectories; `None` if a stop request cut it short.
+pub fn measure(
+    key: &str,
+    policy: &PolicyFile,
+    config: &EvalConfig,
+) -> Result<Option<(EvalRecord, crate::experiment::eval::EvalResult)>> {
+    let result = evaluate(policy, config)?;
     if result.trajectories.len() < config.world.starts.len() {
         return Ok(None);
     }
-    let robot =
-        crate::bundled::robot_with_args(&training.config.robot, &training.config.xacro_args)?;
+    let robot = crate::bundled::robot_with_args(&config.robot, &config.xacro_args)?;
     let free = FreeSpace::new(&config.world, robot.radius_m(), COVERAGE_CELL_M);
     let points: Vec<Vec<P2>> = result.trajectories.iter().map(|t| dense(t)).collect();
     let runs = result
@@ -125,9 +115,41 @@ pub fn run(
         })
         .collect();
     let record = EvalRecord {
-        key: cell.key.clone(),
+        key: key.to_owned(),
         runs,
         explored_all: free.visited_share(points.iter().flatten()),
+    };
+    Ok(Some((record, result)))
+}
+
+/// Writes `record` to `path` atomically, creating its directory.
+pub fn save(path: &Path, record: &EvalRecord) -> Result<()> {
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    }
+    let json = serde_json::to_string_pretty(record)
+        .map_err(|e| Error::invalid(path, "-", e.to_string()))?;
+    write_atomic(path, json.as_bytes())
+}
+
+/// Runs `cell` (its run must be trained) and writes its record, and its figure when drawn. An
+/// evaluation cut short by a stop request writes nothing and returns `None`.
+pub fn run(
+    out: &Path,
+    runs_dir: &Path,
+    cell: &EvalCell,
+    training: &Training,
+) -> Result<Option<EvalRecord>> {
+    let policy_path = runs_dir.join(&training.key).join(cell.which.file());
+    let policy = PolicyFile::load(&policy_path)?;
+    let mut config = EvalConfig::for_run(&training.config)?;
+    config.world = crate::bundled::world(&cell.world)?;
+    config.landmarks = cell.landmarks;
+    config.goal = cell.goal;
+    config.max_basic_actions = cell.max_basic_actions;
+    config.seed = cell.noise_seed;
+    let Some((record, result)) = measure(&cell.key, &policy, &config)? else {
+        return Ok(None);
     };
     if cell.draw {
         let traj: Vec<_> = result
@@ -145,12 +167,6 @@ pub fn run(
         let svg = crate::plot::trajectories::render_trajectories(&config.world, &traj, &caption);
         super::figures::save(&figure_path(out, cell), &svg)?;
     }
-    let path = record_path(out, cell);
-    if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-    }
-    let json = serde_json::to_string_pretty(&record)
-        .map_err(|e| Error::invalid(&path, "-", e.to_string()))?;
-    write_atomic(&path, json.as_bytes())?;
+    save(&record_path(out, cell), &record)?;
     Ok(Some(record))
 }
