@@ -72,7 +72,7 @@ pub fn run(a: ObserveArgs) -> Result<()> {
     } = observe_at(&world, &robot, pose, &config)?;
     let psi_b = enc.counts.psi_b();
     if a.json {
-        let v = serde_json::json!({
+        let mut v = serde_json::json!({
             "world": world.name,
             "pose": {"x_m": pose.x_m, "y_m": pose.y_m, "heading_deg": pose.heading_rad.to_degrees()},
             "segments_source": encoder.config().segments.name(),
@@ -88,6 +88,10 @@ pub fn run(a: ObserveArgs) -> Result<()> {
             "segments": segments.iter().map(|s| [[s.a.x, s.a.y], [s.b.x, s.b.y]]).collect::<Vec<_>>(),
             "contact": obs.contact,
         });
+        // What the extractor made of the points: each line's rays, for a user tuning its settings.
+        if encoder.config().segments == SegmentSource::Extracted {
+            v["extracted_lines"] = serde_json::json!(sensors.extract_lines(&obs.scan));
+        }
         outln!("{}", serde_json::to_string_pretty(&v).unwrap_or_default())?;
         return Ok(());
     }

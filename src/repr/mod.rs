@@ -385,6 +385,12 @@ impl Encoder {
             .into_iter()
             .map(|(_, s)| s)
             .collect(),
+            SegmentSource::Extracted => self
+                .sensors
+                .extract_lines(&obs.scan)
+                .iter()
+                .map(crate::sensors::ExtractedLine::segment)
+                .collect(),
         }
     }
 

@@ -1,6 +1,7 @@
-//! Where RLPR's line segments come from: the lidar's grouped hits with their ends estimated (what
-//! a robot can know), the grouped hits as they are, or the true walls clipped to what the sensor
-//! can see (what it would know with perfect resolution).
+//! Where RLPR's line segments come from: the lidar's hits grouped by wall with their ends
+//! estimated, the grouped hits as they are, lines extracted from the hits' points alone (what a
+//! robot without the simulator's wall identities can know), or the true walls clipped to what the
+//! sensor can see (what it would know with perfect resolution).
 
 use crate::geom::{P2, Pose2, Segment2, ray_segment};
 use crate::world::{WallIndex, World};
@@ -18,6 +19,9 @@ pub enum SegmentSource {
     LidarHits,
     /// The walls' visible parts within sensor range, by exact geometry.
     Exact,
+    /// Lines extracted from the lidar's points alone, without wall identity (split-and-merge
+    /// with least-squares fits; settings in the sensor config's `line_extraction`).
+    Extracted,
 }
 
 impl SegmentSource {
@@ -27,6 +31,7 @@ impl SegmentSource {
             SegmentSource::Lidar => "lidar",
             SegmentSource::LidarHits => "lidar-hits",
             SegmentSource::Exact => "exact",
+            SegmentSource::Extracted => "extracted",
         }
     }
 }

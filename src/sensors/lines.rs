@@ -82,11 +82,11 @@ pub fn hit_segments(scan: &LidarScan) -> Vec<DetectedSegment> {
     out
 }
 
-/// A wall line fitted to a run's hits: a point on it and its unit direction.
+/// A wall line fitted to points: a point on it and its unit direction.
 #[derive(Debug, Clone, Copy)]
-struct Line {
-    point: P2,
-    dir: V2,
+pub(crate) struct Line {
+    pub(crate) point: P2,
+    pub(crate) dir: V2,
 }
 
 impl Line {
@@ -98,22 +98,33 @@ impl Line {
         if count < 2 {
             return None;
         }
-        // Two passes over the hits (a point costs two multiply-adds): the centroid, then the
+        Self::through((0..count).filter_map(|k| scan.point_in_robot((first + k) % n)))
+    }
+
+    /// Total least squares through `points` (the line that minimises the sum of squared
+    /// perpendicular distances); `None` for fewer than two distinct points.
+    pub(crate) fn through<I: Iterator<Item = P2> + Clone>(points: I) -> Option<Self> {
+        // Two passes over the points (a point costs two multiply-adds): the centroid, then the
         // scatter about it.
-        let pts = (0..count).filter_map(|k| scan.point_in_robot((first + k) % n));
         let (mut sx, mut sy, mut m) = (0.0, 0.0, 0.0);
-        for p in pts.clone() {
+        for p in points.clone() {
             sx += p.x;
             sy += p.y;
             m += 1.0;
         }
+        if m < 2.0 {
+            return None;
+        }
         let c = P2::new(sx / m, sy / m);
         let (mut xx, mut xy, mut yy) = (0.0, 0.0, 0.0);
-        for p in pts {
+        for p in points {
             let (dx, dy) = (p.x - c.x, p.y - c.y);
             xx += dx * dx;
             xy += dx * dy;
             yy += dy * dy;
+        }
+        if xx + yy < 1e-24 {
+            return None;
         }
         // Principal axis of the scatter: the angle that maximises the variance along it.
         let angle = 0.5 * (2.0 * xy).atan2(xx - yy);
@@ -123,8 +134,18 @@ impl Line {
         })
     }
 
+    /// Perpendicular distance of `p` from the line.
+    pub(crate) fn distance(&self, p: &P2) -> f64 {
+        cross(&self.dir, &(p - self.point)).abs()
+    }
+
+    /// The foot of the perpendicular from `p` on the line.
+    pub(crate) fn project(&self, p: &P2) -> P2 {
+        self.point + self.dir * self.dir.dot(&(p - self.point))
+    }
+
     /// The point of the line on the ray from `origin` along the unit vector `u`, and its distance.
-    fn on_ray(&self, origin: &P2, u: &V2) -> Option<(P2, f64)> {
+    pub(crate) fn on_ray(&self, origin: &P2, u: &V2) -> Option<(P2, f64)> {
         let den = cross(u, &self.dir);
         if den.abs() < 1e-12 {
             return None;
@@ -134,7 +155,7 @@ impl Line {
     }
 
     /// Where two lines cross, unless they are (nearly) parallel.
-    fn meet(&self, other: &Line) -> Option<P2> {
+    pub(crate) fn meet(&self, other: &Line) -> Option<P2> {
         let den = cross(&self.dir, &other.dir);
         if den.abs() < 1e-9 {
             return None;

@@ -1,6 +1,9 @@
 //! The robot's sensors: a landmark scanner (the paper's 7 colour rays) and a lidar whose hits,
-//! grouped by wall, give the detected line segments that RLPR is computed from.
+//! grouped by wall or by the lines their points lie on, give the line segments that RLPR is
+//! computed from.
 
+pub mod extract;
+pub mod line_extraction;
 pub mod lines;
 
 use crate::error::{Error, Result};
@@ -12,6 +15,8 @@ use rand::Rng;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
+pub use extract::{ExtractedLine, extract_lines};
+pub use line_extraction::{Extractor, LineExtraction};
 pub use lines::{DetectedSegment, detect_segments, estimate_ends, hit_segments};
 
 /// Sensor layout, in the paper's units (robot sizes d) where lengths are concerned.
@@ -26,6 +31,8 @@ pub struct SensorConfig {
     pub lidar_rays: usize,
     /// Range of the lidar, robot sizes d.
     pub lidar_range_d: f64,
+    /// How `--segments extracted` finds wall lines in the lidar's points.
+    pub line_extraction: LineExtraction,
 }
 
 impl Default for SensorConfig {
@@ -35,6 +42,7 @@ impl Default for SensorConfig {
             landmark_range_d: 20.0,
             lidar_rays: 72,
             lidar_range_d: 20.0,
+            line_extraction: LineExtraction::default(),
         }
     }
 }
@@ -78,7 +86,7 @@ impl SensorConfig {
                 ),
             ));
         }
-        Ok(())
+        self.line_extraction.validate(source)
     }
 }
 
@@ -166,6 +174,8 @@ pub struct Sensors {
     /// The world's landmarks, for misreadings.
     landmark_ids: Vec<LandmarkId>,
     noise: SensorNoise,
+    /// Line extraction from the lidar's points, in metres.
+    extractor: Extractor,
 }
 
 impl Sensors {
@@ -219,6 +229,12 @@ impl Sensors {
             mount,
             wall_landmarks: world.walls.iter().map(|w| w.landmark).collect(),
             landmark_ids: world.landmarks(),
+            extractor: config.line_extraction.resolve(
+                d,
+                n,
+                config.lidar_range_d * d,
+                noise.range_sigma_m,
+            ),
             noise,
         }
     }
@@ -236,6 +252,16 @@ impl Sensors {
     /// Lidar range, metres.
     pub fn lidar_range_m(&self) -> f64 {
         self.lidar_range_m
+    }
+
+    /// The line extraction settings in metres.
+    pub fn extractor(&self) -> &Extractor {
+        &self.extractor
+    }
+
+    /// The wall lines in a scan's points (`--segments extracted`), robot frame.
+    pub fn extract_lines(&self, scan: &LidarScan) -> Vec<ExtractedLine> {
+        extract_lines(scan, &self.extractor)
     }
 
     /// Where the rays start, in the world, for a robot at `pose`.

@@ -57,6 +57,7 @@ pub fn sensor_config(s: &BenchSettings, robot: &DiffDrive) -> SensorConfig {
         landmark_range_d: range_d,
         lidar_rays: s.lidar_rays,
         lidar_range_d: range_d,
+        ..SensorConfig::default()
     }
 }
 
