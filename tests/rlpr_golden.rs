@@ -77,7 +77,7 @@ fn bits_of(case: &Case, source: SegmentSource, lidar_rays: usize) -> RlprBits {
 }
 
 #[test]
-fn golden_cases_hold_for_both_segment_sources() {
+fn golden_cases_hold_for_every_segment_source() {
     let text =
         std::fs::read_to_string(common::repo_path("tests/fixtures/rlpr_golden.toml")).unwrap();
     let fixture: Fixture = toml::from_str(&text).unwrap();
@@ -90,6 +90,8 @@ fn golden_cases_hold_for_both_segment_sources() {
             (SegmentSource::Lidar, 72),
             (SegmentSource::Lidar, 360),
             (SegmentSource::LidarHits, 360),
+            (SegmentSource::Extracted, 72),
+            (SegmentSource::Extracted, 360),
         ] {
             let got = bits_of(case, source, rays);
             if got != want {

@@ -16,9 +16,12 @@ const D_M: f64 = 0.2;
 /// The lidar's range, metres (20 d).
 const RANGE_M: f64 = 4.0;
 
+/// A wall as its two ends (x, y), metres.
+type Ends = ((f64, f64), (f64, f64));
+
 /// The scan of `walls` from the origin with `n` rays, counter-clockwise from +x, each range
 /// plus `noise(i)` (clamped to the range, as the simulated lidar does).
-fn scan(walls: &[((f64, f64), (f64, f64))], n: usize, noise: impl Fn(usize) -> f64) -> LidarScan {
+fn scan(walls: &[Ends], n: usize, noise: impl Fn(usize) -> f64) -> LidarScan {
     let segs: Vec<Segment2> = walls
         .iter()
         .map(|&((ax, ay), (bx, by))| Segment2::new(P2::new(ax, ay), P2::new(bx, by)))
@@ -78,7 +81,7 @@ fn off(p: P2, points: &[(f64, f64)]) -> f64 {
 }
 
 /// The 4 m x 3 m room around the origin at (1.7, 1.2) of its corner.
-const ROOM: [((f64, f64), (f64, f64)); 4] = [
+const ROOM: [Ends; 4] = [
     ((-1.7, -1.2), (2.3, -1.2)),
     ((2.3, -1.2), (2.3, 1.8)),
     ((2.3, 1.8), (-1.7, 1.8)),
@@ -313,4 +316,44 @@ fn observe_json_names_the_extracted_source_and_its_segments() {
     let lines = v["extracted_lines"].as_array().unwrap();
     assert_eq!(lines.len(), segs.len(), "{v}");
     assert!(lines[0]["points"].as_u64().unwrap() >= 2, "{v}");
+}
+
+#[test]
+fn world_render_and_sim_draw_the_extracted_lines_over_the_walls() {
+    let dir = tempfile::tempdir().unwrap();
+    common::ok(
+        dir.path(),
+        &[
+            "world",
+            "render",
+            "office",
+            "-o",
+            "r.svg",
+            "--pose",
+            "1.5,0.6,0",
+            "--segments",
+            "extracted",
+        ],
+    );
+    let svg = std::fs::read_to_string(dir.path().join("r.svg")).unwrap();
+    assert!(svg.contains("(extracted)"), "caption names the source");
+    let teal = svg
+        .matches(qnav::plot::sensor_overlay::EXTRACTED_COLOR)
+        .count();
+    // A line and its two end dots per extracted line, at least two lines at this pose.
+    assert!(teal >= 6 && teal.is_multiple_of(3), "{teal} teal shapes");
+    common::ok(
+        dir.path(),
+        &[
+            "sim",
+            "--steps",
+            "20",
+            "--segments",
+            "extracted",
+            "--svg",
+            "s.svg",
+        ],
+    );
+    let svg = std::fs::read_to_string(dir.path().join("s.svg")).unwrap();
+    assert!(svg.contains(qnav::plot::sensor_overlay::EXTRACTED_COLOR));
 }

@@ -52,6 +52,9 @@ pub struct SimArgs {
     /// --pose), stop, or continue.
     #[arg(long, value_enum, default_value_t = OnContact::Restart)]
     on_contact: OnContact,
+    /// Where the RLPR segments of the recording and the SVG's sensor overlay come from.
+    #[arg(long, value_enum, default_value_t = crate::repr::SegmentSource::default())]
+    segments: crate::repr::SegmentSource,
     /// Action spec file (TOML with forward_d, turn_deg, turn_forward_d, control_period_s,
     /// physics_dt_s); defaults from the paper.
     #[arg(long)]
@@ -185,7 +188,7 @@ pub fn run(a: SimArgs) -> Result<()> {
     let mut sim = Simulator::new(backend, robot.clone(), actions, dynamics);
     let mut recorder = a
         .record
-        .recorder(|| RecordingSetup::for_drive(&world, &sim, &sensors))?;
+        .recorder(|| RecordingSetup::for_drive_with(&world, &sim, &sensors, a.segments))?;
     let mut null = NullObserver;
     super::stop_on_signal();
     let records = drive_observed(
@@ -249,7 +252,7 @@ pub fn run(a: SimArgs) -> Result<()> {
         let mut rng = crate::rng::stream(a.seed, crate::rng::Stream::Sensors);
         let obs = sensors.observe(sim.backend(), &mut rng);
         shapes.extend(crate::plot::sensor_overlay::robot_overlay(
-            &robot, &sensors, &obs, &world,
+            &robot, &sensors, &obs, &world, a.segments,
         ));
         let caption = format!(
             "{} / {} / {} / {}: {} actions in {} episodes, {:.2} m, {} contacts (red), seed {}",

@@ -30,7 +30,8 @@ pub enum WorldCommand {
     Transform(TransformArgs),
     /// Draw a world as SVG: walls in their landmark colours with ids, starts, goal; with --pose,
     /// the robot, its landmark rays, lidar hits, the RLPR regions R1..R13 shaded by their bits
-    /// and the segments RLPR sees.
+    /// and the segments RLPR sees (with --segments extracted, the extracted lines and their ends
+    /// in teal over the true walls).
     ///
     /// Example: qnav world render office -o office.svg --pose 1.5,0.6,0
     Render {
@@ -245,7 +246,7 @@ fn render(
             sensors.lidar_range_m(),
         );
         shapes.extend(crate::plot::sensor_overlay::robot_overlay(
-            &robot, &sensors, &obs, &w,
+            &robot, &sensors, &obs, &w, segments,
         ));
         shapes.extend(crate::plot::rlpr_overlay::segment_shapes(&seen, &pose));
         let _ = std::fmt::Write::write_fmt(

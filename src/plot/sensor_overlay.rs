@@ -1,18 +1,26 @@
 //! Pictures of what the robot senses: its footprint, the landmark rays in the colours they see,
-//! the lidar hits and the detected segments, as overlays for [`super::world`].
+//! the lidar hits and the detected segments (or the lines extracted from the hits), as overlays
+//! for [`super::world`].
 
 use super::world::Shape;
 use crate::geom::P2;
+use crate::repr::SegmentSource;
 use crate::robot::DiffDrive;
 use crate::sensors::{Observation, Sensors, detect_segments};
 use crate::world::{World, landmark_color};
 
-/// The robot at the observation's pose with its rays, hits and detected segments.
+/// Colour of extracted lines: apart from every landmark colour, so they read as the robot's own.
+pub const EXTRACTED_COLOR: &str = "#17becf";
+
+/// The robot at the observation's pose with its rays, hits and detected segments. With `source`
+/// [`SegmentSource::Extracted`], the lines extracted from the hits are drawn instead, with their
+/// end points, over the true walls: what the robot makes of its scan without wall identities.
 pub fn robot_overlay(
     robot: &DiffDrive,
     sensors: &Sensors,
     obs: &Observation,
     world: &World,
+    source: SegmentSource,
 ) -> Vec<Shape> {
     let pose = obs.pose;
     let mut shapes = Vec::new();
@@ -43,6 +51,11 @@ pub fn robot_overlay(
             });
         }
     }
+    if source == SegmentSource::Extracted {
+        shapes.extend(extracted_shapes(sensors, obs));
+        shapes.extend(footprint_shape(robot, &pose, "#1f77b4"));
+        return shapes;
+    }
     for seg in detect_segments(&obs.scan) {
         let (a, b) = seg.ends();
         let color = world.walls.get(seg.wall).map_or_else(
@@ -57,6 +70,30 @@ pub fn robot_overlay(
         });
     }
     shapes.extend(footprint_shape(robot, &pose, "#1f77b4"));
+    shapes
+}
+
+/// The lines extracted from the observation's scan, drawn in the world with a dot at each end.
+fn extracted_shapes(sensors: &Sensors, obs: &Observation) -> Vec<Shape> {
+    let pose = obs.pose;
+    let mut shapes = Vec::new();
+    for line in sensors.extract_lines(&obs.scan) {
+        let s = line.segment();
+        let (a, b) = (pose.transform_point(&s.a), pose.transform_point(&s.b));
+        shapes.push(Shape::Polyline {
+            points: vec![a, b],
+            color: EXTRACTED_COLOR.into(),
+            width_m: 0.06,
+            opacity: 0.6,
+        });
+        for end in [a, b] {
+            shapes.push(Shape::Dot {
+                center: end,
+                radius_m: 0.04,
+                fill: EXTRACTED_COLOR.into(),
+            });
+        }
+    }
     shapes
 }
 

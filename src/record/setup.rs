@@ -4,7 +4,7 @@ use super::frame::{self, ScanLayout, SensorLayout};
 use super::topics::{BASE_FRAME, MAP_FRAME, ODOM_FRAME, Topic};
 use crate::env::NavEnv;
 use crate::error::Result;
-use crate::repr::{Encoder, ReprConfig, ReprKind};
+use crate::repr::{Encoder, ReprConfig, ReprKind, SegmentSource};
 use crate::robot::DiffDrive;
 use crate::sensors::Sensors;
 use crate::sim::Simulator;
@@ -62,8 +62,20 @@ impl RecordingSetup {
 
     /// The setup of an open-loop drive: the RLPR bits are color-RLPR's, from the lidar.
     pub fn for_drive(world: &World, sim: &Simulator, sensors: &Sensors) -> Result<Self> {
+        Self::for_drive_with(world, sim, sensors, SegmentSource::default())
+    }
+
+    /// The setup of an open-loop drive whose RLPR bits are color-RLPR's from `segments`.
+    pub fn for_drive_with(
+        world: &World,
+        sim: &Simulator,
+        sensors: &Sensors,
+        segments: SegmentSource,
+    ) -> Result<Self> {
         let robot = sim.robot();
-        let encoder = Encoder::new(ReprConfig::new(ReprKind::ColorRlpr), robot, world, sensors)?;
+        let mut config = ReprConfig::new(ReprKind::ColorRlpr);
+        config.segments = segments;
+        let encoder = Encoder::new(config, robot, world, sensors)?;
         // The rays' directions do not depend on noise; a throwaway stream reads them.
         let mut rng = crate::rng::stream(0, crate::rng::Stream::Sensors);
         let scan = sensors.lidar_scan(sim.backend(), &sim.pose(), &mut rng);

@@ -5,6 +5,7 @@
 pub mod extract;
 pub mod line_extraction;
 pub mod lines;
+mod split_merge;
 
 use crate::error::{Error, Result};
 use crate::geom::{Fan, P2, Pose2, RayHit, V2};
