@@ -53,7 +53,7 @@ impl ExtractedLine {
 }
 
 use super::split_merge::{
-    Pieces, fits_within, length, merge, refine, split_and_merge, split_and_merge_cut,
+    Pieces, Run, length, merge, refine, split_and_merge, split_and_merge_cut,
 };
 
 /// Extracts the wall lines of `scan` with the settings `ex`.
@@ -79,7 +79,8 @@ pub fn extract_lines(scan: &LidarScan, ex: &Extractor) -> Vec<ExtractedLine> {
             _ => false,
         })
         .collect();
-    let mut found: Vec<Vec<usize>> = Vec::new();
+    let mut lines: Vec<ExtractedLine> = Vec::new();
+    let mut fitted: Vec<Line> = Vec::new();
     for (rays, cyclic) in runs(&points, &linked) {
         let pts: Vec<P2> = rays
             .iter()
@@ -88,42 +89,30 @@ pub fn extract_lines(scan: &LidarScan, ex: &Extractor) -> Vec<ExtractedLine> {
         let (rays, pts, pieces) = if cyclic {
             split_ring(rays, pts, ex)
         } else {
-            let pieces = split_and_merge(&pts, ex);
+            let pieces = split_and_merge(&Run::new(&pts), ex);
             (rays, pts, pieces)
         };
+        let run = Run::new(&pts);
         for (lo, hi) in pieces {
-            if hi + 1 - lo >= ex.min_points && length(&pts[lo..=hi]) >= ex.min_length_m {
-                found.push(rays[lo..=hi].to_vec());
+            if hi + 1 - lo < ex.min_points || length(&pts[lo..=hi]) < ex.min_length_m {
+                continue;
             }
+            // Two or more distinct points always have a line; coincident ones give none rather
+            // than a wrong one.
+            let Some(line) = run.line(lo, hi) else {
+                continue;
+            };
+            let (a, b) = (line.project(&pts[lo]), line.project(&pts[hi]));
+            lines.push(ExtractedLine {
+                first_ray: rays[lo],
+                last_ray: rays[hi],
+                points: hi + 1 - lo,
+                a_in_robot: [a.x, a.y],
+                b_in_robot: [b.x, b.y],
+            });
+            fitted.push(line);
         }
     }
-    let fits: Vec<(Line, P2, P2)> = found
-        .iter()
-        .filter_map(|rays| {
-            let pts = rays.iter().filter_map(|&i| points[i].map(|p| p.0));
-            let line = Line::through(pts)?;
-            let first = points[rays[0]]?.0;
-            let last = points[*rays.last()?]?.0;
-            Some((line, line.project(&first), line.project(&last)))
-        })
-        .collect();
-    if fits.len() != found.len() {
-        // Unreachable for pieces of two or more distinct points; a degenerate piece (coincident
-        // points) gives no line rather than a wrong one.
-        return Vec::new();
-    }
-    let lines: Vec<ExtractedLine> = found
-        .iter()
-        .zip(&fits)
-        .map(|(rays, (_, a, b))| ExtractedLine {
-            first_ray: rays[0],
-            last_ray: rays[rays.len() - 1],
-            points: rays.len(),
-            a_in_robot: [a.x, a.y],
-            b_in_robot: [b.x, b.y],
-        })
-        .collect();
-    let fitted: Vec<Line> = fits.iter().map(|f| f.0).collect();
     extend_ends(scan, &linked, lines, &fitted, ex.split_m)
 }
 
@@ -161,7 +150,7 @@ fn split_ring(rays: Vec<usize>, pts: Vec<P2>, ex: &Extractor) -> (Vec<usize>, Ve
             .norm()
             .total_cmp(&(pts[j] - pts[0]).norm())
     });
-    let pieces = split_and_merge_cut(&pts, ex, far);
+    let pieces = split_and_merge_cut(&Run::new(&pts), ex, far);
     if pieces.len() < 2 {
         return (rays, pts, pieces);
     }
@@ -173,12 +162,13 @@ fn split_ring(rays: Vec<usize>, pts: Vec<P2>, ex: &Extractor) -> (Vec<usize>, Ve
         .collect();
     // The start cuts the run at an arbitrary point, not at a bend: one line holding both pieces
     // is enough to call them one wall.
-    let (rays, pts, pieces) = if fits_within(across.iter().copied(), ex.split_m) {
+    let whole = Run::new(&across).fits_within(0, across.len() - 1, ex.split_m);
+    let (rays, pts, pieces) = if whole {
         // Start again at the first bend, and cut first at the next one.
         let start = first_hi + 1;
         let next = (pieces.len() >= 3).then(|| pieces[1].1 + 1 - start);
         let (rays, pts) = (rotate(&rays, start), rotate(&pts, start));
-        let pieces = split_and_merge_cut(&pts, ex, next.or(Some(len / 2)));
+        let pieces = split_and_merge_cut(&Run::new(&pts), ex, next.or(Some(len / 2)));
         (rays, pts, pieces)
     } else {
         (rays, pts, pieces)
@@ -194,8 +184,9 @@ fn split_ring(rays: Vec<usize>, pts: Vec<P2>, ex: &Extractor) -> (Vec<usize>, Ve
         .map(|&(lo, hi)| (lo - shift, hi - shift))
         .collect();
     moved.push((len - shift, len - 1));
-    refine(&pts, &mut moved, ex.split_m);
-    let pieces = merge(&pts, moved, ex);
+    let run = Run::new(&pts);
+    refine(&run, &mut moved, ex.split_m);
+    let pieces = merge(&run, moved, ex);
     (rays, pts, pieces)
 }
 

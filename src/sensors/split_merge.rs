@@ -9,148 +9,227 @@ use crate::geom::P2;
 /// A run's pieces as inclusive index ranges into the run's points, in order.
 pub(super) type Pieces = Vec<(usize, usize)>;
 
-/// The pieces of one run of points (step 2 and 3 of the module's method).
-pub(super) fn split_and_merge(pts: &[P2], ex: &Extractor) -> Pieces {
-    split_and_merge_cut(pts, ex, None)
+/// A run's points with prefix sums of their moments, so that the least-squares line of any
+/// stretch of them, and its squared residuals, cost a few operations instead of a pass over the
+/// points: split-and-merge asks for many.
+pub(super) struct Run<'a> {
+    /// The points, robot frame.
+    pub(super) pts: &'a [P2],
+    /// Sums of x, y, xx, xy, yy of the points before each index (relative to the first point,
+    /// which keeps the sums small and their differences exact enough).
+    sums: Vec<[f64; 5]>,
+}
+
+impl<'a> Run<'a> {
+    /// The run of `pts`.
+    pub(super) fn new(pts: &'a [P2]) -> Self {
+        let o = pts.first().copied().unwrap_or_else(P2::origin);
+        let mut sums = Vec::with_capacity(pts.len() + 1);
+        let mut acc = [0.0; 5];
+        sums.push(acc);
+        for p in pts {
+            let (x, y) = (p.x - o.x, p.y - o.y);
+            acc = [
+                acc[0] + x,
+                acc[1] + y,
+                acc[2] + x * x,
+                acc[3] + x * y,
+                acc[4] + y * y,
+            ];
+            sums.push(acc);
+        }
+        Self { pts, sums }
+    }
+
+    /// The mean and the scatter (xx, xy, yy) of points `lo..=hi`, relative to the first point.
+    fn scatter(&self, lo: usize, hi: usize) -> (f64, [f64; 2], [f64; 3]) {
+        let (a, b) = (self.sums[lo], self.sums[hi + 1]);
+        let n = (hi + 1 - lo) as f64;
+        let m = [(b[0] - a[0]) / n, (b[1] - a[1]) / n];
+        let xx = (b[2] - a[2]) - n * m[0] * m[0];
+        let xy = (b[3] - a[3]) - n * m[0] * m[1];
+        let yy = (b[4] - a[4]) - n * m[1] * m[1];
+        (n, m, [xx, xy, yy])
+    }
+
+    /// The total-least-squares line of points `lo..=hi` (as [`Line::through`]), if they are two
+    /// or more distinct points.
+    pub(super) fn line(&self, lo: usize, hi: usize) -> Option<Line> {
+        if hi <= lo || hi >= self.pts.len() {
+            return None;
+        }
+        let (_, m, [xx, xy, yy]) = self.scatter(lo, hi);
+        if xx + yy < 1e-24 {
+            return None;
+        }
+        // The major axis of the scatter, as its eigenvector: no trigonometry, which would cost
+        // more than the rest of the fit. Of the two equivalent forms, the one away from zero.
+        let half = 0.5 * (xx - yy);
+        let big = 0.5 * (xx + yy) + (half * half + xy * xy).sqrt();
+        let v = if xx >= yy {
+            crate::geom::V2::new(big - yy, xy)
+        } else {
+            crate::geom::V2::new(xy, big - xx)
+        };
+        let o = self.pts[0];
+        Some(Line {
+            point: P2::new(o.x + m[0], o.y + m[1]),
+            dir: v.try_normalize(1e-300)?,
+        })
+    }
+
+    /// The sum of squared distances of points `lo..=hi` from their least-squares line: the
+    /// smaller eigenvalue of their scatter matrix (0 for fewer than three points).
+    fn squared_residuals(&self, lo: usize, hi: usize) -> f64 {
+        if hi < lo + 2 || hi >= self.pts.len() {
+            return 0.0;
+        }
+        let (_, _, [xx, xy, yy]) = self.scatter(lo, hi);
+        let half = 0.5 * (xx - yy);
+        (0.5 * (xx + yy) - (half * half + xy * xy).sqrt()).max(0.0)
+    }
+
+    /// Whether the least-squares line of points `lo..=hi` holds every one within `tol_m`.
+    pub(super) fn fits_within(&self, lo: usize, hi: usize, tol_m: f64) -> bool {
+        match self.line(lo, hi) {
+            Some(line) => self.pts[lo..=hi].iter().all(|p| line.distance(p) <= tol_m),
+            None => true,
+        }
+    }
+}
+
+/// The pieces of one run of points (steps 2 and 3 of [`super::extract`]'s method).
+pub(super) fn split_and_merge(run: &Run, ex: &Extractor) -> Pieces {
+    split_and_merge_cut(run, ex, None)
 }
 
 /// [`split_and_merge`], with the first split at `cut` (the first index of the right part) if
 /// given: a run that goes all the way round has its ends next to each other, and their chord says
 /// nothing about where it bends.
-pub(super) fn split_and_merge_cut(pts: &[P2], ex: &Extractor, cut: Option<usize>) -> Pieces {
-    if pts.is_empty() {
+pub(super) fn split_and_merge_cut(run: &Run, ex: &Extractor, cut: Option<usize>) -> Pieces {
+    if run.pts.is_empty() {
         return Vec::new();
     }
     let mut pieces = Vec::new();
     // Depth first, left before right, so the pieces come out in order; a stack, not recursion,
     // so a long run cannot overflow it.
-    let last = pts.len() - 1;
+    let last = run.pts.len() - 1;
     let mut stack = match cut.filter(|&c| c > 0 && c <= last) {
         Some(c) => vec![(c, last), (0, c - 1)],
         None => vec![(0, last)],
     };
     while let Some((lo, hi)) = stack.pop() {
-        match split_point(&pts[lo..=hi], ex) {
+        match split_point(run, lo, hi, ex) {
             Some(k) => {
-                let k = lo + k;
                 stack.push((k + 1, hi));
                 stack.push((lo, k));
             }
             None => pieces.push((lo, hi)),
         }
     }
-    let mut pieces = merge(pts, pieces, ex);
-    refine(pts, &mut pieces, ex.split_m);
+    let mut pieces = merge(run, pieces, ex);
+    refine(run, &mut pieces, ex.split_m);
     // A piece that lost its boundary points to a neighbour may now be one line with the other.
-    merge(pts, pieces, ex)
+    merge(run, pieces, ex)
 }
 
-/// Where to split `pts` (the last index of the left part), or `None` when no point lies farther
-/// than the split distance from the chord between the ends (iterative end-point fit), or when one
-/// line holds them all within it and the split is not significant (see [`collinear`]).
-fn split_point(pts: &[P2], ex: &Extractor) -> Option<usize> {
-    let k = bend_point(pts, ex.split_m)?;
-    if fits_within(pts.iter().copied(), ex.split_m)
-        && significance(pts, (0, k), (k + 1, pts.len() - 1), ex) <= 4.0 * ex.merge_chi2
+/// Where to split points `lo..=hi` (the last index of the left part), or `None` when no point
+/// lies farther than the split distance from the chord between the ends (iterative end-point
+/// fit), or when one line holds them all within it and the split is not significant (see
+/// [`collinear`]).
+fn split_point(run: &Run, lo: usize, hi: usize, ex: &Extractor) -> Option<usize> {
+    let pts = run.pts;
+    if hi < lo + 2 {
+        return None;
+    }
+    // The point farthest from the chord is where the run bends most (with both ends at one
+    // point, the point farthest from them).
+    let (o, d) = (pts[lo], pts[hi] - pts[lo]);
+    let len = d.norm();
+    let far = |i: &usize| {
+        let v = pts[*i] - o;
+        if len > 1e-12 {
+            crate::geom::cross(&d, &v).abs() / len
+        } else {
+            v.norm()
+        }
+    };
+    let k = (lo + 1..hi).max_by(|i, j| far(i).total_cmp(&far(j)))?;
+    if far(&k) <= ex.split_m {
+        return None;
+    }
+    if run.fits_within(lo, hi, ex.split_m)
+        && significance(run, (lo, k), (k + 1, hi), ex) <= 4.0 * ex.merge_chi2
     {
         // A noisy end tilts the chord enough to split a straight wall now and then; the pieces of
         // such a split would be too short to merge again reliably.
         return None;
     }
-    Some(k)
-}
-
-/// The point at which the chord says `pts` bend (the last index of the left part), if any point
-/// lies farther than `split_m` from it.
-fn bend_point(pts: &[P2], split_m: f64) -> Option<usize> {
-    let last = pts.len().checked_sub(1)?;
-    if pts.len() < 3 {
-        return None;
-    }
-    // The point farthest from the chord is where the run bends most.
-    let chord = Line::through([pts[0], pts[last]].into_iter())?;
-    let far = |i: &usize| chord.distance(&pts[*i]);
-    let k = (1..last).max_by(|i, j| far(i).total_cmp(&far(j)))?;
-    if far(&k) <= split_m {
-        return None;
-    }
     // The bend point belongs to the side whose line it is nearer (a corner's nearest point lies
     // on one of the two walls). Next to an end, the end itself may be the point off the line (the
     // first point of the next wall): then it is peeled off alone.
-    let fits = |p: &P2, part: &[P2]| {
-        Line::through(part.iter().copied()).is_some_and(|l| l.distance(p) <= split_m)
+    let near = |p: usize, part: (usize, usize)| {
+        run.line(part.0, part.1)
+            .map_or(f64::INFINITY, |l| l.distance(&pts[p]))
     };
-    if k < 2 {
-        return Some(if fits(&pts[1], &pts[2..]) { 0 } else { 1 });
+    if k < lo + 2 {
+        let peel = near(lo + 1, (lo + 2, hi)) <= ex.split_m;
+        return Some(if peel { lo } else { lo + 1 });
     }
-    if last - k < 2 {
-        let fits_left = fits(&pts[last - 1], &pts[..last - 1]);
-        return Some(if fits_left { last - 1 } else { last - 2 });
+    if hi - k < 2 {
+        let peel = near(hi - 1, (lo, hi - 2)) <= ex.split_m;
+        return Some(if peel { hi - 1 } else { hi - 2 });
     }
-    let left = Line::through(pts[..k].iter().copied());
-    let right = Line::through(pts[k + 1..].iter().copied());
-    let (dl, dr) = (
-        left.map_or(f64::INFINITY, |l| l.distance(&pts[k])),
-        right.map_or(f64::INFINITY, |r| r.distance(&pts[k])),
-    );
-    Some(if dl <= dr { k } else { k - 1 })
+    Some(if near(k, (lo, k - 1)) <= near(k, (k + 1, hi)) {
+        k
+    } else {
+        k - 1
+    })
 }
 
 /// Merges neighbouring pieces that are one wall (see [`collinear`]).
-pub(super) fn merge(pts: &[P2], pieces: Pieces, ex: &Extractor) -> Pieces {
+pub(super) fn merge(run: &Run, pieces: Pieces, ex: &Extractor) -> Pieces {
     let mut out: Pieces = Vec::with_capacity(pieces.len());
     for (lo, hi) in pieces {
         match out.last_mut() {
-            Some(prev) if collinear(pts, *prev, (lo, hi), ex) => prev.1 = hi,
+            Some(prev) if collinear(run, *prev, (lo, hi), ex) => prev.1 = hi,
             _ => out.push((lo, hi)),
         }
     }
     out
 }
 
-/// Whether the neighbouring pieces `a` and `b` of `pts` are one wall: one line holds all their
+/// Whether the neighbouring pieces `a` and `b` of a run are one wall: one line holds all their
 /// points within the split distance, and it fits them nearly as well as their own two lines do.
 /// The second is a likelihood-ratio test: for one wall cut in two, the squared residuals grow by
 /// a chi-square of two degrees of freedom times the range variance, so that the two short arms of
 /// a corner, which one line may hold within the split distance, stay apart while a noisy wall cut
 /// by a tilted chord is joined again.
-fn collinear(pts: &[P2], a: (usize, usize), b: (usize, usize), ex: &Extractor) -> bool {
-    let both = &pts[a.0..=b.1];
-    if !fits_within(both.iter().copied(), ex.split_m) {
-        return false;
-    }
-    significance(pts, a, b, ex) <= ex.merge_chi2
+fn collinear(run: &Run, a: (usize, usize), b: (usize, usize), ex: &Extractor) -> bool {
+    significance(run, a, b, ex) <= ex.merge_chi2 && run.fits_within(a.0, b.1, ex.split_m)
 }
 
 /// How much better two lines fit the neighbouring pieces `a` and `b` than one line does: the
 /// growth of the squared residuals in range variances.
-fn significance(pts: &[P2], a: (usize, usize), b: (usize, usize), ex: &Extractor) -> f64 {
-    let extra = squared_residuals(&pts[a.0..=b.1])
-        - squared_residuals(&pts[a.0..=a.1])
-        - squared_residuals(&pts[b.0..=b.1]);
+fn significance(run: &Run, a: (usize, usize), b: (usize, usize), ex: &Extractor) -> f64 {
+    let extra = run.squared_residuals(a.0, b.1)
+        - run.squared_residuals(a.0, a.1)
+        - run.squared_residuals(b.0, b.1);
     extra / (ex.sigma_m * ex.sigma_m).max(1e-18)
-}
-
-/// The sum of squared distances of `pts` from their least-squares line (0 without a line).
-fn squared_residuals(pts: &[P2]) -> f64 {
-    Line::through(pts.iter().copied())
-        .map_or(0.0, |l| pts.iter().map(|p| l.distance(p).powi(2)).sum())
 }
 
 /// Moves the points at the boundary of neighbouring pieces to the piece whose line they are
 /// nearer: the split point is chosen on a chord, and near a corner a point of one wall can end up
 /// on the other wall's piece, within its tolerance, cutting the corner off.
-pub(super) fn refine(pts: &[P2], pieces: &mut Pieces, split_m: f64) {
-    absorb(pts, pieces, split_m);
+pub(super) fn refine(run: &Run, pieces: &mut Pieces, split_m: f64) {
+    let pts = run.pts;
+    absorb(run, pieces, split_m);
     for k in 1..pieces.len() {
         let (a, b) = (pieces[k - 1], pieces[k]);
         if a.1 + 1 != b.0 {
             continue;
         }
-        let (Some(la), Some(lb)) = (
-            Line::through(pts[a.0..=a.1].iter().copied()),
-            Line::through(pts[b.0..=b.1].iter().copied()),
-        ) else {
+        let (Some(la), Some(lb)) = (run.line(a.0, a.1), run.line(b.0, b.1)) else {
             continue;
         };
         let mut cut = a.1;
@@ -169,12 +248,9 @@ pub(super) fn refine(pts: &[P2], pieces: &mut Pieces, split_m: f64) {
 /// Gives the points of pieces too short to have a direction of their own (one or two points, as
 /// the two points either side of a corner at coarse rays) to the neighbouring line they lie on,
 /// within `split_m`; a piece left empty is removed.
-fn absorb(pts: &[P2], pieces: &mut Pieces, split_m: f64) {
-    let line = |p: (usize, usize)| {
-        (p.1 > p.0 + 1)
-            .then(|| Line::through(pts[p.0..=p.1].iter().copied()))
-            .flatten()
-    };
+fn absorb(run: &Run, pieces: &mut Pieces, split_m: f64) {
+    let pts = run.pts;
+    let line = |p: (usize, usize)| (p.1 > p.0 + 1).then(|| run.line(p.0, p.1)).flatten();
     let mut k = 0;
     while k < pieces.len() {
         let (lo, hi) = pieces[k];
@@ -217,14 +293,6 @@ fn absorb(pts: &[P2], pieces: &mut Pieces, split_m: f64) {
             pieces[k] = (lo + front, hi - back);
             k += 1;
         }
-    }
-}
-
-/// Whether the least-squares line of `pts` holds every one of them within `tol_m`.
-pub(super) fn fits_within<I: Iterator<Item = P2> + Clone>(pts: I, tol_m: f64) -> bool {
-    match Line::through(pts.clone()) {
-        Some(line) => pts.into_iter().all(|p| line.distance(&p) <= tol_m),
-        None => true,
     }
 }
 
