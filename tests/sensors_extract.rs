@@ -357,3 +357,35 @@ fn world_render_and_sim_draw_the_extracted_lines_over_the_walls() {
     let svg = std::fs::read_to_string(dir.path().join("s.svg")).unwrap();
     assert!(svg.contains(qnav::plot::sensor_overlay::EXTRACTED_COLOR));
 }
+
+#[test]
+fn garbage_ranges_give_lines_or_none_but_never_a_panic() {
+    use rand::Rng;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+    let odd = [f64::NAN, f64::INFINITY, -1.0, 0.0, RANGE_M, 1e-300];
+    for case in 0..300 {
+        let n = [3, 4, 7, 72, 360][case % 5];
+        let mut s = scan(&ROOM, n, clean);
+        for h in &mut s.hits {
+            match rng.random_range(0..4) {
+                0 => *h = None,
+                1 => {
+                    if let Some(h) = h.as_mut() {
+                        h.distance_m = odd[rng.random_range(0..odd.len())];
+                    }
+                }
+                2 => {
+                    if let Some(h) = h.as_mut() {
+                        h.distance_m = rng.random_range(0.0..RANGE_M);
+                    }
+                }
+                _ => {}
+            }
+        }
+        for l in lines(&s) {
+            let g = l.segment();
+            assert!(g.a.x.is_finite() && g.b.y.is_finite(), "case {case}: {l:?}");
+            assert!(l.points >= 2 && l.points <= n, "case {case}: {l:?}");
+        }
+    }
+}

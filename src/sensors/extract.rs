@@ -10,8 +10,10 @@
 //!    0/360 degrees, and a run that goes all the way round (a closed room) is started again at one
 //!    of its corners so that the wall across the seam stays whole.
 //! 2. Each run is split at the point farthest from the chord between its ends, recursively, while
-//!    some point lies farther than the split distance from the run's fitted line. The split point
-//!    goes to the side whose line it is nearer.
+//!    that point lies farther than the split distance from the chord, unless the run's fitted line
+//!    holds every point within the split distance and two lines would not fit significantly
+//!    better (a noisy end tilts the chord of a straight wall). The split point goes to the side
+//!    whose line it is nearer.
 //! 3. Neighbouring pieces are merged while the line fitted to both still holds every point within
 //!    the split distance and fits them nearly as well as their own two lines (this rejoins walls
 //!    that noise split). Points at the boundary of two pieces then go to the line they are nearer.
@@ -24,6 +26,9 @@
 use super::LidarScan;
 use super::line_extraction::Extractor;
 use super::lines::Line;
+use super::split_merge::{
+    Pieces, Run, length, merge, refine, split_and_merge, split_and_merge_cut,
+};
 use crate::geom::{P2, Segment2, V2};
 use serde::Serialize;
 
@@ -51,10 +56,6 @@ impl ExtractedLine {
         )
     }
 }
-
-use super::split_merge::{
-    Pieces, Run, length, merge, refine, split_and_merge, split_and_merge_cut,
-};
 
 /// Extracts the wall lines of `scan` with the settings `ex`.
 pub fn extract_lines(scan: &LidarScan, ex: &Extractor) -> Vec<ExtractedLine> {
