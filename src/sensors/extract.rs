@@ -1,0 +1,269 @@
+//! Wall lines extracted from a scan's points alone, as a robot without a map must: no wall
+//! identity, only ranges. Split-and-merge (iterative end-point fit), which Nguyen et al. (IROS
+//! 2005; Autonomous Robots 23, 2007) found the best of six line extractors for indoor 2D scans in
+//! speed and correctness, with a total-least-squares fit per line, as ROS's
+//! `laser_line_extraction` does:
+//!
+//! 1. Rays with no return or a reading at the range limit are not points; neighbouring points
+//!    farther apart than the gap limit ([`Extractor::gap_limit_m`]) are not neighbours. What is
+//!    left falls into runs of neighbouring points, cyclically: a run may cross the scan's seam at
+//!    0/360 degrees, and a run that goes all the way round (a closed room) is started again at one
+//!    of its corners so that the wall across the seam stays whole.
+//! 2. Each run is split at the point farthest from the chord between its ends, recursively, while
+//!    that point lies farther than the split distance from the chord, unless the run's fitted line
+//!    holds every point within the split distance and two lines would not fit significantly
+//!    better (a noisy end tilts the chord of a straight wall). The split point goes to the side
+//!    whose line it is nearer.
+//! 3. Neighbouring pieces are merged while the line fitted to both still holds every point within
+//!    the split distance and fits them nearly as well as their own two lines (this rejoins walls
+//!    that noise split). Points at the boundary of two pieces then go to the line they are nearer.
+//! 4. Pieces of fewer than the minimum points are dropped. Each kept piece's line is fitted by
+//!    least squares and its ends are its first and last points projected onto the line.
+//! 5. As for `lidar` segments ([`super::estimate_ends`]), the ends then move into the gap to the
+//!    next ray, where the wall most likely ends: to the corner where a neighbouring line meets
+//!    this one, or else to the middle of the gap.
+
+use super::LidarScan;
+use super::line_extraction::Extractor;
+use super::lines::Line;
+use super::split_merge::{
+    Pieces, Run, length, merge, refine, split_and_merge, split_and_merge_cut,
+};
+use crate::geom::{P2, Segment2, V2};
+use serde::Serialize;
+
+/// A wall line found in a scan's points.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ExtractedLine {
+    /// The ray of its first point (counter-clockwise order).
+    pub first_ray: usize,
+    /// The ray of its last point.
+    pub last_ray: usize,
+    /// Number of points it was fitted to.
+    pub points: usize,
+    /// First end (at the first ray's side), robot frame, metres.
+    pub a_in_robot: [f64; 2],
+    /// Second end (at the last ray's side), robot frame, metres.
+    pub b_in_robot: [f64; 2],
+}
+
+impl ExtractedLine {
+    /// The ends as a segment.
+    pub fn segment(&self) -> Segment2 {
+        Segment2::new(
+            P2::new(self.a_in_robot[0], self.a_in_robot[1]),
+            P2::new(self.b_in_robot[0], self.b_in_robot[1]),
+        )
+    }
+}
+
+/// Extracts the wall lines of `scan` with the settings `ex`.
+pub fn extract_lines(scan: &LidarScan, ex: &Extractor) -> Vec<ExtractedLine> {
+    let n = scan.hits.len();
+    if n < 3 {
+        return Vec::new();
+    }
+    let points: Vec<Option<(P2, f64)>> = (0..n)
+        .map(|i| {
+            let h = scan.hits[i]?;
+            // A reading at the limit is the scanner's "no return" (noise is clamped there), not a
+            // wall: it would bend the line towards the range circle.
+            let usable = h.distance_m.is_finite()
+                && h.distance_m > 0.0
+                && h.distance_m < ex.range_m * (1.0 - 1e-9);
+            usable.then(|| scan.point_in_robot(i).map(|p| (p, h.distance_m)))?
+        })
+        .collect();
+    let linked: Vec<bool> = (0..n)
+        .map(|i| match (points[i], points[(i + 1) % n]) {
+            (Some((p, r1)), Some((q, r2))) => (p - q).norm() <= ex.gap_limit_m(r1, r2),
+            _ => false,
+        })
+        .collect();
+    let mut lines: Vec<ExtractedLine> = Vec::new();
+    let mut fitted: Vec<Line> = Vec::new();
+    for (rays, cyclic) in runs(&points, &linked) {
+        let pts: Vec<P2> = rays
+            .iter()
+            .filter_map(|&i| points[i].map(|p| p.0))
+            .collect();
+        let (rays, pts, pieces) = if cyclic {
+            split_ring(rays, pts, ex)
+        } else {
+            let pieces = split_and_merge(&Run::new(&pts), ex);
+            (rays, pts, pieces)
+        };
+        let run = Run::new(&pts);
+        for (lo, hi) in pieces {
+            if hi + 1 - lo < ex.min_points || length(&pts[lo..=hi]) < ex.min_length_m {
+                continue;
+            }
+            // Two or more distinct points always have a line; coincident ones give none rather
+            // than a wrong one.
+            let Some(line) = run.line(lo, hi) else {
+                continue;
+            };
+            let (a, b) = (line.project(&pts[lo]), line.project(&pts[hi]));
+            lines.push(ExtractedLine {
+                first_ray: rays[lo],
+                last_ray: rays[hi],
+                points: hi + 1 - lo,
+                a_in_robot: [a.x, a.y],
+                b_in_robot: [b.x, b.y],
+            });
+            fitted.push(line);
+        }
+    }
+    extend_ends(scan, &linked, lines, &fitted, ex.split_m)
+}
+
+/// The runs of neighbouring points, each as its rays in counter-clockwise order, and whether it
+/// closes on itself (every point linked to the next, all the way round).
+fn runs(points: &[Option<(P2, f64)>], linked: &[bool]) -> Vec<(Vec<usize>, bool)> {
+    let n = points.len();
+    let Some(brk) = linked.iter().position(|l| !l) else {
+        return vec![((0..n).collect(), true)];
+    };
+    // Starting just after a break, no run is cut by the scan's seam.
+    let mut out: Vec<(Vec<usize>, bool)> = Vec::new();
+    let mut current: Vec<usize> = Vec::new();
+    for k in 1..=n {
+        let i = (brk + k) % n;
+        if points[i].is_some() {
+            current.push(i);
+        }
+        if !linked[i] && !current.is_empty() {
+            out.push((std::mem::take(&mut current), false));
+        }
+    }
+    out
+}
+
+/// Split-and-merge of a run that goes all the way round. Split first from an arbitrary start; if
+/// the pieces at either side of the start are one line, start again at the end of the first
+/// piece, a real split point, so that no line is cut at the start. Then the boundary at the start,
+/// which the refinement of split points has not seen, is refined too.
+fn split_ring(rays: Vec<usize>, pts: Vec<P2>, ex: &Extractor) -> (Vec<usize>, Vec<P2>, Pieces) {
+    let len = pts.len();
+    // First cut opposite the start, where the ring is farthest from it.
+    let far = (0..len).max_by(|&i, &j| {
+        (pts[i] - pts[0])
+            .norm()
+            .total_cmp(&(pts[j] - pts[0]).norm())
+    });
+    let pieces = split_and_merge_cut(&Run::new(&pts), ex, far);
+    if pieces.len() < 2 {
+        return (rays, pts, pieces);
+    }
+    let (first_hi, last_lo) = (pieces[0].1, pieces[pieces.len() - 1].0);
+    let across: Vec<P2> = pts[last_lo..]
+        .iter()
+        .chain(&pts[..=first_hi])
+        .copied()
+        .collect();
+    // The start cuts the run at an arbitrary point, not at a bend: one line holding both pieces
+    // is enough to call them one wall.
+    let whole = Run::new(&across).fits_within(0, across.len() - 1, ex.split_m);
+    let (rays, pts, pieces) = if whole {
+        // Start again at the first bend, and cut first at the next one.
+        let start = first_hi + 1;
+        let next = (pieces.len() >= 3).then(|| pieces[1].1 + 1 - start);
+        let (rays, pts) = (rotate(&rays, start), rotate(&pts, start));
+        let pieces = split_and_merge_cut(&Run::new(&pts), ex, next.or(Some(len / 2)));
+        (rays, pts, pieces)
+    } else {
+        (rays, pts, pieces)
+    };
+    if pieces.len() < 2 {
+        return (rays, pts, pieces);
+    }
+    // Move the first piece to the end, so that its boundary with the last is inside the run.
+    let shift = pieces[0].1 + 1;
+    let (rays, pts) = (rotate(&rays, shift), rotate(&pts, shift));
+    let mut moved: Pieces = pieces[1..]
+        .iter()
+        .map(|&(lo, hi)| (lo - shift, hi - shift))
+        .collect();
+    moved.push((len - shift, len - 1));
+    let run = Run::new(&pts);
+    refine(&run, &mut moved, ex.split_m);
+    let pieces = merge(&run, moved, ex);
+    (rays, pts, pieces)
+}
+
+/// `v` started at index `start`, cyclically.
+fn rotate<T: Copy>(v: &[T], start: usize) -> Vec<T> {
+    let len = v.len().max(1);
+    (0..v.len()).map(|k| v[(start + k) % len]).collect()
+}
+
+/// Moves each line's ends into the gap beyond its outermost rays (step 5 of the module's method).
+fn extend_ends(
+    scan: &LidarScan,
+    linked: &[bool],
+    mut lines: Vec<ExtractedLine>,
+    fitted: &[Line],
+    split_m: f64,
+) -> Vec<ExtractedLine> {
+    let n = scan.hits.len();
+    let origin = P2::new(scan.origin_in_robot[0], scan.origin_in_robot[1]);
+    let mut owner = vec![usize::MAX; n];
+    for (k, l) in lines.iter().enumerate() {
+        for r in 0..l.points.min(n) {
+            owner[(l.first_ray + r) % n] = k;
+        }
+    }
+    let dir = |i: usize| {
+        let i = i % n;
+        scan.dirs_in_robot.get(i).copied().unwrap_or_else(|| {
+            let a = scan.angles_rad[i];
+            V2::new(a.cos(), a.sin())
+        })
+    };
+    for (k, l) in lines.iter_mut().enumerate() {
+        let line = fitted[k];
+        for after in [true, false] {
+            let (edge, beyond) = if after {
+                (l.last_ray, (l.last_ray + 1) % n)
+            } else {
+                (l.first_ray, (l.first_ray + n - 1) % n)
+            };
+            let (from, to) = if after {
+                (dir(edge), dir(beyond))
+            } else {
+                (dir(beyond), dir(edge))
+            };
+            // Two lines whose points are neighbours meet in a corner seen from inside, between
+            // the two points. Noise can put the points nearest the corner on the wrong line, so
+            // the corner may lie a few point spacings (plus the line tolerance) beyond them.
+            let touching = if after { linked[edge] } else { linked[beyond] };
+            let corner = match (
+                owner[beyond],
+                scan.point_in_robot(edge),
+                scan.point_in_robot(beyond),
+            ) {
+                (m, Some(p), Some(q)) if m != usize::MAX && m != k && touching => {
+                    let reach = 3.0 * (p - q).norm() + split_m;
+                    line.meet(&fitted[m]).filter(|x| {
+                        (x - origin).norm() <= scan.range_m
+                            && (x - p).norm() <= reach
+                            && (x - q).norm() <= reach
+                    })
+                }
+                _ => None,
+            };
+            let estimate = corner.or_else(|| {
+                let (p, t) = line.on_ray(&origin, &(from + to).try_normalize(1e-12)?)?;
+                (t <= scan.range_m).then_some(p)
+            });
+            if let Some(p) = estimate {
+                if after {
+                    l.b_in_robot = [p.x, p.y];
+                } else {
+                    l.a_in_robot = [p.x, p.y];
+                }
+            }
+        }
+    }
+    lines
+}
