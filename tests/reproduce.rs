@@ -13,6 +13,7 @@ fn planner(seeds: u64) -> Planner {
         seeds,
         scale: Scale::paper(),
         backend: BackendKind::Planar,
+        segments: qnav::SegmentSource::Lidar,
     }
 }
 
@@ -230,6 +231,7 @@ fn the_settings_say_what_the_paper_gives() {
         parts: Part::ALL.to_vec(),
         quick: false,
         backend: BackendKind::Planar,
+        segments: qnav::SegmentSource::Lidar,
     };
     let s = c.scale();
     assert_eq!(

@@ -28,6 +28,9 @@ pub struct ReproduceArgs {
     /// Backend of every run.
     #[arg(long, value_enum, default_value_t = BackendKind::Planar)]
     pub backend: BackendKind,
+    /// Where RLPR's segments come from in every run.
+    #[arg(long, value_enum, default_value_t = crate::repr::SegmentSource::default())]
+    pub segments: crate::repr::SegmentSource,
     /// Runs at once (default: one per core).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
@@ -59,6 +62,7 @@ pub fn run(a: ReproduceArgs) -> Result<()> {
         parts,
         quick: a.quick,
         backend: a.backend,
+        segments: a.segments,
     };
     let pb = if a.quiet {
         ProgressBar::hidden()

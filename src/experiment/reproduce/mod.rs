@@ -120,6 +120,9 @@ pub struct ReproduceConfig {
     pub quick: bool,
     /// Backend of every run.
     pub backend: BackendKind,
+    /// Where RLPR's segments come from in every run.
+    #[serde(default)]
+    pub segments: crate::repr::SegmentSource,
 }
 
 impl ReproduceConfig {
@@ -152,6 +155,7 @@ impl ReproduceConfig {
             seeds: self.seeds,
             scale: self.scale(),
             backend: self.backend,
+            segments: self.segments,
         }
         .plan(&self.parts)
     }
@@ -164,6 +168,8 @@ impl ReproduceConfig {
 struct DirSettings {
     quick: bool,
     backend: BackendKind,
+    #[serde(default)]
+    segments: crate::repr::SegmentSource,
     scale: Scale,
 }
 
@@ -173,6 +179,7 @@ fn claim_dir(out: &Path, config: &ReproduceConfig) -> Result<()> {
     let want = DirSettings {
         quick: config.quick,
         backend: config.backend,
+        segments: config.segments,
         scale: config.scale(),
     };
     if path.exists() {

@@ -166,6 +166,8 @@ pub struct Planner {
     pub scale: Scale,
     /// Backend of every run.
     pub backend: BackendKind,
+    /// Where RLPR's segments come from.
+    pub segments: crate::repr::SegmentSource,
 }
 
 impl Planner {
@@ -182,6 +184,7 @@ impl Planner {
         config.test_every = self.scale.test_every.min(episodes);
         config.seed = seed;
         config.backend = self.backend;
+        config.spec.repr.segments = self.segments;
         Ok(Training { key, config })
     }
 

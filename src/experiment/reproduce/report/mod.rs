@@ -71,13 +71,14 @@ pub fn write(r: &Results, plan: &Plan, out: &Path, seconds: f64) -> Result<()> {
     );
     let _ = writeln!(
         s,
-        "`qnav reproduce --out {} --seeds {}{} --backend {}`, qnav {}: {} training runs and {} evaluations; this invocation \
+        "`qnav reproduce --out {} --seeds {}{} --backend {} --segments {}`, qnav {}: {} training runs and {} evaluations; this invocation \
          took {:.1} minutes (cells finished by an earlier one are not counted). Everything is deterministic per seed: \
          the same command gives the same `results.json`.\n",
         out.display(),
         c.seeds,
         if c.quick { " --quick" } else { "" },
         c.backend.name(),
+        c.segments.name(),
         env!("CARGO_PKG_VERSION"),
         plan.trainings.len(),
         plan.evals.len(),

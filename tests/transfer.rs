@@ -1,0 +1,233 @@
+//! `qnav transfer` and `train --randomize`: a study is a grid of cells in a fixed order, runs end
+//! to end from the command line, resumes to the same tables, and trains under drawn dynamics
+//! deterministically.
+
+use crate::common::{self, fails, ok};
+use qnav::experiment::transfer::{Sweep, TransferConfig};
+use qnav::sim::BackendKind;
+use qnav::sim::randomize::{Randomize, draw};
+
+#[test]
+fn sweeps_parse_and_refuse_what_a_profile_cannot_take() {
+    let s = Sweep::parse("wheel_slip_frac=0, 0.1,0.3").unwrap();
+    assert_eq!(
+        (s.field.as_str(), s.values),
+        ("wheel_slip_frac", vec![0.0, 0.1, 0.3])
+    );
+    assert!(Sweep::parse("sensor.range_sigma_m=0,0.05").is_ok());
+    for bad in [
+        "wheel_slip_frac",
+        "wheel_slip_frac=a",
+        "no_such_field=0,1",
+        "wheel_slip_frac=0,2",
+    ] {
+        assert!(Sweep::parse(bad).is_err(), "{bad}");
+    }
+}
+
+#[test]
+fn the_cells_are_a_grid_in_canonical_order() {
+    let c = TransferConfig {
+        policies: vec!["a.qnav".into(), "b.qnav".into()],
+        worlds: vec![],
+        profiles: vec!["paper".into()],
+        sweeps: vec![
+            Sweep::parse("wheel_slip_frac=0,0.1").unwrap(),
+            Sweep::parse("translation_noise_frac=0,0.1,0.2").unwrap(),
+        ],
+        backends: vec![BackendKind::Planar, BackendKind::Full],
+        robots: vec![],
+        noise_seeds: 2,
+        landmarks: true,
+        max_basic_actions: None,
+    };
+    let cells = c.cells();
+    assert_eq!(cells.len(), 2 * 2 * 2 * 3 * 2);
+    assert_eq!(cells, c.cells());
+    let keys: std::collections::BTreeSet<String> = cells.iter().map(|x| x.key(&c)).collect();
+    assert_eq!(keys.len(), cells.len(), "every cell has a key of its own");
+    // The first field varies slowest, the noise seed fastest.
+    assert_eq!(cells[1].values, vec![0.0, 0.0]);
+    assert_eq!(cells[1].noise_seed, 1);
+    assert_eq!(cells[2].values, vec![0.0, 0.1]);
+    assert_eq!(cells[6].values, vec![0.1, 0.0]);
+    let d = c.dynamics(&cells[11]).unwrap();
+    assert_eq!((d.wheel_slip_frac, d.translation_noise_frac), (0.1, 0.2));
+}
+
+#[test]
+fn randomized_dynamics_stay_in_their_ranges_and_follow_the_seed() {
+    let r = vec![
+        Randomize::parse("wheel_slip_frac=0.1..0.3").unwrap(),
+        Randomize::parse("physics.mass_scale=0.5..2").unwrap(),
+    ];
+    assert!(Randomize::parse("wheel_slip_frac=0.3..0.1").is_err());
+    assert!(
+        Randomize::parse("wheel_slip_frac=0..5").is_err(),
+        "beyond the field's range"
+    );
+    let base = qnav::DynamicsProfile::paper();
+    let mut rng = qnav::rng::stream(3, qnav::rng::Stream::Randomize);
+    let mut seen = Vec::new();
+    for _ in 0..200 {
+        let p = draw(&base, &r, &mut rng).unwrap();
+        assert!((0.1..=0.3).contains(&p.wheel_slip_frac));
+        assert!((0.5..=2.0).contains(&p.physics.mass_scale));
+        assert_eq!(
+            p.rotation_noise_frac, base.rotation_noise_frac,
+            "other fields stay"
+        );
+        seen.push(p.wheel_slip_frac);
+    }
+    let mut again = qnav::rng::stream(3, qnav::rng::Stream::Randomize);
+    assert_eq!(
+        draw(&base, &r, &mut again).unwrap().wheel_slip_frac,
+        seen[0]
+    );
+    assert!(
+        seen.iter().any(|x| *x < 0.15) && seen.iter().any(|x| *x > 0.25),
+        "spread over the range"
+    );
+}
+
+fn train(d: &std::path::Path, out: &str, extra: &[&str]) {
+    let mut args = vec![
+        "train",
+        "--quiet",
+        "--world",
+        "tiny.toml",
+        "--repr",
+        "color-rlpr",
+        "--episodes",
+        "60",
+        "--test-every",
+        "30",
+        "--out",
+        out,
+    ];
+    args.extend_from_slice(extra);
+    ok(d, &args);
+}
+
+#[test]
+fn randomized_training_is_deterministic_and_differs_from_fixed_dynamics() {
+    let dir = common::tiny_dir();
+    let d = dir.path();
+    let rand = ["--randomize", "translation_noise_frac=0..0.4"];
+    train(d, "r1", &rand);
+    train(d, "r2", &rand);
+    train(d, "fixed", &[]);
+    assert_eq!(
+        common::policy_values(&d.join("r1")),
+        common::policy_values(&d.join("r2"))
+    );
+    assert_ne!(
+        common::policy_values(&d.join("r1")),
+        common::policy_values(&d.join("fixed"))
+    );
+    let config = std::fs::read_to_string(d.join("r1/config.json")).unwrap();
+    assert!(
+        config.contains("translation_noise_frac") && config.contains("\"hi\": 0.4"),
+        "{config}"
+    );
+    let fixed = std::fs::read_to_string(d.join("fixed/config.json")).unwrap();
+    assert!(
+        !fixed.contains("randomize"),
+        "runs without it keep their files as before"
+    );
+    let err = fails(
+        d,
+        &[
+            "train",
+            "--world",
+            "tiny.toml",
+            "--out",
+            "bad",
+            "--randomize",
+            "wheel_slip_frac=1..0",
+        ],
+        2,
+    );
+    assert!(err.contains("--randomize"), "{err}");
+}
+
+#[test]
+fn a_study_runs_end_to_end_resumes_and_draws_the_matrix() {
+    let dir = common::tiny_dir();
+    let d = dir.path();
+    train(d, "paper", &[]);
+    train(d, "noisy", &["--dynamics", "noisy"]);
+    let args = [
+        "transfer",
+        "--quiet",
+        "--policy",
+        "paper/policy.qnav",
+        "noisy/policy.qnav",
+        "--dynamics",
+        "paper,noisy",
+        "--sweep",
+        "wheel_slip_frac=0,0.2",
+        "--seeds",
+        "2",
+        "--out",
+        "t",
+    ];
+    let out = ok(d, &args);
+    assert!(
+        out.contains("trained noisy") && out.contains("transfer.csv"),
+        "{out}"
+    );
+    let csv = std::fs::read_to_string(d.join("t/transfer.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert!(lines[0].starts_with("policy,repr,training_seed,trained_under,world,backend,robot,profile,wheel_slip_frac,noise_seed,runs,successes"));
+    assert_eq!(lines.len(), 1 + 2 * 2 * 2 * 2, "a row per cell");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("t/summary.json")).unwrap()).unwrap();
+    let groups = summary["groups"].as_array().unwrap();
+    assert_eq!(
+        groups.len(),
+        2 * 2 * 2,
+        "trained under x tested under x slip"
+    );
+    let starts: u64 = lines[1].split(',').nth(10).unwrap().parse().unwrap();
+    for g in groups {
+        let (k, n) = (
+            g["success"]["k"].as_u64().unwrap(),
+            g["success"]["n"].as_u64().unwrap(),
+        );
+        assert!(k <= n && n == 2 * starts, "two noise seeds of every start: {g}");
+    }
+    for f in [
+        "success-vs-wheel_slip_frac.png",
+        "matrix-color-rlpr.svg",
+        "matrix-color-rlpr.png",
+    ] {
+        assert!(d.join("t/figures").join(f).exists(), "{f}");
+    }
+    // Again: every cell is kept, the tables are the same.
+    ok(d, &args);
+    assert_eq!(
+        std::fs::read_to_string(d.join("t/transfer.csv")).unwrap(),
+        csv
+    );
+    // Other settings on the same directory are refused.
+    let mut other = args.to_vec();
+    let seeds = other.len() - 3;
+    other[seeds] = "3";
+    let err = fails(d, &other, 2);
+    assert!(err.contains("--out"), "{err}");
+    let err = fails(
+        d,
+        &[
+            "transfer",
+            "--policy",
+            "paper/policy.qnav",
+            "--sweep",
+            "nosuch=1",
+            "--out",
+            "u",
+        ],
+        2,
+    );
+    assert!(err.contains("nosuch"), "{err}");
+}
