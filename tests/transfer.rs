@@ -40,6 +40,7 @@ fn the_cells_are_a_grid_in_canonical_order() {
         noise_seeds: 2,
         landmarks: true,
         max_basic_actions: None,
+        train: None,
     };
     let cells = c.cells();
     assert_eq!(cells.len(), 2 * 2 * 2 * 3 * 2);
@@ -195,7 +196,10 @@ fn a_study_runs_end_to_end_resumes_and_draws_the_matrix() {
             g["success"]["k"].as_u64().unwrap(),
             g["success"]["n"].as_u64().unwrap(),
         );
-        assert!(k <= n && n == 2 * starts, "two noise seeds of every start: {g}");
+        assert!(
+            k <= n && n == 2 * starts,
+            "two noise seeds of every start: {g}"
+        );
     }
     for f in [
         "success-vs-wheel_slip_frac.png",
@@ -230,4 +234,58 @@ fn a_study_runs_end_to_end_resumes_and_draws_the_matrix() {
         2,
     );
     assert!(err.contains("nosuch"), "{err}");
+}
+
+#[test]
+fn a_matrix_trains_under_each_profile_with_and_without_randomisation() {
+    let dir = common::tiny_dir();
+    let d = dir.path();
+    let args = [
+        "transfer",
+        "--quiet",
+        "--train-profiles",
+        "paper,noisy",
+        "--train-world",
+        "tiny.toml",
+        "--train-repr",
+        "color-rlpr",
+        "--train-seeds",
+        "1",
+        "--train-episodes",
+        "60",
+        "--train-randomize",
+        "wheel_slip_frac=0..0.2",
+        "--test-profiles",
+        "ideal,paper",
+        "--seeds",
+        "1",
+        "--out",
+        "m",
+    ];
+    let out = ok(d, &args);
+    for row in [
+        "trained paper ",
+        "trained paper~randomized ",
+        "trained noisy ",
+        "trained noisy~randomized ",
+    ] {
+        assert!(out.contains(row), "no row {row:?}: {out}");
+    }
+    let config =
+        std::fs::read_to_string(d.join("m/train/noisy~randomized/color-rlpr/seed-0/config.json"))
+            .unwrap();
+    assert!(config.contains("wheel_slip_frac"), "{config}");
+    assert!(d.join("m/figures/matrix-color-rlpr.png").exists());
+    let csv = std::fs::read_to_string(d.join("m/transfer.csv")).unwrap();
+    assert_eq!(
+        csv.lines().count(),
+        1 + 4 * 2,
+        "4 training rows x 2 test profiles"
+    );
+    ok(d, &args);
+    assert_eq!(
+        std::fs::read_to_string(d.join("m/transfer.csv")).unwrap(),
+        csv,
+        "resumed, nothing retrained"
+    );
 }

@@ -1,8 +1,10 @@
 //! `qnav transfer`: learned policies under other dynamics, robots, backends and sensing.
 
 use crate::error::Result;
+use crate::experiment::transfer::train_grid::TrainGrid;
 use crate::experiment::transfer::{Sweep, TransferConfig, transfer};
 use crate::sim::BackendKind;
+use crate::sim::randomize::Randomize;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
@@ -10,18 +12,43 @@ use std::path::PathBuf;
 /// Arguments of `qnav transfer`.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Every combination of --policy, --world, --backend, --robot, --dynamics, the --sweep values and the noise seeds is one cell: a greedy run from every start. Finished cells are kept in DIR/cells, so the same command continues a study. Policies trained under different dynamics give the train-under/test-under matrix (DIR/figures/matrix-REPR.svg).\n\nExample: qnav transfer --policy runs/grlpr/seed-*/policy.qnav --policy runs/rlpr/seed-*/policy.qnav --sweep translation_noise_frac=0,0.1,0.2,0.4 --backend planar,full --seeds 3 --out transfer"
+    after_help = "Every combination of --policy, --world, --backend, --robot, --dynamics, the --sweep values and the noise seeds is one cell: a greedy run from every start. Finished cells are kept in DIR/cells, so the same command continues a study. Policies trained under different dynamics give the train-under/test-under matrix (DIR/figures/matrix-REPR.svg); --train-profiles trains them first (on the first --backend), with --train-randomize also under randomised dynamics.\n\nExample: qnav transfer --train-profiles ideal,paper,noisy --train-randomize wheel_slip_frac=0..0.3 --test-profiles ideal,paper,noisy,slippery --backend planar,full --out matrix\n         qnav transfer --policy runs/grlpr/seed-*/policy.qnav --policy runs/rlpr/seed-*/policy.qnav --sweep translation_noise_frac=0,0.1,0.2,0.4 --backend planar,full --seeds 3 --out transfer"
 )]
 pub struct TransferArgs {
     /// Policy files (repeatable; several training seeds per representation give intervals over
     /// policies).
-    #[arg(long, required = true, num_args = 1..)]
+    #[arg(long, num_args = 1.., required_unless_present = "train_profiles")]
     pub policy: Vec<PathBuf>,
+    /// Train policies under each of these profiles first, for a train-under/test-under matrix
+    /// (DIR/train; their best policies join --policy).
+    #[arg(long, value_delimiter = ',', value_name = "PROFILES")]
+    pub train_profiles: Vec<String>,
+    /// Representations trained for the matrix.
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "color-grlpr")]
+    pub train_repr: Vec<crate::repr::ReprKind>,
+    /// Training seeds per profile and representation.
+    #[arg(long, default_value_t = 3)]
+    pub train_seeds: u64,
+    /// Episodes per training run.
+    #[arg(long, default_value_t = crate::experiment::train::TrainConfig::EPISODES)]
+    pub train_episodes: u64,
+    /// World the matrix's policies are trained in.
+    #[arg(long, default_value = "office")]
+    pub train_world: String,
+    /// Also train each profile with these fields drawn per episode, FIELD=LO..HI (repeatable):
+    /// rows "PROFILE~randomized" of the matrix.
+    #[arg(long, value_name = "FIELD=LO..HI")]
+    pub train_randomize: Vec<String>,
     /// Worlds to test in (default: each policy's own).
     #[arg(long, value_delimiter = ',')]
     pub world: Vec<String>,
     /// Test profiles the swept fields are set on: names from robots/dynamics.toml or .toml files.
-    #[arg(long, value_delimiter = ',', default_value = "paper")]
+    #[arg(
+        long,
+        alias = "test-profiles",
+        value_delimiter = ',',
+        default_value = "paper"
+    )]
     pub dynamics: Vec<String>,
     /// A dynamics field and its values, FIELD=V1,V2,... (repeatable: a grid).
     #[arg(long, value_name = "FIELD=V1,V2")]
@@ -84,6 +111,23 @@ pub fn run(a: TransferArgs) -> Result<()> {
         noise_seeds: a.seeds,
         landmarks: a.landmarks.is_on(),
         max_basic_actions: a.max_actions,
+        train: (!a.train_profiles.is_empty())
+            .then(|| -> Result<TrainGrid> {
+                Ok(TrainGrid {
+                    world: a.train_world.clone(),
+                    reprs: a.train_repr.clone(),
+                    profiles: a.train_profiles.clone(),
+                    randomize: a
+                        .train_randomize
+                        .iter()
+                        .map(|r| Randomize::parse(r))
+                        .collect::<Result<_>>()?,
+                    seeds: a.train_seeds,
+                    episodes: a.train_episodes,
+                    backend: a.backend.first().copied().unwrap_or(BackendKind::Planar),
+                })
+            })
+            .transpose()?,
     };
     let pb = if a.quiet {
         ProgressBar::hidden()

@@ -49,7 +49,11 @@ impl Randomize {
 
     /// Checks that `lo <= hi` and that both are valid settings of the field in `base`.
     pub fn validate(&self, base: &DynamicsProfile) -> Result<()> {
-        if !(self.lo <= self.hi) {
+        if self
+            .lo
+            .partial_cmp(&self.hi)
+            .is_none_or(std::cmp::Ordering::is_gt)
+        {
             return Err(Error::config(
                 "randomize",
                 format!(

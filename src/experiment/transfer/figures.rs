@@ -143,7 +143,7 @@ pub fn draw(out: &Path, c: &TransferConfig, summary: &Summary) -> Result<()> {
             )?;
         }
     }
-    if c.profiles.len() > 1 || trained > 1 || c.backends.len() > 1 {
+    if c.profiles.len() > 1 || trained > 1 || c.backends.len() > 1 || c.train.is_some() {
         for repr in distinct(groups.iter().map(|g| g.setting.repr)) {
             let mine: Vec<&Group> = groups.iter().filter(|g| g.setting.repr == repr).collect();
             let rows = distinct(

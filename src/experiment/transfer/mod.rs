@@ -6,6 +6,7 @@
 
 pub mod figures;
 pub mod table;
+pub mod train_grid;
 
 use super::reproduce::evals::{self, EvalRecord};
 use crate::error::{Error, Result, write_atomic};
@@ -73,6 +74,10 @@ pub struct TransferConfig {
     pub landmarks: bool,
     /// Basic actions per run at most (default: each policy's episode cap).
     pub max_basic_actions: Option<usize>,
+    /// Policies to train first, under each of several profiles (a train-under/test-under
+    /// matrix); their best policies join `policies`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub train: Option<train_grid::TrainGrid>,
 }
 
 /// One evaluation of a study.
@@ -146,7 +151,21 @@ impl TransferConfig {
     /// Checks the settings.
     pub fn validate(&self) -> Result<()> {
         let bad = |f: &str, m: &str| Err(Error::config(f, m));
-        if self.policies.is_empty() {
+        if let Some(g) = &self.train {
+            if g.profiles.is_empty() || g.reprs.is_empty() || g.seeds == 0 || g.episodes == 0 {
+                return bad(
+                    "transfer.train",
+                    "expected training profiles, representations, seeds and episodes",
+                );
+            }
+            for p in &g.profiles {
+                let base = DynamicsProfile::resolve(p)?;
+                for r in &g.randomize {
+                    r.validate(&base)?;
+                }
+            }
+        }
+        if self.policies.is_empty() && self.train.is_none() {
             return bad("transfer.policies", "no policy given");
         }
         if self.profiles.is_empty() || self.backends.is_empty() {
@@ -246,7 +265,15 @@ pub fn training_dynamics(policy: &Path) -> String {
         .map(|d| d.join("config.json"))
         .and_then(|p| std::fs::read_to_string(p).ok())
         .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-        .and_then(|v| v["dynamics"]["name"].as_str().map(str::to_owned))
+        .and_then(|v| {
+            let name = v["dynamics"]["name"].as_str()?.to_owned();
+            let randomized = v["randomize"].as_array().is_some_and(|r| !r.is_empty());
+            Some(if randomized {
+                name + "~randomized"
+            } else {
+                name
+            })
+        })
         .unwrap_or_else(|| "unknown".into())
 }
 
@@ -301,12 +328,19 @@ pub fn transfer(
     progress: Progress<'_>,
 ) -> Result<table::Summary> {
     config.validate()?;
+    claim_dir(out, config)?;
+    // The matrix's training runs first: their policies are cells' policies like the others.
+    let mut config = config.clone();
+    if let Some(grid) = &config.train {
+        let trained = grid.train_all(out, threads)?;
+        config.policies.extend(trained);
+    }
+    let config = &config;
     let policies: Vec<PolicyFile> = config
         .policies
         .iter()
         .map(|p| PolicyFile::load(p))
         .collect::<Result<_>>()?;
-    claim_dir(out, config)?;
     let cells = config.cells();
     let keys: Vec<String> = cells.iter().map(|c| c.key(config)).collect();
     let pending: Vec<usize> = (0..cells.len())
