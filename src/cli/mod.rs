@@ -215,6 +215,20 @@ pub(crate) fn parse_pose(option: &str, s: &str) -> Result<Pose2> {
     }
 }
 
+/// One progress bar for a whole long job, in `template`'s style; hidden with `quiet`.
+pub(crate) fn work_bar(quiet: bool, template: &str) -> indicatif::ProgressBar {
+    if quiet {
+        return indicatif::ProgressBar::hidden();
+    }
+    let pb = indicatif::ProgressBar::new(1);
+    pb.set_style(
+        indicatif::ProgressStyle::with_template(template)
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    pb
+}
+
 /// Writes an output file atomically and says so on stderr.
 pub(crate) fn write_output(path: &std::path::Path, content: &[u8]) -> Result<()> {
     crate::error::write_atomic(path, content)?;

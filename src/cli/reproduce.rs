@@ -4,7 +4,7 @@ use crate::error::{Error, Result};
 use crate::experiment::reproduce::{Part, ReproduceConfig, Work, reproduce};
 use crate::sim::BackendKind;
 use clap::Args;
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::ProgressBar;
 use std::path::PathBuf;
 
 /// Arguments of `qnav reproduce`.
@@ -64,17 +64,9 @@ pub fn run(a: ReproduceArgs) -> Result<()> {
         backend: a.backend,
         segments: a.segments,
     };
-    let pb = if a.quiet {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::new(1)
-    };
-    pb.set_style(
-        ProgressStyle::with_template(
-            "reproduce [{bar:40}] {percent:>3}%  {elapsed_precise} (about {eta} left)  {msg}",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar())
-        .progress_chars("=> "),
+    let pb = super::work_bar(
+        a.quiet,
+        "reproduce [{bar:40}] {percent:>3}%  {elapsed_precise} (about {eta} left)  {msg}",
     );
     super::stop_on_signal();
     let result = reproduce(&config, &a.out, a.threads, &|w| on_work(&pb, w));

@@ -6,7 +6,6 @@ use crate::experiment::transfer::{Sweep, TransferConfig, transfer};
 use crate::sim::BackendKind;
 use crate::sim::randomize::Randomize;
 use clap::Args;
-use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 
 /// Arguments of `qnav transfer`.
@@ -129,17 +128,9 @@ pub fn run(a: TransferArgs) -> Result<()> {
             })
             .transpose()?,
     };
-    let pb = if a.quiet {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::new(1)
-    };
-    pb.set_style(
-        ProgressStyle::with_template(
-            "transfer [{bar:40}] {pos}/{len} cells  {elapsed_precise} (about {eta} left)",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar())
-        .progress_chars("=> "),
+    let pb = super::work_bar(
+        a.quiet,
+        "transfer [{bar:40}] {pos}/{len} cells  {elapsed_precise} (about {eta} left)",
     );
     super::stop_on_signal();
     let result = transfer(&config, &a.out, threads, &|done, total| {
