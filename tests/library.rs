@@ -298,3 +298,36 @@ fn a_damaged_policy_is_refused_by_its_checksum() {
         "{err}"
     );
 }
+
+/// FNV-1a as policy files use it, written out again so that the test does not trust the code.
+fn fnv1a(body: &str) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in body.bytes() {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("fnv1a64:{h:016x}")
+}
+
+#[test]
+fn a_policy_written_before_a_field_was_added_still_passes_its_checksum() {
+    let dir = common::tiny_dir();
+    let d = dir.path();
+    tiny_policy(d);
+    let text = std::fs::read_to_string(d.join("run/policy.qnav")).unwrap();
+    // The file as a qnav without the sensors' `line_extraction` table wrote it: that table gone,
+    // the checksum of what is left, at the end, as `save` puts it.
+    let start = text.find(",\"line_extraction\":{").unwrap();
+    let end = start + text[start..].find('}').unwrap() + 1;
+    let older = format!("{}{}", &text[..start], &text[end..]);
+    let cut = older.rfind(",\"checksum\":").unwrap();
+    let body = format!("{}}}", &older[..cut]);
+    let older = format!("{},\"checksum\":\"{}\"}}", &older[..cut], fnv1a(&body));
+    std::fs::write(d.join("older.qnav"), &older).unwrap();
+    ok(d, &["eval", "--policy", "older.qnav"]);
+    // Damage in such a file is still found.
+    let damaged = older.replacen("\"seed\":", "\"seed\":1", 1);
+    std::fs::write(d.join("older-damaged.qnav"), damaged).unwrap();
+    let err = fails(d, &["eval", "--policy", "older-damaged.qnav"], 1);
+    assert!(err.contains("checksum"), "{err}");
+}

@@ -23,6 +23,9 @@ fn train_seeds(world: &str, repr: &str, out: &Path, extra: &[&str]) {
         "0..3",
         "--out",
         &out_s,
+        // The README's figures were measured with every test repeating the first one's noise.
+        "--test-noise",
+        "repeated",
     ];
     args.extend_from_slice(extra);
     println!("{}", common::ok(Path::new("."), &args));

@@ -113,6 +113,19 @@ fn checksum(body: &str) -> String {
     format!("fnv1a64:{h:016x}")
 }
 
+/// The body `save` computed the checksum of: the text before its `,"checksum":"..."}` ending,
+/// closed again; `None` if the text does not end that way.
+fn written_body(text: &str) -> Option<String> {
+    let text = text.trim_end();
+    let start = text.rfind(&format!(",\"{CHECKSUM}\":\""))?;
+    let tail = &text[start..];
+    // The ending is the checksum field and the closing brace, nothing else.
+    let value = tail
+        .strip_prefix(&format!(",\"{CHECKSUM}\":\""))?
+        .strip_suffix("\"}")?;
+    (!value.contains('"')).then(|| format!("{}}}", &text[..start]))
+}
+
 impl PolicyFile {
     /// Writes the file atomically.
     /// The file ends with a checksum of everything before it, so that a damaged file (a flipped
@@ -161,13 +174,18 @@ impl PolicyFile {
             .map(|c| c.as_str().map(str::to_owned));
         let file: Self =
             serde_json::from_value(head).map_err(|e| Error::invalid(path, "-", e.to_string()))?;
-        // Files from before the checksum have none; a file with one must match it. The body is
-        // written again exactly as `save` wrote it: the same fields in the same order, and every
-        // number reads back to the value it was written from (`float_roundtrip`).
+        // Files from before the checksum have none; a file with one must match it. The checksum
+        // covers the bytes `save` wrote before it, so a file stays valid when a later qnav adds a
+        // field with a default; a file that was only re-formatted is checked against its content
+        // written again as `save` writes it (every number reads back to the value it was written
+        // from: `float_roundtrip`).
         if let Some(stored) = stored {
-            let body = serde_json::to_string(&file)
-                .map_err(|e| Error::invalid(path, "-", e.to_string()))?;
-            if stored.as_deref() != Some(checksum(&body).as_str()) {
+            let written = written_body(&text);
+            let again = || serde_json::to_string(&file).map(|b| checksum(&b));
+            let matches = stored.as_deref().is_some_and(|s| {
+                written.is_some_and(|b| checksum(&b) == s) || again().is_ok_and(|c| c == s)
+            });
+            if !matches {
                 return Err(Error::invalid(
                     path,
                     CHECKSUM,

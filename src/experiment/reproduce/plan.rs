@@ -139,7 +139,12 @@ pub const VARIANTS: [Variant; 9] = [
     Variant {
         name: "color-distance-18-rays",
         kind: ReprKind::ColorDistance,
-        apply: |c| c.spec.repr.distance.rays = 18,
+        // 18 distances make far more distinct tiles than 7: 4M (the default capacity) fill
+        // after about 10,000 episodes.
+        apply: |c| {
+            c.spec.repr.distance.rays = 18;
+            c.spec.repr.table_size = 1 << 25;
+        },
     },
     Variant {
         name: "coordinates-random-starts",
