@@ -65,14 +65,25 @@ pub(super) fn images(out: &Path, plan: &Plan, prefix: &str) -> String {
 pub fn write(r: &Results, plan: &Plan, out: &Path, seconds: f64) -> Result<()> {
     let mut s = String::new();
     let c = &r.settings;
+    // Wall-clock seconds each run took, however many invocations it spanned (its summary's).
+    let trained_s: f64 = plan
+        .trainings
+        .iter()
+        .filter_map(|t| {
+            let text =
+                std::fs::read_to_string(super::cells::run_dir(out, t).join("summary.json")).ok()?;
+            serde_json::from_str::<serde_json::Value>(&text).ok()?["wall_time_s"].as_f64()
+        })
+        .sum();
     let _ = writeln!(
         s,
         "# Reproduction of \"Learning to Behave in Space\", Section 5\n"
     );
     let _ = writeln!(
         s,
-        "`qnav reproduce --out {} --seeds {}{} --backend {} --segments {}`, qnav {}: {} training runs and {} evaluations; this invocation \
-         took {:.1} minutes (cells finished by an earlier one are not counted). Everything is deterministic per seed: \
+        "`qnav reproduce --out {} --seeds {}{} --backend {} --segments {}`, qnav {}: {} training runs and {} evaluations. Each training run took {:.1} minutes \
+         on average on its thread, {:.0} thread-minutes in all (the runs' own wall-clock times, over every \
+         invocation); this invocation took {:.1} minutes. Everything is deterministic per seed: \
          the same command gives the same `results.json`.\n",
         out.display(),
         c.seeds,
@@ -82,6 +93,8 @@ pub fn write(r: &Results, plan: &Plan, out: &Path, seconds: f64) -> Result<()> {
         env!("CARGO_PKG_VERSION"),
         plan.trainings.len(),
         plan.evals.len(),
+        trained_s / 60.0 / plan.trainings.len().max(1) as f64,
+        trained_s / 60.0,
         seconds / 60.0
     );
     if c.quick {
