@@ -44,7 +44,7 @@ pub struct Observed {
     pub observation: Observation,
     /// The encoding of `observation`.
     pub encoding: Encoding,
-    /// RLPR's line segments, in the world frame.
+    /// RLPR's line segments, in the robot frame (x ahead, y to the left).
     pub segments: Vec<crate::geom::Segment2>,
     /// The sensors that read it.
     pub sensors: Sensors,
