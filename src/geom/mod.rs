@@ -157,29 +157,70 @@ pub fn cross(u: &V2, v: &V2) -> f64 {
 /// ray meets it within `max_range_m`. A ray starting on the segment reports 0. A ray running along
 /// a collinear segment reports the distance to its nearer end.
 pub fn ray_segment(origin: &P2, dir: &V2, seg: &Segment2, max_range_m: f64) -> Option<f64> {
-    let e = seg.b - seg.a;
-    let denom = cross(dir, &e);
-    let w = seg.a - origin;
-    if denom.abs() <= 1e-15 {
-        // Parallel: only a collinear segment can be hit, at its nearer end in front of the ray.
-        if cross(&w, dir).abs() > EPS_M {
+    RaysToSegment::new(origin, seg, max_range_m).hit(dir)
+}
+
+/// [`ray_segment`] for many rays from one origin to one segment: what does not depend on the
+/// ray is computed once (a lidar fan tests dozens of rays per wall), with the same arithmetic, so
+/// every answer is bit for bit [`ray_segment`]'s.
+#[derive(Debug, Clone, Copy)]
+pub struct RaysToSegment {
+    origin: P2,
+    seg: Segment2,
+    /// b - a.
+    e: V2,
+    /// a - origin.
+    w: V2,
+    /// cross(w, e): the numerator of the distance along any ray.
+    we: f64,
+    max_range_m: f64,
+}
+
+impl RaysToSegment {
+    /// Rays from `origin` to `seg` within `max_range_m`.
+    pub fn new(origin: &P2, seg: &Segment2, max_range_m: f64) -> Self {
+        let e = seg.b - seg.a;
+        let w = seg.a - origin;
+        Self {
+            origin: *origin,
+            seg: *seg,
+            e,
+            w,
+            we: cross(&w, &e),
+            max_range_m,
+        }
+    }
+
+    /// The distance along the ray in unit direction `dir`, as [`ray_segment`] gives it.
+    #[inline]
+    pub fn hit(&self, dir: &V2) -> Option<f64> {
+        let denom = cross(dir, &self.e);
+        if denom.abs() <= 1e-15 {
+            return self.parallel(dir);
+        }
+        let t = self.we / denom;
+        let u = cross(&self.w, dir) / denom;
+        if t >= -EPS_M && (-EPS_M..=1.0 + EPS_M).contains(&u) && t <= self.max_range_m {
+            Some(t.max(0.0))
+        } else {
+            None
+        }
+    }
+
+    /// Parallel: only a collinear segment can be hit, at its nearer end in front of the ray.
+    #[cold]
+    fn parallel(&self, dir: &V2) -> Option<f64> {
+        if cross(&self.w, dir).abs() > EPS_M {
             return None;
         }
-        let ta = w.dot(dir);
-        let tb = (seg.b - origin).dot(dir);
+        let ta = self.w.dot(dir);
+        let tb = (self.seg.b - self.origin).dot(dir);
         let (near, far) = if ta <= tb { (ta, tb) } else { (tb, ta) };
         if far < 0.0 {
             return None;
         }
         let t = near.max(0.0);
-        return (t <= max_range_m).then_some(t);
-    }
-    let t = cross(&w, &e) / denom;
-    let u = cross(&w, dir) / denom;
-    if t >= -EPS_M && (-EPS_M..=1.0 + EPS_M).contains(&u) && t <= max_range_m {
-        Some(t.max(0.0))
-    } else {
-        None
+        (t <= self.max_range_m).then_some(t)
     }
 }
 

@@ -9,7 +9,7 @@
 //! [`SegmentCaster::cast_ray`]: the answers are bit for bit those of casting each ray alone (a test
 //! checks it over random poses).
 
-use super::{P2, Segment2, V2, ray_segment};
+use super::{P2, RaysToSegment, Segment2, V2, ray_segment};
 use std::f64::consts::TAU;
 
 /// The first segment a ray meets.
@@ -91,8 +91,9 @@ impl SegmentCaster {
             if near > max_range_m {
                 continue;
             }
+            let rays = RaysToSegment::new(origin, seg, max_range_m);
             let mut test = |i: usize| {
-                if let Some(d) = ray_segment(origin, &fan.dirs[i], seg, max_range_m)
+                if let Some(d) = rays.hit(&fan.dirs[i])
                     && out[i].is_none_or(|b| d < b.distance_m - 1e-12)
                 {
                     out[i] = Some(RayHit {
@@ -102,22 +103,24 @@ impl SegmentCaster {
                 }
             };
             match index_run(origin, seg.a, seg.b, fan.first_rad, step_rad, near) {
-                // Each ray at most once, even when the widened run covers the whole circle.
+                // Each ray at most once, even when the widened run covers the whole circle:
+                // lo >= -1 and hi < lo + n, so the run is at most two ranges of indices.
                 Some((lo, hi)) if hi - lo + 1 < n as i64 => {
-                    // lo >= -1 and hi < lo + n, so one wrap each way is enough.
                     let n = n as i64;
-                    for k in lo..=hi {
-                        let k = if k < 0 {
-                            k + n
-                        } else if k >= n {
-                            k - n
-                        } else {
-                            k
-                        };
-                        test(k as usize);
+                    let (lo, hi) = if lo < 0 { (lo + n, hi + n) } else { (lo, hi) };
+                    // Exclusive ranges: an inclusive one is slower to iterate.
+                    for i in lo as usize..(hi.min(n - 1) + 1) as usize {
+                        test(i);
+                    }
+                    for i in 0..(hi - n + 1).max(0) as usize {
+                        test(i);
                     }
                 }
-                _ => (0..n).for_each(&mut test),
+                _ => {
+                    for i in 0..n {
+                        test(i);
+                    }
+                }
             }
         }
     }

@@ -39,44 +39,68 @@ impl DetectedSegment {
 /// [`estimate_ends`]). Rays are taken counter-clockwise; a run that continues across the scan's
 /// seam (last ray to first) is one segment, since the lidar covers 360 degrees.
 pub fn detect_segments(scan: &LidarScan) -> Vec<DetectedSegment> {
-    let mut segs = hit_segments(scan);
-    estimate_ends(scan, &mut segs);
+    let points = scan_points(scan);
+    let mut segs = runs(scan, &points);
+    ends_in_gaps(scan, &points, &mut segs);
     segs
 }
 
 /// Groups a scan's hits into segments whose ends are the first and last hit of each run.
 pub fn hit_segments(scan: &LidarScan) -> Vec<DetectedSegment> {
+    runs(scan, &scan_points(scan))
+}
+
+/// The hit point of every ray in the robot frame ([`LidarScan::point_in_robot`]), computed once
+/// per scan for the runs, the fits and the ends.
+fn scan_points(scan: &LidarScan) -> Vec<Option<P2>> {
+    if scan.dirs_in_robot.len() != scan.hits.len() {
+        return (0..scan.hits.len())
+            .map(|i| scan.point_in_robot(i))
+            .collect();
+    }
+    let [ox, oy] = scan.origin_in_robot;
+    // The arithmetic of `point_in_robot`, without its lookups per ray.
+    scan.hits
+        .iter()
+        .zip(scan.dirs_in_robot.iter())
+        .map(|(h, u)| h.map(|h| P2::new(ox + h.distance_m * u.x, oy + h.distance_m * u.y)))
+        .collect()
+}
+
+/// The runs of consecutive rays on one wall, in ray order; a run across the seam is one.
+fn runs(scan: &LidarScan, points: &[Option<P2>]) -> Vec<DetectedSegment> {
     let n = scan.hits.len();
-    // Runs as (wall, first ray, last ray, count).
-    let mut runs: Vec<(WallIndex, usize, usize, usize)> = Vec::with_capacity(32);
-    for i in 0..n {
-        let Some(h) = scan.hits[i] else { continue };
-        match runs.last_mut() {
-            Some(r) if r.0 == h.wall && r.2 + 1 == i => {
-                r.2 = i;
-                r.3 += 1;
+    let mut out: Vec<DetectedSegment> = Vec::with_capacity(32);
+    for (i, (hit, p)) in scan.hits.iter().zip(points).enumerate() {
+        let (Some(h), Some(p)) = (hit, p) else {
+            continue;
+        };
+        match out.last_mut() {
+            Some(r) if r.wall == h.wall && r.last_ray + 1 == i => {
+                r.last_ray = i;
+                r.b_in_robot = [p.x, p.y];
+                r.rays += 1;
             }
-            _ => runs.push((h.wall, i, i, 1)),
-        }
-    }
-    if runs.len() >= 2 {
-        let (first, last) = (runs[0], runs[runs.len() - 1]);
-        if first.0 == last.0 && first.1 == 0 && last.2 == n - 1 {
-            runs.pop();
-            runs[0] = (first.0, last.1, first.2, first.3 + last.3);
-        }
-    }
-    let mut out = Vec::with_capacity(runs.len());
-    for (wall, i, j, count) in runs {
-        if let (Some(a), Some(b)) = (scan.point_in_robot(i), scan.point_in_robot(j)) {
-            out.push(DetectedSegment {
-                wall,
+            _ => out.push(DetectedSegment {
+                wall: h.wall,
                 first_ray: i,
-                last_ray: j,
-                a_in_robot: [a.x, a.y],
-                b_in_robot: [b.x, b.y],
-                rays: count,
-            });
+                last_ray: i,
+                a_in_robot: [p.x, p.y],
+                b_in_robot: [p.x, p.y],
+                rays: 1,
+            }),
+        }
+    }
+    if out.len() >= 2 {
+        let (first, last) = (out[0], out[out.len() - 1]);
+        if first.wall == last.wall && first.first_ray == 0 && last.last_ray == n - 1 {
+            out.pop();
+            out[0] = DetectedSegment {
+                first_ray: last.first_ray,
+                a_in_robot: last.a_in_robot,
+                rays: first.rays + last.rays,
+                ..first
+            };
         }
     }
     out
@@ -90,15 +114,18 @@ pub(crate) struct Line {
 }
 
 impl Line {
-    /// Total least squares through the hits of rays `first..=last` (cyclic); `None` for a single
-    /// hit, which has no direction.
-    fn fit(scan: &LidarScan, first: usize, last: usize) -> Option<Self> {
-        let n = scan.hits.len();
+    /// Total least squares through the points of rays `first..=last` (cyclic); `None` for a
+    /// single hit, which has no direction.
+    fn fit(points: &[Option<P2>], first: usize, last: usize) -> Option<Self> {
+        let n = points.len();
         let count = (last + n - first) % n + 1;
         if count < 2 {
             return None;
         }
-        Self::through((0..count).filter_map(|k| scan.point_in_robot((first + k) % n)))
+        // The run in ray order: to the end of the scan, then on from its start across the seam.
+        let head = &points[first..(first + count).min(n)];
+        let tail = &points[..(first + count).saturating_sub(n)];
+        Self::through(head.iter().chain(tail).filter_map(|p| *p))
     }
 
     /// Total least squares through `points` (the line that minimises the sum of squared
@@ -165,6 +192,20 @@ impl Line {
     }
 }
 
+/// The run that ray `beyond`, next to run `k`'s end (`after`: its last ray), belongs to. The runs
+/// cover every hit in ray order, so that hit, if any, is the end of the neighbouring run.
+fn neighbour(segs: &[DetectedSegment], k: usize, after: bool, beyond: usize) -> Option<usize> {
+    let count = segs.len();
+    let m = if after {
+        (k + 1) % count
+    } else {
+        (k + count - 1) % count
+    };
+    let s = &segs[m];
+    let end = if after { s.first_ray } else { s.last_ray };
+    (m != k && end == beyond).then_some(m)
+}
+
 /// Whether the direction `v` lies in the counter-clockwise sweep from the unit vector `from` to
 /// `to`, a gap between neighbouring rays (less than half a turn).
 fn in_sweep(v: &V2, from: &V2, to: &V2) -> bool {
@@ -187,6 +228,12 @@ fn in_sweep(v: &V2, from: &V2, to: &V2) -> bool {
 ///
 /// A single-hit run has no direction and keeps its point.
 pub fn estimate_ends(scan: &LidarScan, segs: &mut [DetectedSegment]) {
+    ends_in_gaps(scan, &scan_points(scan), segs);
+}
+
+/// [`estimate_ends`] for segments that are the runs of the scan, in ray order, with the scan's
+/// points.
+fn ends_in_gaps(scan: &LidarScan, points: &[Option<P2>], segs: &mut [DetectedSegment]) {
     let n = scan.hits.len();
     if n < 3 {
         return;
@@ -194,24 +241,18 @@ pub fn estimate_ends(scan: &LidarScan, segs: &mut [DetectedSegment]) {
     let origin = P2::new(scan.origin_in_robot[0], scan.origin_in_robot[1]);
     let lines: Vec<Option<Line>> = segs
         .iter()
-        .map(|s| Line::fit(scan, s.first_ray, s.last_ray))
+        .map(|s| Line::fit(points, s.first_ray, s.last_ray))
         .collect();
-    let mut owner = vec![usize::MAX; n];
-    for (k, s) in segs.iter().enumerate() {
-        for r in 0..s.rays.min(n) {
-            owner[(s.first_ray + r) % n] = k;
-        }
-    }
+    let count = segs.len();
     let dir = |i: usize| {
         scan.dirs_in_robot.get(i).copied().unwrap_or_else(|| {
             let a = scan.angles_rad[i];
             V2::new(a.cos(), a.sin())
         })
     };
-    let mut ends: Vec<([f64; 2], [f64; 2])> =
-        segs.iter().map(|s| (s.a_in_robot, s.b_in_robot)).collect();
-    for (k, s) in segs.iter().enumerate() {
+    for k in 0..count {
         let Some(line) = lines[k] else { continue };
+        let s = segs[k];
         if s.rays >= n {
             continue;
         }
@@ -227,30 +268,26 @@ pub fn estimate_ends(scan: &LidarScan, segs: &mut [DetectedSegment]) {
             } else {
                 (dir(beyond), dir(edge))
             };
-            let corner = match owner[beyond] {
-                m if m != usize::MAX && m != k => lines[m].and_then(|other| line.meet(&other)),
-                _ => None,
-            }
-            .filter(|x| {
-                let v = x - origin;
-                v.norm() <= scan.range_m && in_sweep(&v, &from, &to)
-            });
+            let corner = neighbour(segs, k, after, beyond)
+                .and_then(|m| lines[m])
+                .and_then(|other| line.meet(&other))
+                .filter(|x| {
+                    let v = x - origin;
+                    v.norm() <= scan.range_m && in_sweep(&v, &from, &to)
+                });
             // The middle of the gap: the bisector of its two rays.
             let estimate = corner.or_else(|| {
                 let (p, t) = line.on_ray(&origin, &(from + to).try_normalize(1e-12)?)?;
                 (t <= scan.range_m).then_some(p)
             });
             if let Some(p) = estimate {
+                // Only the run bounds of the other segments are read, never their ends.
                 if after {
-                    ends[k].1 = [p.x, p.y];
+                    segs[k].b_in_robot = [p.x, p.y];
                 } else {
-                    ends[k].0 = [p.x, p.y];
+                    segs[k].a_in_robot = [p.x, p.y];
                 }
             }
         }
-    }
-    for (s, (a, b)) in segs.iter_mut().zip(ends) {
-        s.a_in_robot = a;
-        s.b_in_robot = b;
     }
 }
