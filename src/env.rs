@@ -149,6 +149,9 @@ pub struct NavEnv {
     observation: Observation,
     encoding: Encoding,
     trajectory: Option<Vec<Pose2>>,
+    /// The representation reads no lidar and the lidar draws no noise: steps without an
+    /// observer leave the scan out (see [`Sensors::observe_landmarks`]).
+    landmarks_suffice: bool,
 }
 
 impl NavEnv {
@@ -164,7 +167,9 @@ impl NavEnv {
         let mut rng_sensors = crate::rng::stream(0, Stream::Sensors);
         let observation = sensors.observe(sim.backend(), &mut rng_sensors);
         let encoding = encoder.encode(&observation);
+        let landmarks_suffice = !encoder.reads_lidar() && sensors.lidar_draws_nothing();
         Self {
+            landmarks_suffice,
             sim,
             sensors,
             encoder,
@@ -228,7 +233,8 @@ impl NavEnv {
         }
     }
 
-    /// The latest raw observation.
+    /// The latest raw observation. After a step without an observer, a representation that
+    /// reads no lidar leaves its scan empty.
     pub fn observation(&self) -> &Observation {
         &self.observation
     }
@@ -280,9 +286,14 @@ impl NavEnv {
             if let Some(t) = &mut self.trajectory {
                 t.push(out.pose);
             }
-            self.observation = self
-                .sensors
-                .observe(self.sim.backend(), &mut self.rng_sensors);
+            // A scan that neither the learner nor an observer reads is not taken.
+            self.observation = if self.landmarks_suffice && !observer.active() {
+                self.sensors
+                    .observe_landmarks(self.sim.backend(), &mut self.rng_sensors)
+            } else {
+                self.sensors
+                    .observe(self.sim.backend(), &mut self.rng_sensors)
+            };
             self.observation.contact |= out.contact;
             self.encoding = self.encoder.encode(&self.observation);
             // A collision ends the task even if the goal was touched in the same action.

@@ -337,6 +337,13 @@ impl Encoder {
         }
     }
 
+    /// Whether the learner's input reads the lidar scan (RLPR's segments, or color-distance's
+    /// lidar rays); the others read only the landmark rays and the pose.
+    pub fn reads_lidar(&self) -> bool {
+        self.config.kind.uses_rlpr()
+            || (self.config.kind == ReprKind::ColorDistance && self.config.distance.rays > 0)
+    }
+
     /// The segments RLPR sees for an observation, in the robot frame.
     pub fn segments(&self, obs: &Observation) -> Vec<Segment2> {
         match self.config.segments {

@@ -140,7 +140,7 @@ pub struct Observation {
     pub landmarks: Vec<Option<LandmarkId>>,
     /// Distance along each landmark ray to the first wall, metres, or `None` beyond range.
     pub landmark_distances_m: Vec<Option<f64>>,
-    /// The lidar scan.
+    /// The lidar scan; without hits when it was not read ([`Sensors::observe_landmarks`]).
     pub scan: LidarScan,
     /// Whether the chassis touches a wall.
     pub contact: bool,
@@ -368,6 +368,58 @@ impl Sensors {
             hits,
             origin_in_robot: [self.mount.x_m, self.mount.y_m],
             range_m: self.lidar_range_m,
+        }
+    }
+
+    /// Whether reading the lidar draws nothing from the sensor noise stream (no dropouts, no range
+    /// noise): then a scan that nobody reads can be left out without changing any later draw.
+    pub fn lidar_draws_nothing(&self) -> bool {
+        !(self.noise.dropout_prob > 0.0 || self.noise.range_sigma_m > 0.0)
+    }
+
+    /// What [`Sensors::observe`] gives, without the lidar scan (its `hits` are empty): for
+    /// representations that read only the landmark rays, when [`Sensors::lidar_draws_nothing`].
+    /// The landmark readings are bit for bit [`Sensors::observe`]'s: a landmark ray that coincides
+    /// with a lidar ray is cast alone along that lidar ray's direction, which a fan answers the
+    /// same as a single ray.
+    pub fn observe_landmarks<R: Rng + ?Sized>(
+        &self,
+        backend: &dyn Backend,
+        rng: &mut R,
+    ) -> Observation {
+        let pose = backend.pose();
+        let (landmarks, landmark_distances_m) =
+            if self.landmark_lidar_ray.iter().all(Option::is_some) {
+                let origin = self.origin_in_world(&pose);
+                let rot = self.sensor_rotation(&pose);
+                let hits: Vec<Option<RayHit>> = self
+                    .landmark_lidar_ray
+                    .iter()
+                    .map(|i| {
+                        let i = i.unwrap_or_default();
+                        backend.cast_ray(
+                            &origin,
+                            &rotate(&rot, &self.lidar_units[i]),
+                            self.lidar_range_m,
+                        )
+                    })
+                    .collect();
+                self.read_landmarks(&hits, rng)
+            } else {
+                self.landmark_scan(backend, &pose, rng)
+            };
+        Observation {
+            pose,
+            landmarks,
+            landmark_distances_m,
+            scan: LidarScan {
+                angles_rad: Vec::new(),
+                hits: Vec::new(),
+                dirs_in_robot: Arc::clone(&self.lidar_dirs_in_robot),
+                origin_in_robot: [self.mount.x_m, self.mount.y_m],
+                range_m: self.lidar_range_m,
+            },
+            contact: backend.in_contact(),
         }
     }
 
