@@ -66,17 +66,7 @@ impl TileCoder {
                 let mut c = Vec::with_capacity(1 + q.len() + ints.len());
                 c.push(t);
                 for (k, qk) in q.iter().enumerate() {
-                    let b = match self.displacement {
-                        Displacement::Asymmetric => t * (1 + 2 * k as i64),
-                        Displacement::Uniform => t,
-                    };
-                    let width = wrap.get(k).copied().unwrap_or(0);
-                    if width > 0 {
-                        let v = (qk + b.rem_euclid(n)).div_euclid(n);
-                        c.push(v.rem_euclid(width));
-                    } else {
-                        c.push((qk + b).div_euclid(n));
-                    }
+                    c.push(self.coordinate(t, k, *qk, wrap));
                 }
                 c.extend_from_slice(ints);
                 c
@@ -86,28 +76,97 @@ impl TileCoder {
 
     /// The active tile of each tiling, in tiling order.
     pub fn tiles(&self, floats: &[f64], wrap: &[i64], ints: &[i64]) -> Vec<Tile> {
-        self.coords(floats, wrap, ints)
-            .iter()
-            .map(|c| hash_coords(c))
+        // `coords` hashed, without building them: one tile per tiling, no allocation besides the
+        // result (GRLPR encodes 24 tilings at every basic action).
+        let n = self.tilings as i64;
+        (0..n)
+            .map(|t| {
+                let mut h = CoordHash::new();
+                h.add(t);
+                for (k, f) in floats.iter().enumerate() {
+                    h.add(self.coordinate(t, k, (f * n as f64).floor() as i64, wrap));
+                }
+                for i in ints {
+                    h.add(*i);
+                }
+                h.finish()
+            })
             .collect()
+    }
+
+    /// Coordinate `k` (quantised to `qk`) of tiling `t`.
+    #[inline]
+    fn coordinate(&self, t: i64, k: usize, qk: i64, wrap: &[i64]) -> i64 {
+        let n = self.tilings as i64;
+        let b = match self.displacement {
+            Displacement::Asymmetric => t * (1 + 2 * k as i64),
+            Displacement::Uniform => t,
+        };
+        let width = wrap.get(k).copied().unwrap_or(0);
+        if width > 0 {
+            let v = (qk + b.rem_euclid(n)).div_euclid(n);
+            v.rem_euclid(width)
+        } else {
+            (qk + b).div_euclid(n)
+        }
     }
 }
 
-/// FNV-1a over the coordinates' little-endian bytes, then a SplitMix64 finaliser so that nearby
-/// coordinates spread over the table. Fixed forever: saved policies depend on it.
+/// The name of a tile from its coordinates: FNV-1a over their little-endian bytes, then a
+/// SplitMix64 finaliser (every saved policy names its tiles by it: pinned by a test).
 pub fn hash_coords(coords: &[i64]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut h = CoordHash::new();
     for c in coords {
-        for byte in c.to_le_bytes() {
-            h ^= u64::from(byte);
-            h = h.wrapping_mul(0x0000_0100_0000_01b3);
-        }
+        h.add(*c);
     }
-    h ^= h >> 30;
-    h = h.wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    h ^= h >> 27;
-    h = h.wrapping_mul(0x94d0_49bb_1331_11eb);
-    h ^ (h >> 31)
+    h.finish()
+}
+
+const FNV_PRIME: u64 = 0x0000_0100_0000_01b3;
+
+/// FNV_PRIME^k (wrapping) for k = 0..=8.
+const FNV_PRIME_POWERS: [u64; 9] = {
+    let mut p = [1u64; 9];
+    let mut k = 1;
+    while k < 9 {
+        p[k] = p[k - 1].wrapping_mul(FNV_PRIME);
+        k += 1;
+    }
+    p
+};
+
+/// [`hash_coords`] one coordinate at a time.
+struct CoordHash(u64);
+
+impl CoordHash {
+    fn new() -> Self {
+        Self(0xcbf2_9ce4_8422_2325)
+    }
+
+    /// FNV-1a over the 8 bytes of `c`, low byte first. A zero byte leaves the xor as it is, so
+    /// the high zero bytes of a small coordinate (most are) are one multiply by a power of the
+    /// prime: the same value in wrapping arithmetic, for a fraction of the work.
+    #[inline]
+    fn add(&mut self, c: i64) {
+        let mut v = c as u64;
+        let mut bytes = 0;
+        while v != 0 {
+            self.0 ^= v & 0xff;
+            self.0 = self.0.wrapping_mul(FNV_PRIME);
+            v >>= 8;
+            bytes += 1;
+        }
+        self.0 = self.0.wrapping_mul(FNV_PRIME_POWERS[8 - bytes]);
+    }
+
+    fn finish(self) -> u64 {
+        let mut h = self.0;
+        h ^= h >> 30;
+        h = h.wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        h ^= h >> 27;
+        h = h.wrapping_mul(0x94d0_49bb_1331_11eb);
+        h ^ (h >> 31)
+    }
 }
 
 #[cfg(test)]
@@ -170,6 +229,44 @@ mod tests {
 
     /// The hash is pinned (values from an independent Python implementation of the same
     /// FNV-1a + SplitMix64 steps): changing it would silently break every saved policy.
+    #[test]
+    fn tiles_are_the_hashed_coords() {
+        for d in [Displacement::Asymmetric, Displacement::Uniform] {
+            let tc = TileCoder::new(5, d);
+            let (floats, wrap, ints) = ([1.3, -0.6, 7.25], [0, 3], [7, -2]);
+            let want: Vec<Tile> = tc
+                .coords(&floats, &wrap, &ints)
+                .iter()
+                .map(|c| hash_coords(c))
+                .collect();
+            assert_eq!(tc.tiles(&floats, &wrap, &ints), want);
+        }
+    }
+
+    #[test]
+    fn the_hash_is_fnv1a_over_the_bytes() {
+        let bytewise = |coords: &[i64]| {
+            let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+            for c in coords {
+                for byte in c.to_le_bytes() {
+                    h ^= u64::from(byte);
+                    h = h.wrapping_mul(0x0000_0100_0000_01b3);
+                }
+            }
+            h
+        };
+        for coords in [
+            vec![],
+            vec![0],
+            vec![1, 255, 256, 65_535, -1, i64::MIN, i64::MAX, 1 << 56],
+            vec![24, 7, 0, 2047, -300],
+        ] {
+            let mut h = CoordHash::new();
+            coords.iter().for_each(|c| h.add(*c));
+            assert_eq!(h.0, bytewise(&coords), "{coords:?}");
+        }
+    }
+
     #[test]
     fn hash_is_pinned() {
         assert_eq!(hash_coords(&[]), 0xf52a_15e9_a9b5_e89b);

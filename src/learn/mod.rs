@@ -2,6 +2,7 @@
 //! epsilon-greedy policy. This module knows nothing about physics or worlds: it sees feature
 //! indices (one per tabular state, one per tiling for tile codes) and action indices.
 
+pub mod hash;
 pub mod policy;
 pub mod qlambda;
 pub mod value;

@@ -15,11 +15,11 @@
 //! Traces are sparse: only the non-zero ones are kept, and those that decay below `trace_min` are
 //! dropped, so an update costs what the episode touched, not the size of the table.
 
+use super::hash::WordMap;
 use super::policy::{TieBreak, epsilon_greedy, greedy};
 use super::value::{Features, ValueFunction};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
-use std::collections::HashMap;
 
 /// Learning parameters; defaults from the paper (Sec. 5).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -88,7 +88,7 @@ pub struct QLambda {
     pub params: QLambdaParams,
     /// z, keyed by weight index. Each weight's update is independent of the others, so the map's
     /// iteration order cannot change a result.
-    traces: HashMap<usize, f64>,
+    traces: WordMap<usize, f64>,
 }
 
 impl QLambda {
@@ -96,7 +96,7 @@ impl QLambda {
     pub fn new(params: QLambdaParams) -> Self {
         Self {
             params,
-            traces: HashMap::new(),
+            traces: WordMap::default(),
         }
     }
 

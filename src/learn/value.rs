@@ -4,31 +4,12 @@
 //! table), so a state or tile never trained has no feature and its values are exactly 0. Both
 //! share the update, so Watkins Q(lambda) is written once.
 
+use super::hash::{TileMap, WordMap};
 use crate::repr::{Encoded, ObsKey};
 use crate::tiles::Tile;
 use serde::{Deserialize, Serialize};
-use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hasher};
 
-/// Tiles are already well-mixed 64-bit hashes: the index uses them as they are.
-#[derive(Debug, Clone, Copy, Default)]
-struct TileHasher(u64);
-
-impl Hasher for TileHasher {
-    fn finish(&self) -> u64 {
-        self.0
-    }
-    fn write(&mut self, bytes: &[u8]) {
-        for b in bytes {
-            self.0 = self.0.rotate_left(8) ^ u64::from(*b);
-        }
-    }
-    fn write_u64(&mut self, v: u64) {
-        self.0 = v;
-    }
-}
-
-type TileIndex = HashMap<Tile, u32, BuildHasherDefault<TileHasher>>;
+type TileIndex = TileMap<u32>;
 
 /// The active features of a state: indices into the weight table, each with weight 1.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
@@ -47,7 +28,7 @@ pub struct ValueFunction {
 #[derive(Debug, Clone)]
 enum Storage {
     Tabular {
-        index: HashMap<ObsKey, u32>,
+        index: WordMap<ObsKey, u32>,
     },
     TileCoded {
         index: TileIndex,
@@ -88,7 +69,7 @@ impl ValueFunction {
         Self {
             actions,
             kind: Storage::Tabular {
-                index: HashMap::new(),
+                index: WordMap::default(),
             },
             weights: Vec::new(),
         }
@@ -390,7 +371,7 @@ impl TryFrom<ValueFile> for ValueFunction {
             ValueFile::Tabular { actions, keys, q } => {
                 check_rows(keys.len(), &q, actions)?;
                 let n = keys.len();
-                let index: HashMap<ObsKey, u32> = keys
+                let index: WordMap<ObsKey, u32> = keys
                     .into_iter()
                     .enumerate()
                     .map(|(i, k)| (k, i as u32))
