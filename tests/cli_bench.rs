@@ -208,3 +208,58 @@ fn trained_agent_memory_is_reported_from_its_policy_file() {
     let err = fails(d, &["bench", "--agent", "missing.qnav"], 1);
     assert!(err.contains("missing.qnav"), "{err}");
 }
+
+#[test]
+fn whole_run_and_instruction_count_report_a_real_training_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let v = json(
+        dir.path(),
+        &[
+            "bench",
+            "--backend",
+            "all",
+            "--seconds",
+            "0.01",
+            "--repeats",
+            "1",
+            "--train-episodes",
+            "0",
+            "--whole-run",
+            "20",
+            "--instructions",
+            "2",
+            "--json",
+        ],
+    );
+    // The full backend's whole run would take hours: planar and reference only.
+    let runs = v["whole_runs"].as_array().expect("whole_runs");
+    let backends: Vec<&str> = runs
+        .iter()
+        .map(|r| r["backend"].as_str().unwrap())
+        .collect();
+    assert_eq!(backends, ["reference", "planar"]);
+    for r in runs {
+        assert_eq!(r["episodes"], 20);
+        let (secs, eps) = (
+            r["seconds"].as_f64().unwrap(),
+            r["episodes_per_s"].as_f64().unwrap(),
+        );
+        assert!(secs > 0.0 && (eps * secs - 20.0).abs() < 1e-6, "{r}");
+        assert_eq!(
+            r["final_test"][1], 20,
+            "a test from each of the office's starts: {r}"
+        );
+    }
+    if qnav::experiment::bench::whole_run::valgrind_available() {
+        let c = &v["instructions"];
+        let (all, basic) = (
+            c["instructions"].as_u64().unwrap(),
+            c["basic_actions"].as_u64().unwrap(),
+        );
+        assert!(basic > 0 && all > basic * 1000, "{c}");
+        let per = c["per_basic_action"].as_f64().unwrap();
+        assert!((per - all as f64 / basic as f64).abs() < 1e-6 * per, "{c}");
+    } else {
+        assert!(v.get("instructions").is_none());
+    }
+}

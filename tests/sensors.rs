@@ -402,3 +402,124 @@ fn fan_casts_equal_ray_by_ray_casts_bit_for_bit() {
     }
     assert!(checked > 100_000, "{checked}");
 }
+
+/// Representations that read no lidar take the landmark rays alone: the same readings, bit for
+/// bit, and the same noise draws after them, on every backend and with landmark misreads.
+#[test]
+fn landmark_only_observations_read_what_full_ones_do() {
+    use rand::Rng;
+    let world = qnav::bundled::world("office").unwrap();
+    let robot = qnav::bundled::robot("diffbot").unwrap();
+    let free = qnav::world::free_space::FreeSpace::new(&world, robot.radius_m() + 0.05, 0.1);
+    let noise = qnav::sim::SensorNoise {
+        misread_prob: 0.3,
+        ..qnav::sim::SensorNoise::default()
+    };
+    let sensors = Sensors::new(&SensorConfig::default(), &robot, &world, noise);
+    assert!(sensors.lidar_draws_nothing());
+    let mut poses_rng = qnav::rng::stream(3, qnav::rng::Stream::Starts);
+    let poses: Vec<Pose2> = (0..40)
+        .filter_map(|_| free.sample(&world, &mut poses_rng))
+        .collect();
+    assert!(poses.len() > 30);
+    for kind in [
+        BackendKind::Planar,
+        BackendKind::Reference,
+        BackendKind::Full,
+    ] {
+        let mut backend = kind.build(&world, &robot).unwrap();
+        let (mut a, mut b) = (
+            qnav::rng::stream(7, qnav::rng::Stream::Sensors),
+            qnav::rng::stream(7, qnav::rng::Stream::Sensors),
+        );
+        for p in &poses {
+            backend.reset(*p);
+            let full = sensors.observe(backend.as_ref(), &mut a);
+            let lean = sensors.observe_landmarks(backend.as_ref(), &mut b);
+            assert_eq!(full.landmarks, lean.landmarks, "{kind:?} at {p:?}");
+            let bits = |v: &[Option<f64>]| -> Vec<Option<u64>> {
+                v.iter().map(|d| d.map(f64::to_bits)).collect()
+            };
+            assert_eq!(
+                bits(&full.landmark_distances_m),
+                bits(&lean.landmark_distances_m),
+                "{kind:?} at {p:?}"
+            );
+            assert_eq!((full.pose, full.contact), (lean.pose, lean.contact));
+            assert!(lean.scan.hits.is_empty());
+            assert_eq!(full.scan.angles_rad, lean.scan.angles_rad);
+        }
+        assert_eq!(
+            a.random::<u64>(),
+            b.random::<u64>(),
+            "{kind:?}: the streams stay in step"
+        );
+    }
+}
+
+/// An episode of a representation that reads no lidar is the same whether an observer (which
+/// needs the scans) looks or not: the scans it skips change nothing.
+#[test]
+fn skipping_unread_scans_changes_no_episode() {
+    use qnav::env::{EpisodeObserver, Outcome, Snapshot, Step};
+    use qnav::sim::{ActionOutcome, BasicAction};
+    struct Looks(usize);
+    impl EpisodeObserver for Looks {
+        fn begin_episode(&mut self, _: u64, _: Snapshot<'_>) {}
+        fn basic_action(
+            &mut self,
+            _: BasicAction,
+            _: &ActionOutcome,
+            _: Option<Outcome>,
+            now: Snapshot<'_>,
+        ) {
+            self.0 += now.observation.scan.hits.len();
+        }
+        fn qualitative_action(&mut self, _: usize, _: Option<&[f64]>, _: &Step) {}
+    }
+    let world = qnav::bundled::world("office").unwrap();
+    let robot = qnav::bundled::robot("diffbot").unwrap();
+    for kind in [
+        qnav::repr::ReprKind::Coordinates,
+        qnav::repr::ReprKind::ColorOnly,
+    ] {
+        let spec = qnav::experiment::setup::AgentSpec {
+            repr: qnav::repr::ReprConfig::new(kind),
+            sensors: SensorConfig::default(),
+            actions: qnav::sim::ActionSpec::default(),
+            env: qnav::env::EnvConfig::default(),
+        };
+        let build = || {
+            qnav::experiment::setup::build_env(
+                &spec,
+                &world,
+                &robot,
+                BackendKind::Planar,
+                &DynamicsProfile::paper(),
+            )
+            .unwrap()
+        };
+        let (mut plain, mut watched) = (build(), build());
+        let start = world.first_start();
+        plain.reset(11, start).unwrap();
+        watched.reset(11, start).unwrap();
+        let mut looks = Looks(0);
+        for i in 0..300 {
+            let a = (i * 7 + i / 5) % 3;
+            let (p, w) = (plain.step(a), watched.step_observed(a, &mut looks));
+            assert_eq!(p.encoding.encoded, w.encoding.encoded, "{kind:?} step {i}");
+            assert_eq!((p.outcome, p.basic_actions), (w.outcome, w.basic_actions));
+            assert_eq!(plain.sim().pose(), watched.sim().pose());
+            if p.terminated || p.truncated {
+                plain.reset(12 + i as u64, start).unwrap();
+                watched.reset(12 + i as u64, start).unwrap();
+            }
+        }
+        assert!(looks.0 > 0, "the observer saw the scans");
+        plain.step(0);
+        assert!(
+            plain.observation().scan.hits.is_empty(),
+            "{kind:?}: no scan was taken"
+        );
+    }
+}

@@ -48,7 +48,7 @@ fn scan(walls: &[Ends], n: usize, noise: impl Fn(usize) -> f64) -> LidarScan {
         })
         .collect();
     LidarScan {
-        angles_rad,
+        angles_rad: angles_rad.into(),
         hits,
         origin_in_robot: [0.0, 0.0],
         range_m: RANGE_M,

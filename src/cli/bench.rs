@@ -51,6 +51,14 @@ pub struct BenchArgs {
     /// Learning episodes per repeat of the color-RLPR training workload (0 skips it).
     #[arg(long, default_value_t = 100)]
     train_episodes: usize,
+    /// Also time a complete color-RLPR training run of N episodes (tests and files included) on
+    /// the planar and reference backends, e.g. 15000 as in the paper's Table 1 (0 skips it).
+    #[arg(long = "whole-run", value_name = "N", default_value_t = 0)]
+    whole_run_episodes: u64,
+    /// Also count the instructions of an N-episode color-RLPR training run under callgrind
+    /// (valgrind must be installed; 300 takes about half a minute).
+    #[arg(long = "instructions", value_name = "N", default_value_t = 0)]
+    instruction_episodes: u64,
     /// Seed of the sampled poses, sensor noise stream and training run.
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -98,6 +106,8 @@ pub fn run(a: BenchArgs) -> Result<()> {
         repeats: a.repeats,
         threads: a.threads,
         train_episodes: a.train_episodes,
+        whole_run_episodes: a.whole_run_episodes,
+        instruction_episodes: a.instruction_episodes,
         seed: a.seed,
         agent: a.agent,
         ..BenchSettings::default()

@@ -55,7 +55,7 @@ impl RecordingSetup {
             env.sim().robot(),
             env.sensors(),
             env.encoder().clone(),
-            &env.observation().scan.angles_rad,
+            env.sensors().lidar_angles_rad(),
             kind,
         )
     }

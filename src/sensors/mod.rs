@@ -103,8 +103,9 @@ pub struct LidarHit {
 /// A lidar scan: ray angles in the robot frame and what each ray hit.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct LidarScan {
-    /// Ray directions relative to the robot's heading, radians, counter-clockwise from straight ahead.
-    pub angles_rad: Vec<f64>,
+    /// Ray directions relative to the robot's heading, radians, counter-clockwise from straight
+    /// ahead (the sensor's, shared by every scan).
+    pub angles_rad: Arc<[f64]>,
     /// Each ray's first wall within range, or `None`.
     pub hits: Vec<Option<LidarHit>>,
     /// The sensor's position in the robot frame, metres (where the rays start).
@@ -146,6 +147,14 @@ pub struct Observation {
     pub contact: bool,
 }
 
+thread_local! {
+    /// The world directions of a scan's rays, reused from scan to scan.
+    static SCAN_DIRS: std::cell::RefCell<Vec<V2>> = const { std::cell::RefCell::new(Vec::new()) };
+    /// The same, and the rays' first hits before noise, for [`Sensors::observe`].
+    static SCAN_BUFFERS: std::cell::RefCell<(Vec<V2>, Vec<Option<RayHit>>)> =
+        const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
+}
+
 /// `u` turned by the rotation (cos, sin).
 fn rotate(rot: &(f64, f64), u: &V2) -> V2 {
     V2::new(rot.0 * u.x - rot.1 * u.y, rot.1 * u.x + rot.0 * u.y)
@@ -166,7 +175,7 @@ pub struct Sensors {
     landmark_lidar_ray: Vec<Option<usize>>,
     /// Lidar ray angles in the robot frame (the mount's yaw added), as every scan reports them,
     /// and their unit vectors.
-    lidar_angles_in_robot: Vec<f64>,
+    lidar_angles_in_robot: Arc<[f64]>,
     lidar_dirs_in_robot: Arc<[V2]>,
     /// The sensor frame in the robot frame.
     mount: Pose2,
@@ -206,7 +215,7 @@ impl Sensors {
                     .filter(|_| same_range)
             })
             .collect();
-        let lidar_angles_in_robot: Vec<f64> = lidar_angles_rad
+        let lidar_angles_in_robot: Arc<[f64]> = lidar_angles_rad
             .iter()
             .map(|a| crate::geom::wrap_angle(a + mount.heading_rad))
             .collect();
@@ -248,6 +257,11 @@ impl Sensors {
     /// Landmark ray range, metres.
     pub fn landmark_range_m(&self) -> f64 {
         self.landmark_range_m
+    }
+
+    /// Lidar ray directions relative to the robot's heading, radians, in ray order.
+    pub fn lidar_angles_rad(&self) -> &[f64] {
+        &self.lidar_angles_in_robot
     }
 
     /// Lidar range, metres.
@@ -330,16 +344,28 @@ impl Sensors {
 
     /// The first wall on each lidar ray, before sensor noise.
     fn cast_lidar(&self, backend: &dyn Backend, pose: &Pose2) -> Vec<Option<RayHit>> {
+        let mut raw = Vec::with_capacity(self.lidar_units.len());
+        SCAN_DIRS.with_borrow_mut(|dirs| self.cast_lidar_into(backend, pose, dirs, &mut raw));
+        raw
+    }
+
+    /// [`Sensors::cast_lidar`] into `raw`, with `dirs` for the rays' world directions.
+    fn cast_lidar_into(
+        &self,
+        backend: &dyn Backend,
+        pose: &Pose2,
+        dirs: &mut Vec<V2>,
+        raw: &mut Vec<Option<RayHit>>,
+    ) {
         let origin = self.origin_in_world(pose);
         let rot = self.sensor_rotation(pose);
-        let dirs: Vec<V2> = self.lidar_units.iter().map(|u| rotate(&rot, u)).collect();
+        dirs.clear();
+        dirs.extend(self.lidar_units.iter().map(|u| rotate(&rot, u)));
         let fan = Fan {
             first_rad: pose.heading_rad + self.mount.heading_rad,
-            dirs: &dirs,
+            dirs,
         };
-        let mut raw = Vec::with_capacity(dirs.len());
-        backend.cast_fan(&origin, &fan, self.lidar_range_m, &mut raw);
-        raw
+        backend.cast_fan(&origin, &fan, self.lidar_range_m, raw);
     }
 
     /// The scan the lidar reports for its rays' first hits (with dropouts and range noise).
@@ -363,7 +389,7 @@ impl Sensors {
             })
             .collect();
         LidarScan {
-            angles_rad: self.lidar_angles_in_robot.clone(),
+            angles_rad: Arc::clone(&self.lidar_angles_in_robot),
             dirs_in_robot: Arc::clone(&self.lidar_dirs_in_robot),
             hits,
             origin_in_robot: [self.mount.x_m, self.mount.y_m],
@@ -413,7 +439,7 @@ impl Sensors {
             landmarks,
             landmark_distances_m,
             scan: LidarScan {
-                angles_rad: Vec::new(),
+                angles_rad: Arc::clone(&self.lidar_angles_in_robot),
                 hits: Vec::new(),
                 dirs_in_robot: Arc::clone(&self.lidar_dirs_in_robot),
                 origin_in_robot: [self.mount.x_m, self.mount.y_m],
@@ -428,7 +454,20 @@ impl Sensors {
         let pose = backend.pose();
         // The landmark rays that coincide with lidar rays read the lidar's hits: the same ray
         // cast once. Noise is drawn in the same order as scanning one sensor after the other.
-        let raw = self.cast_lidar(backend, &pose);
+        SCAN_BUFFERS.with_borrow_mut(|(dirs, raw)| {
+            self.cast_lidar_into(backend, &pose, dirs, raw);
+            self.observe_scanned(backend, pose, raw, rng)
+        })
+    }
+
+    /// [`Sensors::observe`] with the lidar's rays cast into `raw`.
+    fn observe_scanned<R: Rng + ?Sized>(
+        &self,
+        backend: &dyn Backend,
+        pose: Pose2,
+        raw: &[Option<RayHit>],
+        rng: &mut R,
+    ) -> Observation {
         let (landmarks, landmark_distances_m) =
             if self.landmark_lidar_ray.iter().all(Option::is_some) {
                 let hits: Vec<Option<RayHit>> = self
@@ -440,7 +479,7 @@ impl Sensors {
             } else {
                 self.landmark_scan(backend, &pose, rng)
             };
-        let scan = self.read_lidar(&raw, rng);
+        let scan = self.read_lidar(raw, rng);
         Observation {
             pose,
             landmarks,

@@ -8,6 +8,7 @@
 
 pub mod report;
 pub mod system;
+pub mod whole_run;
 pub mod workloads;
 
 pub use report::{BackendReport, BenchReport, Stat};
@@ -49,6 +50,12 @@ pub struct BenchSettings {
     pub threads: usize,
     /// Learning episodes per repeat of the training workload (0: skip it).
     pub train_episodes: usize,
+    /// Episodes of the complete color-RLPR training run (tests and files included) on the planar
+    /// and reference backends (0: skip it; the full backend's would take hours).
+    pub whole_run_episodes: u64,
+    /// Episodes of a color-RLPR training run counted under callgrind, where valgrind is
+    /// installed (0: skip it).
+    pub instruction_episodes: u64,
     /// Seed of the sensor noise stream, the sampled poses and the training run.
     pub seed: u64,
     /// Body turn rate of the physics and control workloads, rad/s (the robot turns on the spot
@@ -78,6 +85,8 @@ impl Default for BenchSettings {
             repeats: 5,
             threads: 1,
             train_episodes: 100,
+            whole_run_episodes: 0,
+            instruction_episodes: 0,
             seed: 0,
             turn_rate_radps: workloads::TURN_RATE_RADPS,
             agent: None,
@@ -181,7 +190,15 @@ pub fn run(settings: &BenchSettings, progress: &mut dyn FnMut(&Progress)) -> Res
         + usize::from(settings.train_episodes > 0) * settings.repeats
         + usize::from(settings.threads > 1) * settings.repeats
         + 1;
-    let total = per_backend * settings.backends.len();
+    let whole_runs: Vec<BackendKind> = settings
+        .backends
+        .iter()
+        .copied()
+        .filter(|k| settings.whole_run_episodes > 0 && *k != BackendKind::Full)
+        .collect();
+    let total = per_backend * settings.backends.len()
+        + whole_runs.len()
+        + usize::from(settings.instruction_episodes > 0);
     let mut done = 0;
     let mut tick = |what: String| {
         progress(&Progress { done, total, what });
@@ -316,7 +333,27 @@ pub fn run(settings: &BenchSettings, progress: &mut dyn FnMut(&Progress)) -> Res
         order.push(name.to_owned());
         backends.insert(name.to_owned(), r);
     }
+    let mut whole = Vec::new();
+    for kind in whole_runs {
+        tick(format!(
+            "{}: a whole {}-episode training run",
+            kind.name(),
+            settings.whole_run_episodes
+        ));
+        whole.push(whole_run::whole_run(settings, kind)?);
+    }
+    let instructions = if settings.instruction_episodes > 0 {
+        tick(format!(
+            "planar: instructions of {} episodes under callgrind",
+            settings.instruction_episodes
+        ));
+        whole_run::count_instructions(settings)?
+    } else {
+        None
+    };
     let mut report = BenchReport {
+        whole_runs: whole,
+        instructions,
         trained_agent,
         qnav_version: env!("CARGO_PKG_VERSION").to_owned(),
         rapier_version: system::RAPIER_VERSION.to_owned(),

@@ -149,6 +149,12 @@ pub struct BenchReport {
     pub backends: BTreeMap<String, BackendReport>,
     /// Backends in the order they were run.
     pub backend_order: Vec<String>,
+    /// Complete training runs (`--whole-run`), per backend.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub whole_runs: Vec<super::whole_run::WholeRun>,
+    /// Instructions per training basic action (`--instructions`), where valgrind is installed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub instructions: Option<super::whole_run::InstructionCount>,
     /// The memory of the trained agent given with `--agent`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub trained_agent: Option<super::AgentMemory>,
@@ -268,6 +274,34 @@ impl BenchReport {
             row("color-RLPR agent heap (states)", &|r: &BackendReport| {
                 format!("{} ({})", bytes(r.agent_heap_bytes as f64), r.agent_states)
             });
+        }
+        for w in &self.whole_runs {
+            let _ = writeln!(
+                out,
+                "\nwhole color-RLPR run on {}: {} episodes in {:.1} s, {:.0} episodes/s, {} training basic actions/s (tests and files included; final test {}/{})",
+                w.backend,
+                w.episodes,
+                w.seconds,
+                w.episodes_per_s,
+                si(w.basic_actions_per_s),
+                w.final_test.0,
+                w.final_test.1
+            );
+        }
+        if self.settings.instruction_episodes > 0 {
+            let _ = match &self.instructions {
+                Some(c) => writeln!(
+                    out,
+                    "\ninstructions (callgrind, planar, {} color-RLPR episodes): {} in all, {:.1}k per training basic action",
+                    c.episodes,
+                    si(c.instructions as f64),
+                    c.per_basic_action / 1e3
+                ),
+                None => writeln!(
+                    out,
+                    "\ninstructions: not counted (valgrind is not installed)"
+                ),
+            };
         }
         if let Some(a) = &self.trained_agent {
             let _ = writeln!(
