@@ -127,6 +127,26 @@ fn written_body(text: &str) -> Option<String> {
 }
 
 impl PolicyFile {
+    /// The file of a training run with `config` at `counters`.
+    pub fn of_run(
+        config: &super::train::TrainConfig,
+        counters: &TrainCounters,
+        value: &ValueFunction,
+    ) -> Self {
+        Self {
+            format: FORMAT.into(),
+            version: VERSION,
+            world: config.world.clone(),
+            robot: config.robot.clone(),
+            xacro_args: config.xacro_args.clone(),
+            seed: config.seed,
+            spec: config.spec.clone(),
+            params: config.params.clone(),
+            counters: counters.clone(),
+            value: value.clone(),
+        }
+    }
+
     /// Writes the file atomically.
     /// The file ends with a checksum of everything before it, so that a damaged file (a flipped
     /// digit that still parses) is refused instead of silently evaluated.

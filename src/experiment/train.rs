@@ -7,7 +7,8 @@
 //! - `config.json`: the run's configuration;
 //! - `curve.csv`: one row per test;
 //! - `summary.json`: the figures so far;
-//! - `policy.qnav`: the policy at the last test (see [`super::policy_file`]);
+//! - `policy.qnav`: the policy at the last test, committed at most every [`COMMIT_EVERY_S`]
+//!   while the run goes on and always at its end or a stop (see [`super::policy_file`]);
 //! - `best-policy.qnav`: the policy at the best test so far: the most successes, then the fewest
 //!   basic actions per run (the paper evaluates "the strategy that took the least number of steps
 //!   to the goal in the training environment", Sec. 5.2);
@@ -16,7 +17,7 @@
 
 use super::agent::{Agent, test_all, train_episode};
 use super::curve::{self, CurveRow};
-use super::policy_file::{BestTest, FORMAT, PolicyFile, TrainCounters, VERSION};
+use super::policy_file::{BestTest, PolicyFile, TrainCounters};
 use super::setup::{AgentSpec, build_env};
 pub use super::summary::Summary;
 use super::summary::make_summary;
@@ -189,6 +190,10 @@ pub trait EpisodeRecorder: Sync {
     ) -> Result<Option<Box<dyn ClosingObserver>>>;
 }
 
+/// Seconds between rewrites of `policy.qnav` at tests (always at the end, a checkpoint or a stop):
+/// color-distance's reaches 46 MB, and a run killed outright trains again what followed, identically.
+pub const COMMIT_EVERY_S: f64 = 10.0;
+
 /// Trains into `dir`. With `resume`, continues the run in `dir` from its last test.
 pub fn train(
     config: &TrainConfig,
@@ -308,6 +313,7 @@ pub fn train_recorded(
     let mut pairs: HashSet<u64> = HashSet::new();
     let mut last_test = None;
     let mut summary = None;
+    let (mut last_commit, mut committed) = (Instant::now(), counters.episodes);
     while counters.episodes < config.episodes {
         let episode = counters.episodes;
         let mut rng = stream(
@@ -409,32 +415,36 @@ pub fn train_recorded(
                 mean_basic_actions: test.mean_basic_actions,
             };
             counters.last_test = Some(row.clone());
-            let file = policy_file(config, &counters, &agent);
-            // The best policy and any checkpoint before `policy.qnav`: a run killed in between
-            // resumes from the previous test and writes them again, identically.
-            if improved {
-                file.save(&dir.join(BEST_POLICY))?;
-            }
-            if config
+            let checkpoint = config
                 .checkpoint_every
-                .is_some_and(|k| counters.episodes.is_multiple_of(k))
-            {
-                let ck = dir.join("checkpoints");
-                std::fs::create_dir_all(&ck).map_err(|e| Error::io(&ck, e))?;
-                file.save(&checkpoint_path(dir, counters.episodes))?;
+                .is_some_and(|k| counters.episodes.is_multiple_of(k));
+            let commit = counters.episodes == config.episodes
+                || checkpoint
+                || super::stop::requested()
+                || last_commit.elapsed().as_secs_f64() >= COMMIT_EVERY_S;
+            if improved || checkpoint || commit {
+                let file = PolicyFile::of_run(config, &counters, &agent.value);
+                // The best policy and any checkpoint before `policy.qnav`: a run killed in
+                // between resumes from the previous commit and writes them again, identically.
+                if improved {
+                    file.save(&dir.join(BEST_POLICY))?;
+                }
+                if checkpoint {
+                    let ck = dir.join("checkpoints");
+                    std::fs::create_dir_all(&ck).map_err(|e| Error::io(&ck, e))?;
+                    file.save(&checkpoint_path(dir, counters.episodes))?;
+                }
+                if commit {
+                    file.save(&policy_path)?;
+                    last_commit = Instant::now();
+                    committed = counters.episodes;
+                }
             }
-            file.save(&policy_path)?;
             // The commit point is `policy.qnav`: it holds this row, so a run killed before the
-            // row is written resumes with it.
+            // row is written resumes with it, and rows after it are trained again, identically.
             curve::append(&curve_path, &row)?;
-            let s = make_summary(
-                config,
-                &counters,
-                &agent,
-                test.successes,
-                test.runs,
-                pairs.len(),
-            );
+            let (ok, runs) = (test.successes, test.runs);
+            let s = make_summary(config, &counters, &agent, ok, runs, pairs.len());
             write_json(&summary_path, &s)?;
             summary = Some(s);
             last_test = Some((test.successes, test.runs));
@@ -445,10 +455,10 @@ pub fn train_recorded(
             last_test,
         });
         if counters.episodes < config.episodes && super::stop::requested() {
-            // Between tests the policy is committed here; at a test it already was.
-            if !due {
+            // Stopped where the policy was not committed yet: committed here.
+            if committed != counters.episodes {
                 counters.wall_time_s = wall_before + session_start.elapsed().as_secs_f64();
-                policy_file(config, &counters, &agent).save(&policy_path)?;
+                PolicyFile::of_run(config, &counters, &agent.value).save(&policy_path)?;
             }
             let (successes, starts) = counters
                 .last_test
@@ -480,21 +490,6 @@ pub fn train_recorded(
 }
 
 /// The run's policy file as it stands.
-fn policy_file(config: &TrainConfig, counters: &TrainCounters, agent: &Agent) -> PolicyFile {
-    PolicyFile {
-        format: FORMAT.into(),
-        version: VERSION,
-        world: config.world.clone(),
-        robot: config.robot.clone(),
-        xacro_args: config.xacro_args.clone(),
-        seed: config.seed,
-        spec: config.spec.clone(),
-        params: config.params.clone(),
-        counters: counters.clone(),
-        value: agent.value.clone(),
-    }
-}
-
 fn write_json<T: Serialize>(path: &Path, v: &T) -> Result<()> {
     let text =
         serde_json::to_string_pretty(v).map_err(|e| Error::invalid(path, "-", e.to_string()))?;
