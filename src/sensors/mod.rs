@@ -148,9 +148,8 @@ pub struct Observation {
 }
 
 thread_local! {
-    /// The world directions of a scan's rays, reused from scan to scan.
-    static SCAN_DIRS: std::cell::RefCell<Vec<V2>> = const { std::cell::RefCell::new(Vec::new()) };
-    /// The same, and the rays' first hits before noise, for [`Sensors::observe`].
+    /// A scan's ray directions in the world and first hits before noise, reused from scan to
+    /// scan.
     static SCAN_BUFFERS: std::cell::RefCell<(Vec<V2>, Vec<Option<RayHit>>)> =
         const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
 }
@@ -338,18 +337,14 @@ impl Sensors {
         pose: &Pose2,
         rng: &mut R,
     ) -> LidarScan {
-        let raw = self.cast_lidar(backend, pose);
-        self.read_lidar(&raw, rng)
+        SCAN_BUFFERS.with_borrow_mut(|(dirs, raw)| {
+            self.cast_lidar_into(backend, pose, dirs, raw);
+            self.read_lidar(raw, rng)
+        })
     }
 
-    /// The first wall on each lidar ray, before sensor noise.
-    fn cast_lidar(&self, backend: &dyn Backend, pose: &Pose2) -> Vec<Option<RayHit>> {
-        let mut raw = Vec::with_capacity(self.lidar_units.len());
-        SCAN_DIRS.with_borrow_mut(|dirs| self.cast_lidar_into(backend, pose, dirs, &mut raw));
-        raw
-    }
-
-    /// [`Sensors::cast_lidar`] into `raw`, with `dirs` for the rays' world directions.
+    /// The first wall on each lidar ray, before sensor noise, into `raw`, with `dirs` for the
+    /// rays' world directions.
     fn cast_lidar_into(
         &self,
         backend: &dyn Backend,
@@ -388,6 +383,11 @@ impl Sensors {
                 })
             })
             .collect();
+        self.scan_with(hits)
+    }
+
+    /// A scan of this lidar with `hits`.
+    fn scan_with(&self, hits: Vec<Option<LidarHit>>) -> LidarScan {
         LidarScan {
             angles_rad: Arc::clone(&self.lidar_angles_in_robot),
             dirs_in_robot: Arc::clone(&self.lidar_dirs_in_robot),
@@ -414,38 +414,38 @@ impl Sensors {
         rng: &mut R,
     ) -> Observation {
         let pose = backend.pose();
-        let (landmarks, landmark_distances_m) =
-            if self.landmark_lidar_ray.iter().all(Option::is_some) {
-                let origin = self.origin_in_world(&pose);
-                let rot = self.sensor_rotation(&pose);
-                let hits: Vec<Option<RayHit>> = self
-                    .landmark_lidar_ray
-                    .iter()
-                    .map(|i| {
-                        let i = i.unwrap_or_default();
-                        backend.cast_ray(
-                            &origin,
-                            &rotate(&rot, &self.lidar_units[i]),
-                            self.lidar_range_m,
-                        )
-                    })
-                    .collect();
-                self.read_landmarks(&hits, rng)
-            } else {
-                self.landmark_scan(backend, &pose, rng)
-            };
+        let (origin, rot) = (self.origin_in_world(&pose), self.sensor_rotation(&pose));
+        let (landmarks, landmark_distances_m) = self.landmark_readings(backend, &pose, rng, |i| {
+            let dir = rotate(&rot, &self.lidar_units[i]);
+            backend.cast_ray(&origin, &dir, self.lidar_range_m)
+        });
         Observation {
             pose,
             landmarks,
             landmark_distances_m,
-            scan: LidarScan {
-                angles_rad: Arc::clone(&self.lidar_angles_in_robot),
-                hits: Vec::new(),
-                dirs_in_robot: Arc::clone(&self.lidar_dirs_in_robot),
-                origin_in_robot: [self.mount.x_m, self.mount.y_m],
-                range_m: self.lidar_range_m,
-            },
+            scan: self.scan_with(Vec::new()),
             contact: backend.in_contact(),
+        }
+    }
+
+    /// The landmark readings: from `lidar_hit` (the first hit of a lidar ray) when every landmark
+    /// ray coincides with a lidar ray, the same ray cast once; else from rays of their own.
+    fn landmark_readings<R: Rng + ?Sized>(
+        &self,
+        backend: &dyn Backend,
+        pose: &Pose2,
+        rng: &mut R,
+        lidar_hit: impl Fn(usize) -> Option<RayHit>,
+    ) -> (Vec<Option<LandmarkId>>, Vec<Option<f64>>) {
+        if self.landmark_lidar_ray.iter().all(Option::is_some) {
+            let hits: Vec<Option<RayHit>> = self
+                .landmark_lidar_ray
+                .iter()
+                .map(|i| i.and_then(&lidar_hit))
+                .collect();
+            self.read_landmarks(&hits, rng)
+        } else {
+            self.landmark_scan(backend, pose, rng)
         }
     }
 
@@ -456,36 +456,15 @@ impl Sensors {
         // cast once. Noise is drawn in the same order as scanning one sensor after the other.
         SCAN_BUFFERS.with_borrow_mut(|(dirs, raw)| {
             self.cast_lidar_into(backend, &pose, dirs, raw);
-            self.observe_scanned(backend, pose, raw, rng)
+            let (landmarks, landmark_distances_m) =
+                self.landmark_readings(backend, &pose, rng, |i| raw[i]);
+            Observation {
+                pose,
+                landmarks,
+                landmark_distances_m,
+                scan: self.read_lidar(raw, rng),
+                contact: backend.in_contact(),
+            }
         })
-    }
-
-    /// [`Sensors::observe`] with the lidar's rays cast into `raw`.
-    fn observe_scanned<R: Rng + ?Sized>(
-        &self,
-        backend: &dyn Backend,
-        pose: Pose2,
-        raw: &[Option<RayHit>],
-        rng: &mut R,
-    ) -> Observation {
-        let (landmarks, landmark_distances_m) =
-            if self.landmark_lidar_ray.iter().all(Option::is_some) {
-                let hits: Vec<Option<RayHit>> = self
-                    .landmark_lidar_ray
-                    .iter()
-                    .map(|i| i.and_then(|i| raw[i]))
-                    .collect();
-                self.read_landmarks(&hits, rng)
-            } else {
-                self.landmark_scan(backend, &pose, rng)
-            };
-        let scan = self.read_lidar(raw, rng);
-        Observation {
-            pose,
-            landmarks,
-            landmark_distances_m,
-            scan,
-            contact: backend.in_contact(),
-        }
     }
 }
