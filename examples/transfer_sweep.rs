@@ -7,7 +7,8 @@
 //! cargo run --release --example transfer_sweep -- runs/transfer-example
 //! ```
 
-use qnav::experiment::transfer::{Sweep, TransferConfig, transfer};
+use qnav::experiment::shard::Shard;
+use qnav::experiment::transfer::{Outcome, Sweep, TransferConfig, transfer};
 use qnav::{BackendKind, ReprKind, SeedsOptions, TrainConfig, seed_runs, train_seeds};
 use std::path::PathBuf;
 
@@ -41,7 +42,16 @@ fn main() -> qnav::Result<()> {
         max_basic_actions: None,
         train: None,
     };
-    let summary = transfer(&study, &out.join("study"), 2, &|_, _| {})?;
+    // One process runs every cell (a batch task would pass its `Shard`).
+    let summary = match transfer(&study, &out.join("study"), 2, Shard::WHOLE, &|_, _| {})? {
+        Outcome::Complete(summary) => summary,
+        Outcome::Waiting { .. } => {
+            return Err(qnav::Error::config(
+                "transfer",
+                "cells of other shards are missing",
+            ));
+        }
+    };
     for g in &summary.groups {
         println!(
             "{} at translation_noise_frac {}: {} reach the goal",

@@ -41,6 +41,17 @@ pub enum Error {
         /// What was kept and how to continue.
         message: String,
     },
+    /// A run directory is locked by another process, which is training it now.
+    #[error(
+        "{} is in use by another qnav run (pid {holder}); wait for it or choose another directory",
+        dir.display()
+    )]
+    Busy {
+        /// The run directory.
+        dir: PathBuf,
+        /// The process that holds it, as its lock file names it.
+        holder: String,
+    },
     /// A command-line value is not acceptable.
     #[error("{option}: {message}")]
     Usage {
@@ -135,6 +146,19 @@ pub fn write_atomic(path: &std::path::Path, content: &[u8]) -> Result<()> {
     }
 }
 
+/// `v` as pretty JSON with a final newline, the text of every JSON file qnav writes for `path`.
+pub fn json_text<T: serde::Serialize + ?Sized>(path: &std::path::Path, v: &T) -> Result<String> {
+    let mut text =
+        serde_json::to_string_pretty(v).map_err(|e| Error::invalid(path, "-", e.to_string()))?;
+    text.push('\n');
+    Ok(text)
+}
+
+/// Writes `v` to `path` as [`json_text`], atomically ([`write_atomic`]).
+pub fn write_json<T: serde::Serialize + ?Sized>(path: &std::path::Path, v: &T) -> Result<()> {
+    write_atomic(path, json_text(path, v)?.as_bytes())
+}
+
 /// Follows symbolic links from `path` to the file they name (which may not exist yet).
 fn resolve_links(path: &std::path::Path) -> Result<PathBuf> {
     let mut p = path.to_path_buf();
@@ -159,7 +183,7 @@ fn resolve_links(path: &std::path::Path) -> Result<PathBuf> {
 }
 
 /// The temporary file an atomic write of `path` goes through: hidden, beside it (so that the
-/// rename stays on one file system), named for the writing process (`.NAME.tmpPID`).
+/// rename stays on one file system), named for the writing process and unique to this write (`.NAME.tmpPID-NONCE-N`).
 pub fn temp_path_beside(path: &std::path::Path) -> Result<PathBuf> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
@@ -168,8 +192,19 @@ pub fn temp_path_beside(path: &std::path::Path) -> Result<PathBuf> {
     let file_name = path
         .file_name()
         .ok_or_else(|| Error::invalid(path, "-", "expected a file path, not a directory"))?;
+    // The pid alone is not unique where processes of several hosts share a directory (every
+    // Kubernetes pod's first process is pid 1): a per-process nonce and a counter make it so.
+    static NONCE: std::sync::OnceLock<u64> = std::sync::OnceLock::new();
+    static COUNT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let nonce = NONCE.get_or_init(|| {
+        let t = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_nanos() as u64);
+        t ^ u64::from(std::process::id()).rotate_left(32)
+    });
+    let n = COUNT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     Ok(dir.join(format!(
-        ".{}.tmp{}",
+        ".{}.tmp{}-{nonce:x}-{n}",
         file_name.to_string_lossy(),
         std::process::id()
     )))

@@ -13,7 +13,7 @@ fn main() {
         }
         eprintln!("qnav: error: {e}");
         std::process::exit(match e {
-            qnav::Error::Usage { .. } | qnav::Error::Config { .. } => 2,
+            qnav::Error::Usage { .. } | qnav::Error::Config { .. } | qnav::Error::Busy { .. } => 2,
             qnav::Error::Interrupted { .. } => 130,
             _ => 1,
         });

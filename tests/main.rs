@@ -32,6 +32,7 @@ mod robot_urdf;
 mod segments_agreement;
 mod sensors;
 mod sensors_extract;
+mod shards;
 mod transfer;
 mod transfer_long;
 mod world_file;

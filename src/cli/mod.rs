@@ -12,6 +12,7 @@ macro_rules! outln {
 mod bench;
 mod eval;
 mod inspect;
+mod merge;
 pub(crate) mod observe;
 mod plot;
 mod record;
@@ -56,6 +57,8 @@ pub enum Command {
     Inspect(inspect::InspectArgs),
     /// The paper's Section 5 in one command: every table and figure, with a report.
     Reproduce(reproduce::ReproduceArgs),
+    /// Write the results of a sweep whose shards ran apart (a Slurm array, a Kubernetes job).
+    Merge(merge::MergeArgs),
     /// Study transfer to other dynamics, robots, backends and sensing: a grid of greedy runs.
     Transfer(transfer::TransferArgs),
     /// Draw learning curves of runs.
@@ -150,6 +153,7 @@ fn dispatch(cli: Cli) -> Result<()> {
         Command::Inspect(a) => inspect::run(a),
         Command::Reproduce(a) => reproduce::run(a),
         Command::Transfer(a) => transfer::run(a),
+        Command::Merge(a) => merge::run(a),
         Command::Plot(a) => plot::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Record(c) => record::run(c),

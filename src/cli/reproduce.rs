@@ -1,7 +1,9 @@
 //! `qnav reproduce`: the paper's Section 5 in one command.
 
 use crate::error::{Error, Result};
-use crate::experiment::reproduce::{Part, ReproduceConfig, Work, reproduce};
+use crate::experiment::cluster::{BatchJob, Engine};
+use crate::experiment::reproduce::{Outcome, Part, ReproduceConfig, Work, merge, reproduce};
+use crate::experiment::shard::Shard;
 use crate::sim::BackendKind;
 use clap::Args;
 use indicatif::ProgressBar;
@@ -37,6 +39,110 @@ pub struct ReproduceArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Run only shard K of N: the training runs i of the canonical order with i mod N = K, each
+    /// with the evaluations of its policies.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// Shards in all, with this process's index from the batch system: SLURM_ARRAY_TASK_ID or
+    /// JOB_COMPLETION_INDEX. (A Slurm array task needs neither flag.)
+    #[arg(long, value_name = "N")]
+    pub shards: Option<usize>,
+    /// Run nothing: write the results from the cells in --out, or list the missing ones with the
+    /// shards to run again.
+    #[arg(long, conflicts_with_all = ["shard", "emit"])]
+    pub merge: bool,
+    /// Run nothing: write a job file into --out that runs this reproduction on a batch system as
+    /// --shards N tasks (default: one per training run).
+    #[arg(long, value_enum, conflicts_with = "shard")]
+    pub emit: Option<Engine>,
+    /// The job's name (--emit).
+    #[arg(long, default_value = "qnav-reproduce")]
+    pub job_name: String,
+    /// The container image with qnav on its PATH (--emit k8s).
+    #[arg(long, default_value = "qnav:latest")]
+    pub image: String,
+    /// The ReadWriteMany PersistentVolumeClaim the pods share --out on (--emit k8s).
+    #[arg(long, default_value = "qnav-sweeps")]
+    pub claim: String,
+}
+
+fn part_name(p: Part) -> &'static str {
+    match p {
+        Part::Table1 => "table1",
+        Part::Baselines => "baselines",
+        Part::Table2 => "table2",
+        Part::Fig8 => "fig8",
+        Part::Fig9 => "fig9",
+        Part::Ablation => "ablation",
+    }
+}
+
+fn value_name<T: clap::ValueEnum>(v: &T) -> String {
+    v.to_possible_value()
+        .map(|p| p.get_name().to_owned())
+        .unwrap_or_default()
+}
+
+/// The arguments after `qnav` that run `config` again (without --out and the shard flags).
+fn command_args(config: &ReproduceConfig) -> Vec<String> {
+    let parts: Vec<&str> = config.parts.iter().map(|p| part_name(*p)).collect();
+    let mut args: Vec<String> = [
+        "reproduce",
+        "--seeds",
+        &config.seeds.to_string(),
+        "--only",
+        &parts.join(","),
+        "--backend",
+        &value_name(&config.backend),
+        "--segments",
+        &value_name(&config.segments),
+    ]
+    .map(str::to_owned)
+    .to_vec();
+    if config.quick {
+        args.push("--quick".into());
+    }
+    args
+}
+
+fn emit(a: &ReproduceArgs, config: &ReproduceConfig, engine: Engine) -> Result<()> {
+    config.validate()?;
+    let shards = match a.shards {
+        Some(n) => n,
+        None => config.plan()?.trainings.len(),
+    };
+    std::fs::create_dir_all(&a.out).map_err(|e| Error::io(&a.out, e))?;
+    let out = std::path::absolute(&a.out).map_err(|e| Error::io(&a.out, e))?;
+    let qnav = std::env::current_exe()
+        .map_err(|e| Error::io("qnav", e))?
+        .canonicalize()
+        .map_err(|e| Error::io("qnav", e))?;
+    let job = BatchJob {
+        name: a.job_name.clone(),
+        args: command_args(config),
+        out: out.clone(),
+        shards,
+        cpus: a.threads.unwrap_or(1),
+        qnav,
+        image: a.image.clone(),
+        claim: a.claim.clone(),
+    };
+    let path = job.emit(engine)?;
+    match engine {
+        Engine::Slurm => outln!(
+            "wrote {}: {shards} array tasks; submit with `sbatch {}`; {} must be on a file system every node shares",
+            path.display(),
+            path.display(),
+            out.display()
+        ),
+        Engine::K8s => outln!(
+            "wrote {}: an Indexed Job of {shards} completions; start it with `kubectl apply -f {}`; its pods mount the claim {} at {} (see docs/cluster.md)",
+            path.display(),
+            path.display(),
+            a.claim,
+            crate::experiment::cluster::K8S_MOUNT
+        ),
+    }
 }
 
 fn on_work(pb: &ProgressBar, w: Work) {
@@ -64,35 +170,57 @@ pub fn run(a: ReproduceArgs) -> Result<()> {
         backend: a.backend,
         segments: a.segments,
     };
-    let pb = super::work_bar(
-        a.quiet,
-        "reproduce [{bar:40}] {percent:>3}%  {elapsed_precise} (about {eta} left)  {msg}",
-    );
-    super::stop_on_signal();
-    let result = reproduce(&config, &a.out, a.threads, &|w| on_work(&pb, w));
-    pb.finish();
-    let results = result.map_err(|e| match e {
+    if let Some(engine) = a.emit {
+        return emit(&a, &config, engine);
+    }
+    let outcome = if a.merge {
+        let recorded = crate::experiment::sweep::recorded(&a.out).ok();
+        let shards = a.shards.or(recorded.map(|r| r.shards)).unwrap_or(1);
+        Outcome::Complete(Box::new(merge(&config, &a.out, shards).map_err(out_flag)?))
+    } else {
+        let shard = Shard::from_args(a.shard.as_deref(), a.shards)?;
+        let pb = super::work_bar(
+            a.quiet,
+            "reproduce [{bar:40}] {percent:>3}%  {elapsed_precise} (about {eta} left)  {msg}",
+        );
+        super::stop_on_signal();
+        let result = reproduce(&config, &a.out, a.threads, shard, &|w| on_work(&pb, w));
+        pb.finish();
+        result.map_err(out_flag)?
+    };
+    report_outcome(&outcome, &a.out)
+}
+
+fn out_flag(e: Error) -> Error {
+    match e {
         Error::Config { field, message } if field == "out" => Error::usage("--out", message),
         e => e,
-    })?;
-    let parts: Vec<&str> = results
-        .settings
-        .parts
-        .iter()
-        .map(|p| match p {
-            Part::Table1 => "table1",
-            Part::Baselines => "baselines",
-            Part::Table2 => "table2",
-            Part::Fig8 => "fig8",
-            Part::Fig9 => "fig9",
-            Part::Ablation => "ablation",
-        })
-        .collect();
-    outln!(
-        "reproduced {} with {} seeds -> {}",
-        parts.join(", "),
-        results.settings.seeds,
-        a.out.join("REPORT.md").display()
-    )?;
-    Ok(())
+    }
+}
+
+/// Tells what a reproduction (or one shard of it, or a merge) left in `out`.
+pub(crate) fn report_outcome(outcome: &Outcome, out: &std::path::Path) -> Result<()> {
+    match outcome {
+        Outcome::Complete(results) => {
+            let parts: Vec<&str> = results
+                .settings
+                .parts
+                .iter()
+                .map(|p| part_name(*p))
+                .collect();
+            outln!(
+                "reproduced {} with {} seeds -> {}",
+                parts.join(", "),
+                results.settings.seeds,
+                out.join("REPORT.md").display()
+            )
+        }
+        Outcome::Waiting { missing, cells } => outln!(
+            "this shard's cells are finished; {} of {cells} cells are other shards' and not yet; \
+             the last shard to finish writes {}, or run `qnav merge {}` then",
+            missing.len(),
+            out.join("REPORT.md").display(),
+            out.display()
+        ),
+    }
 }

@@ -2,11 +2,13 @@
 
 use crate::env::EnvConfig;
 use crate::error::{Error, Result};
-use crate::experiment::figures::{draw_run, draw_seeds};
+use crate::experiment::figures::draw_run;
 use crate::experiment::policy_file::PolicyFile;
 use crate::experiment::record_every::RecordEvery;
-use crate::experiment::seeds::{SeedRun, SeedsOptions, guard_fresh, seed_runs, train_seeds};
+use crate::experiment::seeds::{self, SeedRun, SeedsOptions, guard_fresh, seed_runs, train_seeds};
 use crate::experiment::setup::AgentSpec;
+use crate::experiment::shard::Shard;
+use crate::experiment::sweep::{self, Sweep, TrainSeeds};
 use crate::experiment::train::{EpisodeRecorder, Progress, TestNoise, TrainConfig, run_name};
 use crate::learn::QLambdaParams;
 use crate::learn::policy::TieBreak;
@@ -44,6 +46,14 @@ pub struct TrainArgs {
     /// Several seeds A..B (B excluded), run in parallel into OUT/seed-K.
     #[arg(long, conflicts_with = "seed")]
     pub seeds: Option<String>,
+    /// With --seeds, run only shard K of N: the seeds i of the list with i mod N = K (resuming
+    /// what is there, as a requeued batch task must).
+    #[arg(long, value_name = "K/N", requires = "seeds")]
+    pub shard: Option<String>,
+    /// With --seeds, shards in all, with this process's index from the batch system
+    /// (SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX).
+    #[arg(long, value_name = "N", requires = "seeds")]
+    pub shards: Option<usize>,
     /// Output directory.
     #[arg(long)]
     pub out: PathBuf,
@@ -293,25 +303,44 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
         return Err(Error::usage("--threads", "0; expected at least 1"));
     }
     let multi = MultiProgress::new();
-    let runs: Vec<SeedRun> = match &a.seeds {
-        Some(s) => seed_runs(&a.config(0)?, &parse_seeds(s)?, &a.out),
+    // A plain run inside a batch task (`--seed $SLURM_ARRAY_TASK_ID`) is not a shard of anything.
+    let (shard, sweep) = match &a.seeds {
+        Some(s) => (
+            Shard::from_args(a.shard.as_deref(), a.shards)?,
+            Some(TrainSeeds {
+                base: a.config(0)?,
+                seeds: parse_seeds(s)?,
+            }),
+        ),
+        None => (Shard::WHOLE, None),
+    };
+    let runs: Vec<SeedRun> = match &sweep {
+        Some(s) => seed_runs(&s.base, &s.seeds, &a.out)
+            .into_iter()
+            .enumerate()
+            .filter(|(i, _)| shard.owns(*i))
+            .map(|(_, r)| r)
+            .collect(),
         None => vec![SeedRun {
             config: a.config(a.seed)?,
             dir: a.out.clone(),
         }],
     };
+    // A shard is run again by its batch system (requeued, retried): it continues what is there.
+    let resume = a.resume || shard.is_partial();
+
     let recording = match (a.record_every, &a.mcap_dir) {
         (Some(every), Some(dir)) => Some(RecordEvery::new(every, dir)?),
         _ => None,
     };
-    guard_fresh(&runs, a.resume).map_err(|e| match e {
+    guard_fresh(&runs, resume).map_err(|e| match e {
         Error::Config { message, .. } => Error::usage(
             "--out",
             format!("{message}: use --resume to continue it, or another --out"),
         ),
         e => e,
     })?;
-    if a.resume {
+    if resume {
         for r in &runs {
             let policy = r.dir.join("policy.qnav");
             if policy.exists() {
@@ -331,10 +360,13 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
         .map(|r| bar(&multi, &run_name(&r.config), r.config.episodes, a.quiet))
         .collect();
     let options = SeedsOptions {
-        resume: a.resume,
+        resume,
         parallelism: a.threads,
         recorder: recording.as_ref().map(|r| r as &dyn EpisodeRecorder),
     };
+    if let Some(s) = &sweep {
+        sweep::record(&a.out, &Sweep::Train(Box::new(s.clone())), shard.count)?;
+    }
     super::stop_on_signal();
     let summaries = train_seeds(&runs, &options, &|i, p| on_progress(&bars[i], p));
     bars.iter().for_each(ProgressBar::finish);
@@ -378,15 +410,27 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
             ),
         });
     }
-    if dirs.len() > 1 {
-        let path = a.out.join("curves.svg");
-        let title = format!(
-            "{} in {}: test runs reaching the goal",
-            a.repr.name(),
-            a.world
-        );
-        draw_seeds(&dirs, &path, &title)?;
-        outln!("all seeds: {}", display(&path))?;
+    if let Some(s) = &sweep {
+        let missing = seeds::missing(s, &a.out)?;
+        if missing.is_empty() {
+            let all: Vec<PathBuf> = seed_runs(&s.base, &s.seeds, &a.out)
+                .into_iter()
+                .map(|r| r.dir)
+                .collect();
+            if all.len() > 1 {
+                let path = seeds::draw_all_seeds(&s.base, &all, &a.out)?;
+                outln!("all seeds: {}", display(&path))?;
+            }
+        } else {
+            outln!(
+                "this shard's runs are finished; {} of {} seeds are other shards' and not yet; \
+                 the last shard to finish draws {}, or run `qnav merge {}` then",
+                missing.len(),
+                s.seeds.len(),
+                a.out.join("curves.svg").display(),
+                a.out.display()
+            )?;
+        }
     }
     Ok(dirs)
 }

@@ -1,8 +1,9 @@
 //! `qnav transfer`: learned policies under other dynamics, robots, backends and sensing.
 
 use crate::error::Result;
+use crate::experiment::shard::Shard;
 use crate::experiment::transfer::train_grid::TrainGrid;
-use crate::experiment::transfer::{Sweep, TransferConfig, transfer};
+use crate::experiment::transfer::{Outcome, Sweep, TransferConfig, merge, transfer};
 use crate::sim::BackendKind;
 use crate::sim::randomize::Randomize;
 use clap::Args;
@@ -76,6 +77,18 @@ pub struct TransferArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Run only shard K of N: the units i of the study's order with i mod N = K (the matrix's
+    /// training runs, each with its policy's evaluations, then each evaluation of --policy).
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// Shards in all, with this process's index from the batch system: SLURM_ARRAY_TASK_ID or
+    /// JOB_COMPLETION_INDEX.
+    #[arg(long, value_name = "N")]
+    pub shards: Option<usize>,
+    /// Run nothing: write the table, summary and figures from the cells in --out, or list the
+    /// missing ones with the shards to run again.
+    #[arg(long, conflicts_with = "shard")]
+    pub merge: bool,
 }
 
 /// Runs `qnav transfer`.
@@ -128,17 +141,45 @@ pub fn run(a: TransferArgs) -> Result<()> {
             })
             .transpose()?,
     };
-    let pb = super::work_bar(
-        a.quiet,
-        "transfer [{bar:40}] {pos}/{len} cells  {elapsed_precise} (about {eta} left)",
-    );
-    super::stop_on_signal();
-    let result = transfer(&config, &a.out, threads, &|done, total| {
-        pb.set_length(total as u64);
-        pb.set_position(done as u64);
-    });
-    pb.finish();
-    let summary = result?;
+    let outcome = if a.merge {
+        let recorded = crate::experiment::sweep::recorded(&a.out).ok();
+        let shards = a.shards.or(recorded.map(|r| r.shards)).unwrap_or(1);
+        Outcome::Complete(Box::new(merge(&config, &a.out, shards)?))
+    } else {
+        let shard = Shard::from_args(a.shard.as_deref(), a.shards)?;
+        let pb = super::work_bar(
+            a.quiet,
+            "transfer [{bar:40}] {pos}/{len} cells  {elapsed_precise} (about {eta} left)",
+        );
+        super::stop_on_signal();
+        let result = transfer(&config, &a.out, threads, shard, &|done, total| {
+            pb.set_length(total as u64);
+            pb.set_position(done as u64);
+        });
+        pb.finish();
+        result?
+    };
+    report_outcome(&outcome, &config, &a.out)
+}
+
+/// Tells what a study (or one shard of it, or a merge) left in `out`.
+pub(crate) fn report_outcome(
+    outcome: &Outcome,
+    config: &TransferConfig,
+    out: &std::path::Path,
+) -> Result<()> {
+    let summary = match outcome {
+        Outcome::Complete(s) => s,
+        Outcome::Waiting { missing, cells } => {
+            return outln!(
+                "this shard's cells are finished; {} of {cells} cells are other shards' and not yet; \
+                 the last shard to finish writes {}, or run `qnav merge {}` then",
+                missing.len(),
+                out.join("transfer.csv").display(),
+                out.display()
+            );
+        }
+    };
     for g in &summary.groups {
         let s = &g.setting;
         let values: Vec<String> = config
@@ -161,6 +202,6 @@ pub fn run(a: TransferArgs) -> Result<()> {
             g.policies
         )?;
     }
-    outln!("-> {}", a.out.join("transfer.csv").display())?;
+    outln!("-> {}", out.join("transfer.csv").display())?;
     Ok(())
 }

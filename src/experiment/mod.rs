@@ -2,6 +2,7 @@
 
 pub mod agent;
 pub mod bench;
+pub mod cluster;
 pub mod curve;
 pub mod drive;
 pub mod eval;
@@ -14,8 +15,10 @@ pub mod reproduce;
 pub mod run_lock;
 pub mod seeds;
 pub mod setup;
+pub mod shard;
 pub mod stats;
 pub mod stop;
 pub mod summary;
+pub mod sweep;
 pub mod train;
 pub mod transfer;

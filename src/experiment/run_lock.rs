@@ -35,14 +35,14 @@ impl RunLock {
                 let mut holder = String::new();
                 let _ = file.read_to_string(&mut holder);
                 let holder = holder.trim();
-                return Err(Error::config(
-                    "out",
-                    format!(
-                        "{} is in use by another qnav run (pid {}); wait for it or choose another directory",
-                        dir.display(),
-                        if holder.is_empty() { "unknown" } else { holder }
-                    ),
-                ));
+                return Err(Error::Busy {
+                    dir: dir.to_path_buf(),
+                    holder: if holder.is_empty() {
+                        "unknown".into()
+                    } else {
+                        holder.into()
+                    },
+                });
             }
             Err(std::fs::TryLockError::Error(e)) => return Err(Error::io(&path, e)),
         }

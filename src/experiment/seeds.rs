@@ -1,6 +1,8 @@
 //! Several training runs at once: one per seed (or per configuration), in parallel, each into its
 //! own run directory, with the guard against overwriting a finished run and the cross-seed figure.
 
+use super::shard::Missing;
+use super::sweep::TrainSeeds;
 use super::train::{EpisodeRecorder, Progress, Summary, TrainConfig, train_recorded};
 use crate::error::{Error, Result};
 use rayon::prelude::*;
@@ -87,4 +89,47 @@ pub fn train_seeds(
             .install(train_all),
     };
     results.into_iter().collect()
+}
+
+/// Draws `out/curves.svg`, every run of `dirs` (runs of `base` with other seeds) in one figure.
+pub fn draw_all_seeds(base: &TrainConfig, dirs: &[PathBuf], out: &Path) -> Result<PathBuf> {
+    let path = out.join("curves.svg");
+    let title = format!(
+        "{} in {}: test runs reaching the goal",
+        base.spec.repr.kind.name(),
+        base.world
+    );
+    super::figures::draw_seeds(dirs, &path, &title)?;
+    Ok(path)
+}
+
+/// The runs of `seeds` (in `out/seed-K`) that are not finished; run `i` is unit `i`.
+pub fn missing(seeds: &TrainSeeds, out: &Path) -> Result<Vec<Missing>> {
+    let mut missing = Vec::new();
+    for (i, run) in seed_runs(&seeds.base, &seeds.seeds, out).iter().enumerate() {
+        if super::reproduce::cells::finished(&run.dir, &run.config)?.is_none() {
+            missing.push(Missing {
+                key: format!("seed-{}", run.config.seed),
+                index: i,
+            });
+        }
+    }
+    Ok(missing)
+}
+
+/// Draws the cross-seed figure of `seeds` once every run in `out` is finished (by any number of
+/// shards), or fails listing the missing ones with the shards of `shards` that own them.
+pub fn merge(seeds: &TrainSeeds, out: &Path, shards: usize) -> Result<PathBuf> {
+    let missing = missing(seeds, out)?;
+    if !missing.is_empty() {
+        return Err(Error::config(
+            "train.seeds",
+            super::shard::missing_message(&missing, seeds.seeds.len(), shards),
+        ));
+    }
+    let dirs: Vec<PathBuf> = seed_runs(&seeds.base, &seeds.seeds, out)
+        .into_iter()
+        .map(|r| r.dir)
+        .collect();
+    draw_all_seeds(&seeds.base, &dirs, out)
 }

@@ -22,7 +22,7 @@ use super::setup::{AgentSpec, build_env};
 pub use super::summary::Summary;
 use super::summary::make_summary;
 use crate::env::{ClosingObserver, EpisodeObserver, NavEnv, NullObserver, Outcome};
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, write_json};
 use crate::learn::QLambdaParams;
 use crate::rng::{Stream, stream};
 use crate::robot::urdf::XacroArgs;
@@ -259,6 +259,13 @@ pub fn train_recorded(
         dir.join("summary.json"),
     );
 
+    if !resume && policy_path.exists() {
+        // Another process finished a run here between the caller's look and the lock.
+        return Err(Error::config(
+            "out",
+            format!("{} already holds a run", dir.display()),
+        ));
+    }
     let (mut agent, mut counters) = if resume && policy_path.exists() {
         let old: TrainConfig = serde_json::from_str(&crate::error::read_to_string(&config_path)?)
             .map_err(|e| Error::invalid(&config_path, "-", e.to_string()))?;
@@ -487,11 +494,4 @@ pub fn train_recorded(
             ))
         }
     }
-}
-
-/// The run's policy file as it stands.
-fn write_json<T: Serialize>(path: &Path, v: &T) -> Result<()> {
-    let text =
-        serde_json::to_string_pretty(v).map_err(|e| Error::invalid(path, "-", e.to_string()))?;
-    crate::error::write_atomic(path, format!("{text}\n").as_bytes())
 }

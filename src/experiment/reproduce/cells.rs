@@ -2,10 +2,16 @@
 //! short one, then the evaluations; each on the first free thread. A finished cell is skipped,
 //! an interrupted training run resumed; the first failure is returned after every other cell has
 //! had its turn, so one bad cell does not waste the rest.
+//!
+//! Sharded, a process runs the training runs `i` of the plan's order that its [`Shard`] owns,
+//! each with the evaluations of its policies (they need its policy files, and so the same
+//! process). A training run that another process holds (its run-directory lock) is left to it,
+//! with its evaluations: two processes given the same shard index divide its work between them.
 
 use super::evals;
 use super::plan::{Plan, Training};
 use crate::error::{Error, Result};
+use crate::experiment::shard::{Missing, Shard};
 use crate::experiment::stop;
 use crate::experiment::train::{Summary, TrainConfig, train};
 use std::path::Path;
@@ -79,6 +85,25 @@ fn episodes_committed(dir: &Path) -> u64 {
         .unwrap_or(0)
 }
 
+/// Trains the run in `dir` where other processes may train it too (the shards of a sweep): a
+/// finished run is left as it is, an interrupted one resumed, and one that another process holds
+/// is left to it (`None`).
+pub fn train_shared(
+    config: &TrainConfig,
+    dir: &Path,
+    progress: &(dyn Fn(crate::experiment::train::Progress) + Sync),
+) -> Result<Option<Summary>> {
+    if let Some(s) = finished(dir, config)? {
+        return Ok(Some(s));
+    }
+    match train(config, dir, dir.join("policy.qnav").exists(), progress) {
+        Ok(s) => Ok(Some(s)),
+        Err(Error::Busy { .. }) => Ok(None),
+        // Finished by another process between the look and the lock.
+        Err(e) => finished(dir, config)?.map_or(Err(e), |s| Ok(Some(s))),
+    }
+}
+
 /// Runs `work(i)` for every index in `order` on `threads` threads; returns the failures by index.
 pub(crate) fn pool(
     order: &[usize],
@@ -111,11 +136,44 @@ pub(crate) fn pool(
     failures
 }
 
-/// Runs every cell of `plan` that is not finished.
+/// The index in the plan's order of the training run `run`, whose shard runs the evaluations of
+/// its policies.
+fn owner(plan: &Plan, run: &str) -> Result<usize> {
+    plan.trainings
+        .iter()
+        .position(|t| t.key == run)
+        .ok_or_else(|| Error::config("reproduce.plan", format!("{run} has no training run")))
+}
+
+/// Every cell of `plan` that `out` does not hold finished, in the plan's order: training runs,
+/// then evaluations, each with the index of the training run whose shard owns it.
+pub fn missing(plan: &Plan, out: &Path) -> Result<Vec<Missing>> {
+    let mut missing = Vec::new();
+    for (i, t) in plan.trainings.iter().enumerate() {
+        if finished(&run_dir(out, t), &t.config)?.is_none() {
+            missing.push(Missing {
+                key: format!("runs/{}", t.key),
+                index: i,
+            });
+        }
+    }
+    for e in &plan.evals {
+        if evals::load(out, e)?.is_none() {
+            missing.push(Missing {
+                key: format!("evals/{}", e.key),
+                index: owner(plan, &e.run)?,
+            });
+        }
+    }
+    Ok(missing)
+}
+
+/// Runs every cell of `plan` that `shard` owns and is not finished.
 pub fn run_all(
     plan: &Plan,
     out: &Path,
     threads: usize,
+    shard: Shard,
     progress: &(dyn Fn(Work) + Sync),
 ) -> Result<()> {
     let runs = out.join("runs");
@@ -124,7 +182,8 @@ pub fn run_all(
     let mut pending = Vec::new();
     // Episodes an unfinished run has committed: counted as done, and where its progress resumes.
     let mut committed = vec![0; plan.trainings.len()];
-    for (i, t) in plan.trainings.iter().enumerate() {
+    let owned = |i: usize| shard.owns(i);
+    for (i, t) in plan.trainings.iter().enumerate().filter(|(i, _)| owned(*i)) {
         let dir = run_dir(out, t);
         match finished(&dir, &t.config)? {
             Some(_) => {
@@ -140,7 +199,12 @@ pub fn run_all(
     }
     let mut evaluated = 0;
     let mut pending_evals = Vec::new();
+    let mut owned_evals = 0;
     for (i, e) in plan.evals.iter().enumerate() {
+        if !owned(owner(plan, &e.run)?) {
+            continue;
+        }
+        owned_evals += 1;
         if evals::load(out, e)?.is_some() {
             done += EVAL_UNITS;
             evaluated += 1;
@@ -148,19 +212,22 @@ pub fn run_all(
             pending_evals.push(i);
         }
     }
-    let total = plan
-        .trainings
+    let owned_trainings: Vec<&Training> = (plan.trainings.iter().enumerate())
+        .filter(|(i, _)| owned(*i))
+        .map(|(_, t)| t)
+        .collect();
+    let total = owned_trainings
         .iter()
         .map(|t| t.config.episodes)
         .sum::<u64>()
-        + EVAL_UNITS * plan.evals.len() as u64;
+        + EVAL_UNITS * owned_evals as u64;
     let state = Mutex::new(Work {
         done,
         total,
         trained,
-        trainings: plan.trainings.len(),
+        trainings: owned_trainings.len(),
         evaluated,
-        evals: plan.evals.len(),
+        evals: owned_evals,
     });
     let report = |f: &dyn Fn(&mut Work)| {
         let mut w = state
@@ -172,16 +239,35 @@ pub fn run_all(
     report(&|_| {});
 
     pending.sort_by_key(|&i| std::cmp::Reverse(cost(&plan.trainings[i])));
+    // Runs another process trains now: left to it, with their evaluations.
+    let busy = Mutex::new(Vec::new());
     let train_one = |i: usize| -> Result<()> {
         let t = &plan.trainings[i];
         let dir = run_dir(out, t);
-        let resume = dir.join("policy.qnav").exists();
-        let seen = AtomicU64::new(if resume { committed[i] } else { 0 });
-        let s = train(&t.config, &dir, resume, &|p| {
+        // Another process with this shard may have finished it since the plan was read.
+        if finished(&dir, &t.config)?.is_some() {
+            report(&|w| {
+                w.done += t.config.episodes.saturating_sub(committed[i]);
+                w.trained += 1;
+            });
+            return Ok(());
+        }
+        let seen = AtomicU64::new(if dir.join("policy.qnav").exists() {
+            committed[i]
+        } else {
+            0
+        });
+        let Some(s) = train_shared(&t.config, &dir, &|p| {
             let before = seen.swap(p.episode, Ordering::Relaxed);
             let step = p.episode.saturating_sub(before);
             report(&|w| w.done += step);
-        })?;
+        })?
+        else {
+            busy.lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner)
+                .push(t.key.as_str());
+            return Ok(());
+        };
         if !s.interrupted {
             report(&|w| w.trained += 1);
         }
@@ -196,7 +282,13 @@ pub fn run_all(
         .iter()
         .map(|(i, _)| plan.trainings[*i].key.as_str())
         .collect();
-    pending_evals.retain(|&i| !failed.contains(&plan.evals[i].run.as_str()));
+    let busy = busy
+        .into_inner()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    pending_evals.retain(|&i| {
+        let run = plan.evals[i].run.as_str();
+        !failed.contains(&run) && !busy.contains(&run)
+    });
     let eval_one = |i: usize| -> Result<()> {
         let cell = &plan.evals[i];
         let t = plan.training(&cell.run).ok_or_else(|| {

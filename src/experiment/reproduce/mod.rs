@@ -4,6 +4,7 @@
 //!
 //! Layout of the output directory:
 //! - `reproduce.json`: the settings (a later run on the directory must use the same);
+//! - `sweep.json`: the last invocation's whole configuration, for `qnav merge DIR` ([`crate::experiment::sweep`]);
 //! - `runs/KEY/`: one training run directory per cell (`table1/color-rlpr/seed-3`, ...);
 //! - `evals/KEY.json`: one record per evaluation cell;
 //! - `figures/`: learning curves and trajectory figures (SVG, with PNG beside them);
@@ -21,6 +22,8 @@ use crate::sim::BackendKind;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
+use crate::experiment::shard::{Missing, Shard};
+use crate::experiment::sweep::Sweep;
 pub use cells::Work;
 pub use results::Results;
 
@@ -175,7 +178,7 @@ struct DirSettings {
 
 /// Refuses a directory that holds a reproduction with other settings; records them otherwise.
 fn claim_dir(out: &Path, config: &ReproduceConfig) -> Result<()> {
-    let path = out.join("reproduce.json");
+    let path = out.join(DIR_SETTINGS);
     let want = DirSettings {
         quick: config.quick,
         backend: config.backend,
@@ -205,15 +208,33 @@ fn claim_dir(out: &Path, config: &ReproduceConfig) -> Result<()> {
     write_atomic(&path, json.as_bytes())
 }
 
-/// Runs every missing cell of `config` into `out` with `threads` at once (`None`: one per core),
-/// then writes `results.json`, `REPORT.md` and the figures. Finished cells are skipped and
-/// interrupted ones resumed, so the same command continues a reproduction.
+/// What a (possibly sharded) reproduction left in its directory.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outcome {
+    /// Every cell is finished and the results, report and figures are written.
+    Complete(Box<Results>),
+    /// This shard's cells are finished; these cells of other shards are not yet, so nothing is
+    /// merged. [`merge`] (`qnav merge DIR`) writes the results once they are.
+    Waiting {
+        /// The cells not finished, in the plan's order.
+        missing: Vec<Missing>,
+        /// Cells in all (training runs and evaluations).
+        cells: usize,
+    },
+}
+
+/// Runs every missing cell of `config` that `shard` owns into `out` with `threads` at once
+/// (`None`: one per core). Finished cells are skipped and interrupted ones resumed, so the same
+/// command continues a reproduction. When every cell of the plan is finished (always, unsharded)
+/// it writes `results.json`, `REPORT.md` and the figures, from the cells on disk alone: the
+/// results do not depend on how many shards ran them.
 pub fn reproduce(
     config: &ReproduceConfig,
     out: &Path,
     threads: Option<usize>,
+    shard: Shard,
     progress: &(dyn Fn(Work) + Sync),
-) -> Result<Results> {
+) -> Result<Outcome> {
     config.validate()?;
     let threads = match threads {
         Some(0) => return Err(Error::config("parallelism", "0; expected at least 1")),
@@ -222,10 +243,56 @@ pub fn reproduce(
     };
     let plan = config.plan()?;
     claim_dir(out, config)?;
+    crate::experiment::sweep::record(out, &Sweep::Reproduce(config.clone()), shard.count)?;
     let started = std::time::Instant::now();
-    cells::run_all(&plan, out, threads, progress)?;
-    let results = results::collect(config, &plan, out)?;
+    cells::run_all(&plan, out, threads, shard, progress)?;
+    let missing = cells::missing(&plan, out)?;
+    if !missing.is_empty() && shard.is_partial() {
+        return Ok(Outcome::Waiting {
+            missing,
+            cells: plan.trainings.len() + plan.evals.len(),
+        });
+    }
+    write_results(config, &plan, out, &missing, shard.count, started)
+        .map(|r| Outcome::Complete(Box::new(r)))
+}
+
+/// Writes the results of a reproduction whose cells are all in `out` (by any number of shards),
+/// or fails listing the missing ones with the shards of `shards` that own them.
+pub fn merge(config: &ReproduceConfig, out: &Path, shards: usize) -> Result<Results> {
+    config.validate()?;
+    let plan = config.plan()?;
+    if !out.join(DIR_SETTINGS).exists() {
+        return Err(Error::config(
+            "out",
+            format!("{} holds no reproduction ({DIR_SETTINGS})", out.display()),
+        ));
+    }
+    claim_dir(out, config)?;
+    let started = std::time::Instant::now();
+    let missing = cells::missing(&plan, out)?;
+    write_results(config, &plan, out, &missing, shards, started)
+}
+
+fn write_results(
+    config: &ReproduceConfig,
+    plan: &plan::Plan,
+    out: &Path,
+    missing: &[Missing],
+    shards: usize,
+    started: std::time::Instant,
+) -> Result<Results> {
+    if !missing.is_empty() {
+        let cells = plan.trainings.len() + plan.evals.len();
+        return Err(Error::config(
+            "reproduce.cells",
+            crate::experiment::shard::missing_message(missing, cells, shards),
+        ));
+    }
+    let results = results::collect(config, plan, out)?;
     results::save(&results, out)?;
-    report::write(&results, &plan, out, started.elapsed().as_secs_f64())?;
+    report::write(&results, plan, out, started.elapsed().as_secs_f64())?;
     Ok(results)
 }
+
+const DIR_SETTINGS: &str = "reproduce.json";

@@ -3,8 +3,9 @@
 //! kept in the study's directory and resumed like its cells.
 
 use crate::error::Result;
-use crate::experiment::reproduce::cells::{finished, pool};
-use crate::experiment::train::{BEST_POLICY, TrainConfig, train};
+use crate::experiment::reproduce::cells::{finished, pool, train_shared};
+use crate::experiment::shard::{Missing, Shard};
+use crate::experiment::train::{BEST_POLICY, TrainConfig};
 use crate::repr::ReprKind;
 use crate::sim::randomize::Randomize;
 use crate::sim::{BackendKind, DynamicsProfile};
@@ -71,18 +72,19 @@ impl TrainGrid {
         Ok(runs)
     }
 
-    /// Trains the runs that are not finished, on `threads` threads; returns their best policies.
-    pub fn train_all(&self, out: &Path, threads: usize) -> Result<Vec<PathBuf>> {
+    /// Trains the runs that are not finished and that `shard` owns (run `i` of [`TrainGrid::runs`]
+    /// is unit `i` of the study's order), on `threads` threads; returns every run's best policy.
+    pub fn train_all(&self, out: &Path, threads: usize, shard: Shard) -> Result<Vec<PathBuf>> {
         let runs = self.runs(out)?;
         let mut pending = Vec::new();
         for (i, (c, dir)) in runs.iter().enumerate() {
-            if finished(dir, c)?.is_none() {
+            if shard.owns(i) && finished(dir, c)?.is_none() {
                 pending.push(i);
             }
         }
         let work = |i: usize| -> Result<()> {
             let (c, dir) = &runs[i];
-            train(c, dir, dir.join("policy.qnav").exists(), &|_| {}).map(|_| ())
+            train_shared(c, dir, &|_| {}).map(|_| ())
         };
         if let Some((_, e)) = pool(&pending, threads, &work).into_iter().next() {
             return Err(e);
@@ -98,5 +100,17 @@ impl TrainGrid {
             .into_iter()
             .map(|(_, dir)| dir.join(BEST_POLICY))
             .collect())
+    }
+
+    /// The runs of `runs` that are not finished, as missing cells (unit `i` for run `i`).
+    pub fn missing(&self, out: &Path) -> Result<Vec<Missing>> {
+        let mut missing = Vec::new();
+        for (i, (c, dir)) in self.runs(out)?.iter().enumerate() {
+            if finished(dir, c)?.is_none() {
+                let key = dir.strip_prefix(out).unwrap_or(dir).display().to_string();
+                missing.push(Missing { key, index: i });
+            }
+        }
+        Ok(missing)
     }
 }
