@@ -277,3 +277,82 @@ fn train_seeds_and_transfer_studies_shard_and_merge_like_reproductions() {
     ok(d, &["merge", "t3"]);
     assert!(read(&d.join("t1/summary.json")) == read(&d.join("t3/summary.json")));
 }
+
+#[test]
+fn the_slurm_script_stops_qnav_before_the_time_limit_and_requeues_its_task() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let mut emit: Vec<&str> = FIG8.to_vec();
+    emit.extend(["--out", "job", "--emit", "slurm", "--shards", "2"]);
+    ok(d, &emit);
+    // `scontrol` as a stand-in that records what it was asked.
+    let bin = d.join("bin");
+    std::fs::create_dir(&bin).unwrap();
+    let scontrol = bin.join("scontrol");
+    std::fs::write(
+        &scontrol,
+        "#!/bin/sh\necho \"$@\" >> \"$(dirname \"$0\")/calls\"\n",
+    )
+    .unwrap();
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(&scontrol, std::fs::Permissions::from_mode(0o755)).unwrap();
+    }
+    let path = format!(
+        "{}:{}",
+        bin.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    let task = || {
+        Command::new("bash")
+            .arg(d.join("job/qnav-reproduce.sbatch"))
+            .current_dir(d)
+            .env("PATH", &path)
+            .env("SLURM_ARRAY_JOB_ID", "77")
+            .env("SLURM_ARRAY_TASK_ID", "0")
+            .env("SLURM_ARRAY_TASK_COUNT", "2")
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    let child = task();
+    let curve = d.join("job").join(RUN).join("curve.csv");
+    crate::common::wait_until(
+        "no test was written",
+        120,
+        std::time::Duration::from_millis(5),
+        || {
+            std::fs::read_to_string(&curve)
+                .unwrap_or_default()
+                .lines()
+                .count()
+                >= 2
+        },
+    );
+    // Slurm's warning before the time limit (`--signal=B:USR1@120`) goes to the batch shell.
+    let signalled = Command::new("kill")
+        .args(["-USR1", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(signalled.success());
+    let out = child.wait_with_output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let calls = std::fs::read_to_string(bin.join("calls")).unwrap_or_default();
+    assert_eq!(calls, "requeue 77_0\n");
+    let summary: serde_json::Value =
+        serde_json::from_slice(&read(&curve.with_file_name("summary.json"))).unwrap();
+    assert_eq!(summary["interrupted"], true, "{summary}");
+    // The requeued task resumes and finishes its shard; nothing asks for another requeue.
+    let said = stdout_of(task());
+    assert!(said.contains("this shard's cells are finished"), "{said}");
+    assert_eq!(
+        std::fs::read_to_string(bin.join("calls")).unwrap(),
+        "requeue 77_0\n"
+    );
+}
