@@ -157,7 +157,7 @@ impl ReprConfig {
         Self {
             kind,
             near_depth_d: 1.0,
-            segments: SegmentSource::Lidar,
+            segments: SegmentSource::default(),
             landmarks: true,
             grlpr_colors: 25,
             grlpr_offsets: Displacement::Asymmetric,

@@ -13,18 +13,25 @@ use serde::{Deserialize, Serialize};
 pub enum SegmentSource {
     /// Consecutive lidar hits on one wall, their ends moved to where the wall most likely ends
     /// (the corner two walls meet in, or the middle of the gap to the next ray).
-    #[default]
     Lidar,
     /// Consecutive lidar hits on one wall, from the first hit to the last.
     LidarHits,
     /// The walls' visible parts within sensor range, by exact geometry.
     Exact,
     /// Lines extracted from the lidar's points alone, without wall identity (split-and-merge
-    /// with least-squares fits; settings in the sensor config's `line_extraction`).
+    /// with least-squares fits; settings in the sensor config's `line_extraction`). The default:
+    /// what a robot without the simulator's wall identities can know.
+    #[default]
     Extracted,
 }
 
 impl SegmentSource {
+    /// The source of files written before they named one (`reproduce.json` and its results):
+    /// `lidar`, the default until `extracted` replaced it.
+    pub fn before_it_was_named() -> Self {
+        SegmentSource::Lidar
+    }
+
     /// Lower-case name.
     pub fn name(self) -> &'static str {
         match self {

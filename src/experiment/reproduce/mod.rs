@@ -124,7 +124,7 @@ pub struct ReproduceConfig {
     /// Backend of every run.
     pub backend: BackendKind,
     /// Where RLPR's segments come from in every run.
-    #[serde(default)]
+    #[serde(default = "crate::repr::SegmentSource::before_it_was_named")]
     pub segments: crate::repr::SegmentSource,
 }
 
@@ -171,7 +171,7 @@ impl ReproduceConfig {
 struct DirSettings {
     quick: bool,
     backend: BackendKind,
-    #[serde(default)]
+    #[serde(default = "crate::repr::SegmentSource::before_it_was_named")]
     segments: crate::repr::SegmentSource,
     scale: Scale,
 }
