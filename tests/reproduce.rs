@@ -155,23 +155,7 @@ fn a_quick_reproduction_runs_end_to_end_and_an_interrupted_one_resumes_to_the_sa
     let curve = dir
         .path()
         .join("s/runs/corridors/color-grlpr/seed-0/curve.csv");
-    crate::common::wait_until(
-        "no test was written",
-        120,
-        std::time::Duration::from_millis(5),
-        || {
-            std::fs::read_to_string(&curve)
-                .unwrap_or_default()
-                .lines()
-                .count()
-                >= 2
-        },
-    );
-    let killed = std::process::Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(killed.success());
+    crate::common::signal_after_first_test(&curve, child.id(), "INT");
     let status = child.wait_with_output().unwrap().status;
     assert_eq!(status.code(), Some(130), "interrupted");
     assert!(

@@ -58,23 +58,7 @@ fn sharded_runs_stopped_resumed_and_doubled_merge_to_the_unsharded_bytes() {
         .spawn()
         .unwrap();
     let curve = d.join("n3").join(RUN).join("curve.csv");
-    crate::common::wait_until(
-        "no test was written",
-        120,
-        std::time::Duration::from_millis(5),
-        || {
-            std::fs::read_to_string(&curve)
-                .unwrap_or_default()
-                .lines()
-                .count()
-                >= 2
-        },
-    );
-    let killed = Command::new("kill")
-        .args(["-TERM", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(killed.success());
+    crate::common::signal_after_first_test(&curve, child.id(), "TERM");
     let out = child.wait_with_output().unwrap();
     assert_eq!(
         out.status.code(),
@@ -221,10 +205,8 @@ fn train_seeds_and_transfer_studies_shard_and_merge_like_reproductions() {
     };
     train("u", &[]);
     let said = train("s", &["--shard", "1/2"]);
-    assert!(
-        said.contains("1 of 3 seeds are other shards'") || said.contains("2 of 3"),
-        "{said}"
-    );
+    // Shard 1 of 2 owns seed 1; seeds 0 and 2 are shard 0's.
+    assert!(said.contains("2 of 3 cells are other shards'"), "{said}");
     let err = fails(d, &["merge", "s"], 2);
     assert!(
         err.contains("seed-0") && err.contains("run shard 0 of 2 again"),
@@ -319,24 +301,8 @@ fn the_slurm_script_stops_qnav_before_the_time_limit_and_requeues_its_task() {
     };
     let child = task();
     let curve = d.join("job").join(RUN).join("curve.csv");
-    crate::common::wait_until(
-        "no test was written",
-        120,
-        std::time::Duration::from_millis(5),
-        || {
-            std::fs::read_to_string(&curve)
-                .unwrap_or_default()
-                .lines()
-                .count()
-                >= 2
-        },
-    );
     // Slurm's warning before the time limit (`--signal=B:USR1@120`) goes to the batch shell.
-    let signalled = Command::new("kill")
-        .args(["-USR1", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(signalled.success());
+    crate::common::signal_after_first_test(&curve, child.id(), "USR1");
     let out = child.wait_with_output().unwrap();
     assert!(
         out.status.success(),

@@ -186,6 +186,27 @@ pub(crate) fn stop_on_signal() {
     let _ = ctrlc::set_handler(handler);
 }
 
+/// The shard count a `--merge` names shards of: `--shards`, else the sweep's recorded one.
+pub(crate) fn merge_shards(shards: Option<usize>, out: &std::path::Path) -> usize {
+    let recorded = crate::experiment::sweep::recorded(out).ok();
+    shards.or(recorded.map(|r| r.shards)).unwrap_or(1)
+}
+
+/// What a shard says when other shards' cells are still missing.
+pub(crate) fn waiting(
+    missing: usize,
+    cells: usize,
+    written: &std::path::Path,
+    out: &std::path::Path,
+) -> Result<()> {
+    outln!(
+        "this shard's cells are finished; {missing} of {cells} cells are other shards' and not yet; \
+         the last shard to finish writes {}, or run `qnav merge {}` then",
+        written.display(),
+        out.display()
+    )
+}
+
 /// A switch given as `on` or `off`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum OnOff {

@@ -174,8 +174,7 @@ pub fn run(a: ReproduceArgs) -> Result<()> {
         return emit(&a, &config, engine);
     }
     let outcome = if a.merge {
-        let recorded = crate::experiment::sweep::recorded(&a.out).ok();
-        let shards = a.shards.or(recorded.map(|r| r.shards)).unwrap_or(1);
+        let shards = super::merge_shards(a.shards, &a.out);
         Outcome::Complete(Box::new(merge(&config, &a.out, shards).map_err(out_flag)?))
     } else {
         let shard = Shard::from_args(a.shard.as_deref(), a.shards)?;
@@ -215,12 +214,8 @@ pub(crate) fn report_outcome(outcome: &Outcome, out: &std::path::Path) -> Result
                 out.join("REPORT.md").display()
             )
         }
-        Outcome::Waiting { missing, cells } => outln!(
-            "this shard's cells are finished; {} of {cells} cells are other shards' and not yet; \
-             the last shard to finish writes {}, or run `qnav merge {}` then",
-            missing.len(),
-            out.join("REPORT.md").display(),
-            out.display()
-        ),
+        Outcome::Waiting { missing, cells } => {
+            super::waiting(missing.len(), *cells, &out.join("REPORT.md"), out)
+        }
     }
 }

@@ -422,13 +422,11 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
                 outln!("all seeds: {}", display(&path))?;
             }
         } else {
-            outln!(
-                "this shard's runs are finished; {} of {} seeds are other shards' and not yet; \
-                 the last shard to finish draws {}, or run `qnav merge {}` then",
+            super::waiting(
                 missing.len(),
                 s.seeds.len(),
-                a.out.join("curves.svg").display(),
-                a.out.display()
+                &a.out.join("curves.svg"),
+                &a.out,
             )?;
         }
     }

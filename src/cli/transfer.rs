@@ -142,8 +142,7 @@ pub fn run(a: TransferArgs) -> Result<()> {
             .transpose()?,
     };
     let outcome = if a.merge {
-        let recorded = crate::experiment::sweep::recorded(&a.out).ok();
-        let shards = a.shards.or(recorded.map(|r| r.shards)).unwrap_or(1);
+        let shards = super::merge_shards(a.shards, &a.out);
         Outcome::Complete(Box::new(merge(&config, &a.out, shards)?))
     } else {
         let shard = Shard::from_args(a.shard.as_deref(), a.shards)?;
@@ -171,13 +170,7 @@ pub(crate) fn report_outcome(
     let summary = match outcome {
         Outcome::Complete(s) => s,
         Outcome::Waiting { missing, cells } => {
-            return outln!(
-                "this shard's cells are finished; {} of {cells} cells are other shards' and not yet; \
-                 the last shard to finish writes {}, or run `qnav merge {}` then",
-                missing.len(),
-                out.join("transfer.csv").display(),
-                out.display()
-            );
+            return super::waiting(missing.len(), *cells, &out.join("transfer.csv"), out);
         }
     };
     for g in &summary.groups {

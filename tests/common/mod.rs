@@ -181,3 +181,25 @@ pub fn wait_until(
         std::thread::sleep(poll);
     }
 }
+
+/// Waits until the run whose learning curve is `curve` has written its first test row, then sends
+/// process `pid` the signal `signal` (`INT`, `TERM`, `USR1`).
+pub fn signal_after_first_test(curve: &std::path::Path, pid: u32, signal: &str) {
+    wait_until(
+        "no test was written",
+        120,
+        std::time::Duration::from_millis(5),
+        || {
+            std::fs::read_to_string(curve)
+                .unwrap_or_default()
+                .lines()
+                .count()
+                >= 2
+        },
+    );
+    let sent = std::process::Command::new("kill")
+        .args([format!("-{signal}"), pid.to_string()])
+        .status()
+        .expect("run kill");
+    assert!(sent.success(), "kill -{signal} {pid}");
+}
