@@ -3,7 +3,7 @@
 # seeds 0 and 1 of four representations), then a train-under/test-under matrix.
 set -euo pipefail
 q=qnav
-R=repro/runs/table1   # from: qnav reproduce --out repro --seeds 2
+R="$PWD/repro/runs/table1"   # from: qnav reproduce --out repro --seeds 2
 P=()
 for r in color-rlpr color-grlpr coordinates color-distance; do
   for s in 0 1; do P+=("$R/$r/seed-$s/best-policy.qnav"); done
