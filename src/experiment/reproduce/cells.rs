@@ -136,13 +136,19 @@ pub(crate) fn pool(
     failures
 }
 
-/// The index in the plan's order of the training run `run`, whose shard runs the evaluations of
-/// its policies.
-fn owner(plan: &Plan, run: &str) -> Result<usize> {
-    plan.trainings
-        .iter()
-        .position(|t| t.key == run)
-        .ok_or_else(|| Error::config("reproduce.plan", format!("{run} has no training run")))
+/// For each evaluation of `plan`, the index in the plan's order of its training run, whose shard
+/// runs the evaluations of its policies.
+fn owners(plan: &Plan) -> Result<Vec<usize>> {
+    let index: std::collections::BTreeMap<&str, usize> = (plan.trainings.iter().enumerate())
+        .map(|(i, t)| (t.key.as_str(), i))
+        .collect();
+    (plan.evals.iter())
+        .map(|e| {
+            index.get(e.run.as_str()).copied().ok_or_else(|| {
+                Error::config("reproduce.plan", format!("{} has no training run", e.run))
+            })
+        })
+        .collect()
 }
 
 /// Every cell of `plan` that `out` does not hold finished, in the plan's order: training runs,
@@ -157,11 +163,11 @@ pub fn missing(plan: &Plan, out: &Path) -> Result<Vec<Missing>> {
             });
         }
     }
-    for e in &plan.evals {
+    for (e, owner) in plan.evals.iter().zip(owners(plan)?) {
         if evals::load(out, e)?.is_none() {
             missing.push(Missing {
                 key: format!("evals/{}", e.key),
-                index: owner(plan, &e.run)?,
+                index: owner,
             });
         }
     }
@@ -200,8 +206,8 @@ pub fn run_all(
     let mut evaluated = 0;
     let mut pending_evals = Vec::new();
     let mut owned_evals = 0;
-    for (i, e) in plan.evals.iter().enumerate() {
-        if !owned(owner(plan, &e.run)?) {
+    for ((i, e), owner) in plan.evals.iter().enumerate().zip(owners(plan)?) {
+        if !owned(owner) {
             continue;
         }
         owned_evals += 1;
@@ -244,19 +250,8 @@ pub fn run_all(
     let train_one = |i: usize| -> Result<()> {
         let t = &plan.trainings[i];
         let dir = run_dir(out, t);
-        // Another process with this shard may have finished it since the plan was read.
-        if finished(&dir, &t.config)?.is_some() {
-            report(&|w| {
-                w.done += t.config.episodes.saturating_sub(committed[i]);
-                w.trained += 1;
-            });
-            return Ok(());
-        }
-        let seen = AtomicU64::new(if dir.join("policy.qnav").exists() {
-            committed[i]
-        } else {
-            0
-        });
+        // Episodes counted as done: those committed when the plan was read, then each reported.
+        let seen = AtomicU64::new(committed[i]);
         let Some(s) = train_shared(&t.config, &dir, &|p| {
             let before = seen.swap(p.episode, Ordering::Relaxed);
             let step = p.episode.saturating_sub(before);
@@ -269,7 +264,15 @@ pub fn run_all(
             return Ok(());
         };
         if !s.interrupted {
-            report(&|w| w.trained += 1);
+            // A run another process finished meanwhile reported none of its episodes.
+            let rest = t
+                .config
+                .episodes
+                .saturating_sub(seen.load(Ordering::Relaxed));
+            report(&|w| {
+                w.done += rest;
+                w.trained += 1;
+            });
         }
         Ok(())
     };

@@ -9,7 +9,7 @@ use super::plan::{
 };
 use super::{Part, ReproduceConfig, Scale};
 use crate::env::Outcome;
-use crate::error::{Error, Result, write_atomic};
+use crate::error::{Error, Result};
 use crate::experiment::curve::read_rows;
 use crate::experiment::stats::{MeanCi, Rate, mean_ci, wilson};
 use crate::repr::ReprKind;
@@ -417,8 +417,5 @@ pub fn collect(config: &ReproduceConfig, plan: &Plan, out: &Path) -> Result<Resu
 /// Writes `out/results.json`.
 pub fn save(r: &Results, out: &Path) -> Result<()> {
     let path = out.join("results.json");
-    let mut json =
-        serde_json::to_string_pretty(r).map_err(|e| Error::invalid(&path, "-", e.to_string()))?;
-    json.push('\n');
-    write_atomic(&path, json.as_bytes())
+    crate::error::write_json(&path, r)
 }

@@ -3,7 +3,7 @@
 
 use super::{Cell, TransferConfig, stem, training_dynamics};
 use crate::env::Outcome;
-use crate::error::{Error, Result, write_atomic};
+use crate::error::{Result, write_atomic};
 use crate::experiment::policy_file::PolicyFile;
 use crate::experiment::reproduce::evals::EvalRecord;
 use crate::experiment::stats::{MeanCi, Rate, mean_ci, wilson};
@@ -231,8 +231,5 @@ pub fn summarize(config: &TransferConfig, rows: &[Row]) -> Summary {
 
 /// Writes `summary.json`.
 pub fn save_summary(path: &Path, s: &Summary) -> Result<()> {
-    let mut json =
-        serde_json::to_string_pretty(s).map_err(|e| Error::invalid(path, "-", e.to_string()))?;
-    json.push('\n');
-    write_atomic(path, json.as_bytes())
+    crate::error::write_json(path, s)
 }
