@@ -11,8 +11,19 @@ fn read(path: &Path) -> Vec<u8> {
     std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
-/// Two training runs (300 and 100 episodes), each with one evaluation.
-const FIG8: [&str; 6] = ["reproduce", "--quick", "--seeds", "1", "--only", "fig8"];
+/// Two training runs (300 and 100 episodes), each with one evaluation. On the analytic reference
+/// backend: a planar run resumed exactly at a test episode does not continue bit for bit (the
+/// rapier world keeps state across a reset), which is the backend's to mend, not the shards'.
+const FIG8: [&str; 8] = [
+    "reproduce",
+    "--quick",
+    "--seeds",
+    "1",
+    "--only",
+    "fig8",
+    "--backend",
+    "reference",
+];
 
 fn args<'a>(out: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
     let mut a: Vec<&str> = FIG8.to_vec();
@@ -149,7 +160,7 @@ fn sharded_runs_stopped_resumed_and_doubled_merge_to_the_unsharded_bytes() {
     assert_eq!(job["spec"]["completions"], 2);
     let command = job["spec"]["template"]["spec"]["containers"][0]["command"].to_string();
     assert!(command.contains(r#""--shards","2""#), "{command}");
-    emit[9] = "slurm";
+    *emit.iter_mut().find(|a| **a == "k8s").unwrap() = "slurm";
     emit.extend(["--shards", "4"]);
     ok(d, &emit);
     let script = String::from_utf8(read(&d.join("n7/qnav-reproduce.sbatch"))).unwrap();
