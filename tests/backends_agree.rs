@@ -262,3 +262,58 @@ fn a_round_robot_turns_on_the_spot_beside_a_wall_where_a_square_one_touches_it()
         }
     }
 }
+
+/// Drives on a curve to the right for `steps` physics steps, recording every pose.
+fn curve_right(backend: &mut dyn qnav::sim::Backend, steps: usize, dt_s: f64) -> Vec<Pose2> {
+    let wheels = WheelCommand {
+        left_radps: 6.0,
+        right_radps: 5.0,
+    };
+    (0..steps)
+        .map(|_| {
+            backend.step(&wheels, dt_s);
+            backend.pose()
+        })
+        .collect()
+}
+
+/// A reset starts the robot as in a freshly built scene, whatever the previous episode left (here:
+/// the robot pressed against the same wall it starts beside). Otherwise a run resumed from its
+/// policy file could not continue the uninterrupted run bit for bit: rapier keeps contact pairs
+/// with their warm-start impulses, and the full backend its joints' and motors' state.
+#[test]
+fn a_reset_forgets_the_previous_episode() {
+    let world = common::room(3.0, 3.0);
+    let robot = qnav::bundled::robot("diffbot").unwrap();
+    let dt_s = ActionSpec::default().physics_dt_s;
+    // Parallel to the bottom wall, 4 mm from it: the curve to the right presses the robot's side
+    // against that wall at once.
+    let start = Pose2::new(1.0, 0.004 + robot.footprint.width_m() / 2.0, 0.0);
+    for kind in [
+        BackendKind::Planar,
+        BackendKind::Reference,
+        BackendKind::Full,
+    ] {
+        let mut fresh = kind.build(&world, &robot).unwrap();
+        fresh.reset(start);
+        let want = curve_right(fresh.as_mut(), 100, dt_s);
+
+        let mut used = kind.build(&world, &robot).unwrap();
+        used.reset(start);
+        curve_right(used.as_mut(), 100, dt_s);
+        assert!(
+            used.in_contact(),
+            "{kind:?}: the curve should press against the wall"
+        );
+        used.reset(start);
+        let got = curve_right(used.as_mut(), 100, dt_s);
+        assert!(
+            got.iter().any(|p| (p.x_m - start.x_m).abs() > 1e-2),
+            "{kind:?}: the robot should move"
+        );
+        assert_eq!(
+            got, want,
+            "{kind:?}: the drive after a reset depends on the previous episode"
+        );
+    }
+}

@@ -7,7 +7,7 @@
 
 use super::rays::Rays;
 use super::{Backend, WheelCommand};
-use crate::geom::{Fan, P2, Pose2, RayHit, SegmentCaster, V2};
+use crate::geom::{Fan, P2, Pose2, RayHit, Segment2, SegmentCaster, V2};
 use crate::robot::DiffDrive;
 use crate::world::World;
 use rapier2d::prelude::*;
@@ -66,6 +66,8 @@ pub struct PlanarBackend {
     robot: DiffDrive,
     /// The walls for exact ray casts (see [`PlanarBackend::use_rapier_rays`]).
     rays: Rays<SegmentCaster>,
+    /// The world's walls, to build the scene afresh at every reset.
+    walls: Vec<Segment2>,
     /// The footprint grown by [`CONTACT_DISTANCE_M`] (a rounded box: exactly the points within
     /// that distance), and its centre in the robot frame: the contact probe.
     probe: SharedShape,
@@ -80,55 +82,11 @@ const SOLVER_ITERATIONS: usize = 1;
 impl PlanarBackend {
     /// Builds the rapier2d scene for a world and robot, with the robot at the world's first start.
     pub fn new(world: &World, robot: &DiffDrive) -> Self {
-        let mut pw = PhysicsWorld::new();
-        // With contact recycling, manifold distances go stale while bodies touch; contact is
-        // judged by those distances, so they must be fresh every step.
-        pw.integration_parameters.contact_recycling = false;
-        // One body among fixed walls: there is no stack or chain for more iterations to converge,
-        // only the robot held off at most two walls at a corner, which one pass resolves (the
-        // contact tests hold at 1 as at rapier's default 4, for 11% fewer instructions per
-        // training step). The spin-rate correction in `step` follows this number.
-        pw.integration_parameters.num_solver_iterations = SOLVER_ITERATIONS;
-        // Seen from above: no gravity.
-        pw.gravity = Vector::ZERO;
-        for (i, w) in world.walls.iter().enumerate() {
-            let (a, b) = (w.segment.a, w.segment.b);
-            pw.colliders.insert(
-                ColliderBuilder::segment(
-                    Vector::new(a.x as Real, a.y as Real),
-                    Vector::new(b.x as Real, b.y as Real),
-                )
-                .user_data(i as u128),
-            );
-        }
+        let walls: Vec<Segment2> = world.walls.iter().map(|w| w.segment).collect();
+        let (pw, robot_body, robot_collider) = build_scene(&walls, robot);
         let fp = robot.footprint;
         let c = fp.center_in_robot();
-        // The centre of mass is put at the robot origin (the axle midpoint): rapier integrates the
-        // velocity of the centre of mass, and the differential drive's kinematics hold for the axle.
         let (l, wd) = (fp.length_m(), fp.width_m());
-        let m = robot.mass_kg.max(1e-3);
-        let inertia = m * (l * l + wd * wd) / 12.0 + m * c.coords.norm_squared();
-        let body = RigidBodyBuilder::dynamic()
-            .can_sleep(false)
-            .additional_mass_properties(MassProperties::new(
-                Vector::ZERO,
-                m as Real,
-                inertia as Real,
-            ))
-            .build();
-        let robot_body = pw.bodies.insert(body);
-        let collider = match fp.disc_radius_m() {
-            Some(r) => ColliderBuilder::ball(r as Real),
-            None => ColliderBuilder::cuboid((0.5 * l) as Real, (0.5 * wd) as Real),
-        }
-        .translation(Vector::new(c.x as Real, c.y as Real))
-        .density(0.0)
-        .friction(0.0)
-        .user_data(ROBOT_TAG)
-        .active_events(ActiveEvents::COLLISION_EVENTS);
-        let robot_collider = pw
-            .colliders
-            .insert_with_parent(collider, robot_body, &mut pw.bodies);
         let mut me = Self {
             world: pw,
             robot_body,
@@ -137,7 +95,8 @@ impl PlanarBackend {
                 touching: Mutex::new(0),
             },
             robot: robot.clone(),
-            rays: Rays::new(SegmentCaster::new(world.walls.iter().map(|w| w.segment))),
+            rays: Rays::new(SegmentCaster::new(walls.iter().copied())),
+            walls,
             probe: match fp.disc_radius_m() {
                 Some(r) => SharedShape::ball((r + CONTACT_DISTANCE_M) as Real),
                 None => SharedShape::round_cuboid(
@@ -153,6 +112,64 @@ impl PlanarBackend {
         me.reset(start);
         me
     }
+}
+
+/// The rapier2d scene: static segment walls (their index in `user_data`) and the robot's body and
+/// collider, at the origin.
+fn build_scene(
+    walls: &[Segment2],
+    robot: &DiffDrive,
+) -> (PhysicsWorld, RigidBodyHandle, ColliderHandle) {
+    let mut pw = PhysicsWorld::new();
+    // With contact recycling, manifold distances go stale while bodies touch; contact is
+    // judged by those distances, so they must be fresh every step.
+    pw.integration_parameters.contact_recycling = false;
+    // One body among fixed walls: there is no stack or chain for more iterations to converge,
+    // only the robot held off at most two walls at a corner, which one pass resolves (the
+    // contact tests hold at 1 as at rapier's default 4, for 11% fewer instructions per
+    // training step). The spin-rate correction in `step` follows this number.
+    pw.integration_parameters.num_solver_iterations = SOLVER_ITERATIONS;
+    // Seen from above: no gravity.
+    pw.gravity = Vector::ZERO;
+    for (i, w) in walls.iter().enumerate() {
+        let (a, b) = (w.a, w.b);
+        pw.colliders.insert(
+            ColliderBuilder::segment(
+                Vector::new(a.x as Real, a.y as Real),
+                Vector::new(b.x as Real, b.y as Real),
+            )
+            .user_data(i as u128),
+        );
+    }
+    let fp = robot.footprint;
+    let c = fp.center_in_robot();
+    // The centre of mass is put at the robot origin (the axle midpoint): rapier integrates the
+    // velocity of the centre of mass, and the differential drive's kinematics hold for the axle.
+    let (l, wd) = (fp.length_m(), fp.width_m());
+    let m = robot.mass_kg.max(1e-3);
+    let inertia = m * (l * l + wd * wd) / 12.0 + m * c.coords.norm_squared();
+    let body = RigidBodyBuilder::dynamic()
+        .can_sleep(false)
+        .additional_mass_properties(MassProperties::new(
+            Vector::ZERO,
+            m as Real,
+            inertia as Real,
+        ))
+        .build();
+    let robot_body = pw.bodies.insert(body);
+    let collider = match fp.disc_radius_m() {
+        Some(r) => ColliderBuilder::ball(r as Real),
+        None => ColliderBuilder::cuboid((0.5 * l) as Real, (0.5 * wd) as Real),
+    }
+    .translation(Vector::new(c.x as Real, c.y as Real))
+    .density(0.0)
+    .friction(0.0)
+    .user_data(ROBOT_TAG)
+    .active_events(ActiveEvents::COLLISION_EVENTS);
+    let robot_collider = pw
+        .colliders
+        .insert_with_parent(collider, robot_body, &mut pw.bodies);
+    (pw, robot_body, robot_collider)
 }
 
 impl PlanarBackend {
@@ -210,6 +227,15 @@ impl Backend for PlanarBackend {
     }
 
     fn reset(&mut self, pose: Pose2) {
+        // A fresh scene: rapier keeps contact pairs, warm-start impulses and the last step's
+        // prediction distance, so a reset robot in the old scene would move on from where the
+        // previous episode left it, and a run resumed from its policy file could not continue
+        // the uninterrupted one bit for bit. Rebuilding a few dozen segments costs microseconds
+        // per episode.
+        let (pw, robot_body, robot_collider) = build_scene(&self.walls, &self.robot);
+        self.world = pw;
+        self.robot_body = robot_body;
+        self.contacts.robot = robot_collider;
         if let Some(rb) = self.world.bodies.get_mut(self.robot_body) {
             rb.set_position(
                 Pose::new(

@@ -39,6 +39,22 @@ pub struct FullBackend {
     sensor_z_m: f64,
     /// The walls for exact level ray casts (see [`FullBackend::use_rapier_rays`]).
     rays: Rays<WallBoxes>,
+    /// What the scene is built from, to build it afresh at every reset.
+    world: World,
+    spec: DiffDrive,
+}
+
+/// The 3D scene: walls, ground and the robot's bodies and motors.
+fn build_scene(
+    world: &World,
+    robot: &DiffDrive,
+    params: &PhysicalParams,
+) -> Result<(PhysicsWorld, RobotBodies)> {
+    let mut pw = scene::physics_world(params);
+    scene::add_walls(&mut pw, world);
+    scene::add_ground(&mut pw, world);
+    let bodies = RobotBodies::insert(&mut pw, robot, params)?;
+    Ok((pw, bodies))
 }
 
 impl FullBackend {
@@ -53,16 +69,15 @@ impl FullBackend {
                 ),
             ));
         }
-        let mut pw = scene::physics_world(params);
-        scene::add_walls(&mut pw, world);
-        scene::add_ground(&mut pw, world);
-        let bodies = RobotBodies::insert(&mut pw, robot, params)?;
+        let (pw, bodies) = build_scene(world, robot, params)?;
         let mut me = Self {
             pw,
             robot: bodies,
             params: params.clone(),
             sensor_z_m: robot.sensor.z_m,
             rays: Rays::new(WallBoxes::new(world, robot.sensor.z_m)),
+            world: world.clone(),
+            spec: robot.clone(),
         };
         me.reset(world.first_start());
         Ok(me)
@@ -137,6 +152,15 @@ impl Backend for FullBackend {
     }
 
     fn reset(&mut self, pose: Pose2) {
+        // A fresh scene: rapier keeps contacts, warm-start impulses, joint and motor state, so a
+        // robot reset in the old scene would carry the previous episode's wheel spin and wall
+        // contact into the next, and a resumed run could not continue the uninterrupted one bit
+        // for bit. The same inputs built this scene once already, so a rebuild cannot fail; if it
+        // ever did, the old scene is reset in place rather than giving up the run.
+        if let Ok((pw, bodies)) = build_scene(&self.world, &self.spec, &self.params) {
+            self.pw = pw;
+            self.robot = bodies;
+        }
         // Half a millimetre up, so that the wheels do not start inside the ground.
         let robot = Pose::from_parts(
             Vector::new(pose.x_m as Real, pose.y_m as Real, 5e-4),
