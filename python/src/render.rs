@@ -174,12 +174,12 @@ pub fn draw(shared: &Shared, env: &NavEnv, width_px: usize) -> PyResult<Image> {
     };
     let origin = frame.px(&sensors.origin_in_world(&pose));
     let line_px = (0.02 * px_per_m).max(1.0);
-    for i in 0..scan.hits.len() {
-        if let Some(p) = scan.point_in_robot(i) {
-            let hit = frame.px(&pose.transform_point(&p));
-            img.line(origin, hit, 1.0, RAY);
-            img.dot(hit, line_px, HIT);
-        }
+    let hits: Vec<(f64, f64)> = (0..scan.hits.len())
+        .filter_map(|i| scan.point_in_robot(i))
+        .map(|p| frame.px(&pose.transform_point(&p)))
+        .collect();
+    for hit in &hits {
+        img.line(origin, *hit, 1.0, RAY);
     }
     for wall in &world.walls {
         let c = parse_color(&wall.display_color());
@@ -189,6 +189,10 @@ pub fn draw(shared: &Shared, env: &NavEnv, width_px: usize) -> PyResult<Image> {
             (0.06 * px_per_m).max(2.0),
             c,
         );
+    }
+    // Hits on top of the walls they lie on.
+    for hit in hits {
+        img.dot(hit, line_px, HIT);
     }
     let body = shared.robot.footprint.at(&pose);
     fill_polygon(&mut img, &frame, &body.corners(), ROBOT);

@@ -281,6 +281,13 @@ impl Settings {
             .collect()
     }
 
+    /// A point inside the goal region (x_m, y_m): the disc's centre or the polygon's centroid.
+    #[getter]
+    fn goal_center(&self) -> (f64, f64) {
+        let c = self.shared.world.goal.center();
+        (c.x, c.y)
+    }
+
     /// Basic actions per qualitative action at most (1 when `qualitative=False`).
     #[getter]
     fn max_repeats(&self) -> usize {
