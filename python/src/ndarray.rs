@@ -38,6 +38,7 @@ struct Api {
     array_type: *mut ffi::PyTypeObject,
     new: PyArrayNew,
     type_nums: [c_int; 6],
+    object_num: c_int,
 }
 
 // SAFETY: the pointers are into numpy's module, which stays loaded for the interpreter's life;
@@ -121,6 +122,7 @@ fn api(py: Python<'_>) -> PyResult<&'static Api> {
                 num(bool::DTYPE)?,
                 num(u8::DTYPE)?,
             ],
+            object_num: num("object")?,
         })
     })
 }
@@ -159,6 +161,33 @@ pub fn array<'py, T: Element>(
         let data = (*(obj.as_ptr() as *mut ArrayHead)).data as *mut T;
         if len > 0 {
             std::ptr::copy_nonoverlapping(values.as_ptr(), data, len);
+        }
+        Ok(obj)
+    }
+}
+
+/// A fresh 1-D object array holding `items` (each slot a new reference).
+pub fn objects<'py>(py: Python<'py>, items: Vec<Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyAny>> {
+    let api = api(py)?;
+    let shape = [items.len() as ffi::Py_intptr_t];
+    // SAFETY: numpy allocates `items.len()` object slots and zeroes them (object dtypes need
+    // initialisation), so each slot is empty and takes over one reference without releasing any.
+    unsafe {
+        let obj = (api.new)(
+            api.array_type,
+            1,
+            shape.as_ptr(),
+            api.object_num,
+            std::ptr::null(),
+            std::ptr::null_mut(),
+            0,
+            0,
+            std::ptr::null_mut(),
+        );
+        let obj = Bound::from_owned_ptr_or_err(py, obj)?;
+        let data = (*(obj.as_ptr() as *mut ArrayHead)).data as *mut *mut ffi::PyObject;
+        for (i, item) in items.into_iter().enumerate() {
+            *data.add(i) = item.into_ptr();
         }
         Ok(obj)
     }

@@ -10,7 +10,7 @@ use crate::slot::{Slot, StepData, outcome_name};
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::intern;
 use pyo3::prelude::*;
-use pyo3::types::{IntoPyDict, PyDict, PyList, PyTuple};
+use pyo3::types::{PyDict, PyString, PyTuple};
 use rayon::prelude::*;
 use std::sync::{Arc, Mutex};
 
@@ -36,31 +36,48 @@ pub struct VecCore {
 fn infos<'py>(py: Python<'py>, data: &[&StepData]) -> PyResult<Bound<'py, PyDict>> {
     let n = data.len();
     let d = PyDict::new(py);
-    let outcomes = PyList::new(py, data.iter().map(|s| outcome_name(s.info.outcome)))?;
-    let object_array = py
-        .import(intern!(py, "numpy"))?
-        .getattr(intern!(py, "array"))?
-        .call((outcomes,), Some(&[("dtype", "object")].into_py_dict(py)?))?;
+    let object_array = crate::ndarray::objects(
+        py,
+        data.iter()
+            .map(|s| PyString::intern(py, outcome_name(s.info.outcome)).into_any())
+            .collect(),
+    )?;
     let ints = |f: &dyn Fn(&StepData) -> i64| -> PyResult<Bound<'py, PyAny>> {
         crate::ndarray::vector(py, &data.iter().map(|s| f(s)).collect::<Vec<i64>>())
     };
     let poses: Vec<f64> = data.iter().flat_map(|s| s.info.pose).collect();
-    let entries: [(&str, Bound<'py, PyAny>); 5] = [
-        ("outcome", object_array),
-        ("basic_actions", ints(&|s| s.info.basic_actions as i64)?),
+    let entries = [
         (
-            "episode_basic_actions",
+            intern!(py, "outcome"),
+            intern!(py, "_outcome"),
+            object_array,
+        ),
+        (
+            intern!(py, "basic_actions"),
+            intern!(py, "_basic_actions"),
+            ints(&|s| s.info.basic_actions as i64)?,
+        ),
+        (
+            intern!(py, "episode_basic_actions"),
+            intern!(py, "_episode_basic_actions"),
             ints(&|s| s.info.episode_basic_actions as i64)?,
         ),
-        ("pose", crate::ndarray::array(py, &[n, 3], &poses)?),
-        ("episode", ints(&|s| s.info.episode as i64)?),
+        (
+            intern!(py, "pose"),
+            intern!(py, "_pose"),
+            crate::ndarray::array(py, &[n, 3], &poses)?,
+        ),
+        (
+            intern!(py, "episode"),
+            intern!(py, "_episode"),
+            ints(&|s| s.info.episode as i64)?,
+        ),
     ];
-    for (key, value) in entries {
+    let all = vec![true; n];
+    for (key, mask_key, value) in entries {
         d.set_item(key, value)?;
-        d.set_item(
-            format!("_{key}"),
-            crate::ndarray::vector(py, &vec![true; n])?,
-        )?;
+        // A mask of its own per key, as Gymnasium's vector environments make them.
+        d.set_item(mask_key, crate::ndarray::vector(py, &all)?)?;
     }
     Ok(d)
 }
@@ -296,13 +313,18 @@ fn masked_infos<'py>(
             None => outcome.push(None),
         }
     }
-    let object_array = py
-        .import(intern!(py, "numpy"))?
-        .getattr(intern!(py, "array"))?
-        .call(
-            (PyList::new(py, outcome)?,),
-            Some(&[("dtype", "object")].into_py_dict(py)?),
-        )?;
+    let object_array = crate::ndarray::objects(
+        py,
+        outcome
+            .into_iter()
+            .map(|o| {
+                o.map_or_else(
+                    || py.None().into_bound(py),
+                    |o| PyString::intern(py, o).into_any(),
+                )
+            })
+            .collect(),
+    )?;
     let entries: [(&str, Bound<'py, PyAny>); 5] = [
         ("outcome", object_array),
         ("basic_actions", crate::ndarray::vector(py, &basic)?),
