@@ -7,8 +7,6 @@ use crate::settings::Settings;
 use crate::slot::{SendEnv, outcome_name};
 use pyo3::prelude::*;
 use qnav::env::episode_seed;
-use qnav::rng::{Stream, stream};
-use rand::Rng;
 use std::time::Instant;
 
 /// One transition of a rollout: (outcome, reward, terminated, truncated, basic actions, pose).
@@ -16,6 +14,7 @@ type Transition = (&'static str, f64, bool, bool, usize, (f64, f64, f64));
 
 /// Episode `episode` of run seed `seed` in a freshly built `NavEnv`, started as `qnav train`
 /// starts it (the start drawn from the episode's Starts stream), then `actions` until it ends.
+/// Each action is checked first.
 #[pyfunction]
 pub fn rollout(
     settings: &Settings,
@@ -26,12 +25,7 @@ pub fn rollout(
     let shared = &settings.shared;
     let mut env = shared.build_env().map_err(runtime)?;
     let ep_seed = episode_seed(seed, episode);
-    let mut rng = stream(ep_seed, Stream::Starts);
-    let world = &shared.world;
-    let start = match &shared.free {
-        Some(f) => f.sample(world, &mut rng).unwrap_or(world.starts[0]),
-        None => world.starts[rng.random_range(0..world.starts.len())],
-    };
+    let start = shared.draw_start(ep_seed);
     env.reset(ep_seed, start).map_err(runtime)?;
     let mut out = Vec::new();
     for a in actions {
@@ -83,11 +77,7 @@ pub fn loop_steps(
         envs.push(crate::slot::SendEnv(shared.build_env().map_err(runtime)?));
     }
     py.detach(move || -> qnav::Result<(u64, u64, f64)> {
-        let world = &shared.world;
-        let start_of = |ep_seed: u64| {
-            let mut rng = stream(ep_seed, Stream::Starts);
-            world.starts[rng.random_range(0..world.starts.len())]
-        };
+        let start_of = |ep_seed: u64| shared.draw_start(ep_seed);
         let (mut steps, mut resets) = (0u64, 0u64);
         let t0 = Instant::now();
         for (j, (SendEnv(env), seed)) in envs.iter_mut().zip(&seeds).enumerate() {

@@ -49,6 +49,18 @@ impl Shared {
         )
     }
 
+    /// The start of the episode with seed `ep_seed` as `qnav train` draws it, from the episode's
+    /// own Starts stream: one of the world's starts, or a free pose with `random_starts`.
+    pub fn draw_start(&self, ep_seed: u64) -> Pose2 {
+        use rand::Rng;
+        let mut rng = qnav::rng::stream(ep_seed, qnav::rng::Stream::Starts);
+        let world = &self.world;
+        match &self.free {
+            Some(f) => f.sample(world, &mut rng).unwrap_or(world.starts[0]),
+            None => world.starts[rng.random_range(0..world.starts.len())],
+        }
+    }
+
     /// Whether a step must take the lidar scan for the observation although the representation
     /// alone would leave it out.
     pub fn scan_for_obs(&self) -> bool {

@@ -6,9 +6,7 @@ use crate::layout::ObsData;
 use crate::settings::{Shared, StartChoice};
 use qnav::env::{EpisodeObserver, NavEnv, Outcome, Snapshot, Step, episode_seed};
 use qnav::geom::Pose2;
-use qnav::rng::{Stream, stream};
 use qnav::sim::{ActionOutcome, BasicAction};
-use rand::Rng;
 use std::sync::Arc;
 
 /// An observer that reads nothing but says it looks, so that `NavEnv` takes the lidar scan on
@@ -181,17 +179,10 @@ impl Slot {
         self.run_seed = Some(run_seed);
         self.fresh = false;
         let ep_seed = episode_seed(run_seed, self.episode);
-        let world = &self.shared.world;
         let start = match start {
-            Some(StartChoice::Index(i)) => world.starts[i],
+            Some(StartChoice::Index(i)) => self.shared.world.starts[i],
             Some(StartChoice::Pose(p)) => p,
-            None => {
-                let mut rng = stream(ep_seed, Stream::Starts);
-                match &self.shared.free {
-                    Some(f) => f.sample(world, &mut rng).unwrap_or(world.starts[0]),
-                    None => world.starts[rng.random_range(0..world.starts.len())],
-                }
-            }
+            None => self.shared.draw_start(ep_seed),
         };
         let encoding = self.env.reset(ep_seed, start)?;
         self.running = Some(true);
