@@ -13,22 +13,28 @@ qualitative and one-basic-action steps, with its Python overhead per step; the v
 environment at N = 1, 2, 8 against the native loop stepping the same N environments one after
 another on one thread (per environment step; below 1x the vector is faster than native, as it
 steps on several cores). Wall-clock medians, and for the single environment's overhead also
-process CPU time, which a loaded machine moves less (waiting for a core is not counted).
+the calling thread's CPU time, which a loaded machine moves less (waiting for a core is not
+counted). Neither is repeatable to better than a few microseconds on a shared machine; the
+instruction count under callgrind is (python/README.md).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import platform
 import statistics
 import time
 
-import gymnasium as gym
-import numpy as np
+# numpy's BLAS threads would otherwise spin on the same cores (and count in the CPU times).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import qnav
-from qnav import _native
+import gymnasium as gym  # noqa: E402
+import numpy as np  # noqa: E402
+
+import qnav  # noqa: E402
+from qnav import _native  # noqa: E402
 
 SEED = 0
 
@@ -37,20 +43,20 @@ def single_python(env, actions) -> tuple[float, float]:
     """The single-environment loop: step; reset as soon as an episode ends. (wall s, CPU s)"""
     env.reset(seed=SEED)
     step, reset = env.step, env.reset
-    t0, c0 = time.perf_counter(), time.process_time()
+    t0, c0 = time.perf_counter(), time.thread_time()
     for a in actions:
         _, _, term, trunc, _ = step(a)
         if term or trunc:
             reset()
-    return time.perf_counter() - t0, time.process_time() - c0
+    return time.perf_counter() - t0, time.thread_time() - c0
 
 
 def native(settings, seeds, actions, next_step) -> tuple[int, float, float]:
     """The native loop: (steps, wall s, CPU s). The CPU time includes building the environments
     (about a millisecond each, against seconds of stepping)."""
-    c0 = time.process_time()
+    c0 = time.thread_time()
     steps, _, wall = _native.loop_steps(settings, seeds, actions, next_step)
-    return steps, wall, time.process_time() - c0
+    return steps, wall, time.thread_time() - c0
 
 
 def vector_python(vec, actions) -> float:

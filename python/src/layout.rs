@@ -50,6 +50,18 @@ impl Part {
         }
     }
 
+    /// The key as an interned Python string, made once per interpreter (no string per step).
+    fn py_name<'py>(self, py: Python<'py>) -> &'py Bound<'py, PyString> {
+        match self {
+            Part::Landmarks => pyo3::intern!(py, "landmarks"),
+            Part::Rlpr => pyo3::intern!(py, "rlpr"),
+            Part::NearRlpr => pyo3::intern!(py, "near_rlpr"),
+            Part::Distances => pyo3::intern!(py, "distances"),
+            Part::Lidar => pyo3::intern!(py, "lidar"),
+            Part::Pose => pyo3::intern!(py, "pose"),
+        }
+    }
+
     fn parse(name: &str) -> Option<Part> {
         Part::ALL.into_iter().find(|p| p.name() == name)
     }
@@ -392,7 +404,7 @@ impl ObsData {
             Form::Dict => {
                 let d = PyDict::new(py);
                 for part in layout.dict_order() {
-                    d.set_item(part.name(), self.part_array(py, part)?)?;
+                    d.set_item(part.py_name(py), self.part_array(py, part)?)?;
                 }
                 d.into_any()
             }
@@ -450,7 +462,7 @@ pub fn batch_to_py<'py>(
         Form::Dict => {
             let d = PyDict::new(py);
             for part in layout.dict_order() {
-                d.set_item(part.name(), batch_part(py, layout, batch, part)?)?;
+                d.set_item(part.py_name(py), batch_part(py, layout, batch, part)?)?;
             }
             d.into_any()
         }

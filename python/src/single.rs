@@ -3,7 +3,7 @@
 
 use crate::errors::{poisoned, reset_needed, runtime, value_error};
 use crate::settings::{Settings, StartChoice};
-use crate::slot::{InfoData, Slot, StepData, outcome_name};
+use crate::slot::{InfoData, Slot, StepData, outcome_py};
 use pyo3::exceptions::PyTypeError;
 use pyo3::intern;
 use pyo3::prelude::*;
@@ -39,7 +39,7 @@ pub fn action_index(action: &Bound<'_, PyAny>) -> PyResult<usize> {
 /// `info` of one environment: fresh objects on every call.
 pub fn info_dict<'py>(py: Python<'py>, info: &InfoData) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item(intern!(py, "outcome"), outcome_name(info.outcome))?;
+    d.set_item(intern!(py, "outcome"), outcome_py(py, info.outcome))?;
     d.set_item(intern!(py, "basic_actions"), info.basic_actions)?;
     d.set_item(
         intern!(py, "episode_basic_actions"),

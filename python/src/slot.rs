@@ -238,6 +238,19 @@ impl Slot {
     }
 }
 
+/// The outcome's name as an interned Python string, made once per interpreter.
+pub fn outcome_py<'py>(
+    py: pyo3::Python<'py>,
+    o: Outcome,
+) -> &'py pyo3::Bound<'py, pyo3::types::PyString> {
+    match o {
+        Outcome::Running => pyo3::intern!(py, "running"),
+        Outcome::Goal => pyo3::intern!(py, "goal"),
+        Outcome::Collision => pyo3::intern!(py, "collision"),
+        Outcome::Truncated => pyo3::intern!(py, "truncated"),
+    }
+}
+
 /// The outcome's name in `info["outcome"]`.
 pub fn outcome_name(o: Outcome) -> &'static str {
     match o {

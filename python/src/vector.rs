@@ -6,7 +6,7 @@ use crate::errors::{poisoned, runtime, value_error};
 use crate::layout::{ObsData, batch_to_py};
 use crate::settings::{Settings, Shared, StartChoice};
 use crate::single::action_index;
-use crate::slot::{Slot, StepData, outcome_name};
+use crate::slot::{Slot, StepData, outcome_name, outcome_py};
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::intern;
 use pyo3::prelude::*;
@@ -39,7 +39,7 @@ fn infos<'py>(py: Python<'py>, data: &[&StepData]) -> PyResult<Bound<'py, PyDict
     let object_array = crate::ndarray::objects(
         py,
         data.iter()
-            .map(|s| PyString::intern(py, outcome_name(s.info.outcome)).into_any())
+            .map(|s| outcome_py(py, s.info.outcome).clone().into_any())
             .collect(),
     )?;
     let ints = |f: &dyn Fn(&StepData) -> i64| -> PyResult<Bound<'py, PyAny>> {
