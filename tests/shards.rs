@@ -11,9 +11,9 @@ fn read(path: &Path) -> Vec<u8> {
     std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
-/// Two training runs (300 and 100 episodes), each with one evaluation. On the analytic reference
-/// backend: a planar run resumed exactly at a test episode does not continue bit for bit (the
-/// rapier world keeps state across a reset), which is the backend's to mend, not the shards'.
+/// Two training runs (300 and 100 episodes), each with one evaluation, on the analytic reference
+/// backend, the fastest. (Planar runs resume bit for bit too since a reset builds the scene afresh:
+/// `backends_agree::a_reset_forgets_the_previous_episode`.)
 const FIG8: [&str; 8] = [
     "reproduce",
     "--quick",
