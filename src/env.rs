@@ -96,18 +96,19 @@ pub trait EpisodeObserver {
         true
     }
     /// An episode began: the robot stands at rest at its start. `episode` numbers it in its run.
-    fn begin_episode(&mut self, episode: u64, now: Snapshot<'_>);
+    fn begin_episode(&mut self, _episode: u64, _now: Snapshot<'_>) {}
     /// A basic action ended; `ended` is how the episode ended with it, if it did.
     fn basic_action(
         &mut self,
-        action: BasicAction,
-        outcome: &ActionOutcome,
-        ended: Option<Outcome>,
-        now: Snapshot<'_>,
-    );
+        _action: BasicAction,
+        _outcome: &ActionOutcome,
+        _ended: Option<Outcome>,
+        _now: Snapshot<'_>,
+    ) {
+    }
     /// A qualitative action ended, after its last basic action: `action` is the learner's action
     /// index and `q` the action values it was chosen by, if a learner chose it.
-    fn qualitative_action(&mut self, action: usize, q: Option<&[f64]>, step: &Step);
+    fn qualitative_action(&mut self, _action: usize, _q: Option<&[f64]>, _step: &Step) {}
 }
 
 /// An observer that looks at nothing: what a run without a recording passes.
@@ -118,16 +119,6 @@ impl EpisodeObserver for NullObserver {
     fn active(&self) -> bool {
         false
     }
-    fn begin_episode(&mut self, _: u64, _: Snapshot<'_>) {}
-    fn basic_action(
-        &mut self,
-        _: BasicAction,
-        _: &ActionOutcome,
-        _: Option<Outcome>,
-        _: Snapshot<'_>,
-    ) {
-    }
-    fn qualitative_action(&mut self, _: usize, _: Option<&[f64]>, _: &Step) {}
 }
 
 /// An observer whose output is completed when its episode is over (a recording file).

@@ -79,12 +79,25 @@ impl TileCoder {
         // `coords` hashed, without building them: one tile per tiling, no allocation besides the
         // result (GRLPR encodes 24 tilings at every basic action).
         let n = self.tilings as i64;
+        // Each input quantised once, not once per tiling (`floor` is a library call here).
+        let mut q = [0i64; 16];
+        let q: &[i64] = if floats.len() <= q.len() {
+            for (qk, f) in q.iter_mut().zip(floats) {
+                *qk = (f * n as f64).floor() as i64;
+            }
+            &q[..floats.len()]
+        } else {
+            &floats
+                .iter()
+                .map(|f| (f * n as f64).floor() as i64)
+                .collect::<Vec<_>>()
+        };
         (0..n)
             .map(|t| {
                 let mut h = CoordHash::new();
                 h.add(t);
-                for (k, f) in floats.iter().enumerate() {
-                    h.add(self.coordinate(t, k, (f * n as f64).floor() as i64, wrap));
+                for (k, qk) in q.iter().enumerate() {
+                    h.add(self.coordinate(t, k, *qk, wrap));
                 }
                 for i in ints {
                     h.add(*i);
@@ -107,7 +120,9 @@ impl TileCoder {
             let v = (qk + b.rem_euclid(n)).div_euclid(n);
             v.rem_euclid(width)
         } else {
-            (qk + b).div_euclid(n)
+            let x = qk + b;
+            // The same quotient, by a plain division in the usual non-negative case.
+            if x >= 0 { x / n } else { x.div_euclid(n) }
         }
     }
 }
@@ -233,13 +248,17 @@ mod tests {
     fn tiles_are_the_hashed_coords() {
         for d in [Displacement::Asymmetric, Displacement::Uniform] {
             let tc = TileCoder::new(5, d);
-            let (floats, wrap, ints) = ([1.3, -0.6, 7.25], [0, 3], [7, -2]);
-            let want: Vec<Tile> = tc
-                .coords(&floats, &wrap, &ints)
-                .iter()
-                .map(|c| hash_coords(c))
-                .collect();
-            assert_eq!(tc.tiles(&floats, &wrap, &ints), want);
+            // Negative inputs take div_euclid's path; more than 16 inputs the allocating one.
+            let long: Vec<f64> = (0..20).map(|i| 0.37 * f64::from(i) - 3.1).collect();
+            for floats in [&[1.3, -0.6, 7.25][..], &long] {
+                let (wrap, ints) = ([0, 3], [7, -2]);
+                let want: Vec<Tile> = tc
+                    .coords(floats, &wrap, &ints)
+                    .iter()
+                    .map(|c| hash_coords(c))
+                    .collect();
+                assert_eq!(tc.tiles(floats, &wrap, &ints), want);
+            }
         }
     }
 

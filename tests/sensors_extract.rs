@@ -109,6 +109,32 @@ fn a_closed_room_gives_four_lines_ending_in_its_corners_and_the_seam_splits_none
 }
 
 #[test]
+fn an_extraction_carries_nothing_over_from_the_scan_before() {
+    // Extraction reuses its buffers from scan to scan: a long ring, a short run, a noisy room
+    // and an empty scan, in turn, must each give what they give alone, first or after others.
+    let noisy = |i: usize| 0.02 * ((i * 7919 % 13) as f64 / 6.0 - 1.0);
+    let scans = [
+        scan(&ROOM, 360, clean),
+        scan(&[((2.0, -1.0), (2.0, 1.5))], 72, clean),
+        scan(&ROOM, 72, noisy),
+        scan(&[], 72, clean),
+    ];
+    let alone: Vec<Vec<ExtractedLine>> = scans
+        .iter()
+        .map(|s| std::thread::scope(|t| t.spawn(|| lines(s)).join().unwrap()))
+        .collect();
+    for order in [[0, 1, 2, 3], [3, 2, 1, 0], [2, 0, 3, 1]] {
+        for i in order {
+            assert_eq!(
+                lines(&scans[i]),
+                alone[i],
+                "scan {i} in the order {order:?}"
+            );
+        }
+    }
+}
+
+#[test]
 fn a_lone_wall_across_the_seam_is_one_line_on_the_wall() {
     // Wall x = 2, y in -1..1.5: rays from -26.6 to 36.9 degrees, across the seam at 0.
     let found = lines(&scan(&[((2.0, -1.0), (2.0, 1.5))], 72, clean));

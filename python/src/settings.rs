@@ -37,8 +37,9 @@ pub struct Shared {
 }
 
 impl Shared {
-    /// A fresh environment: a new backend, so that nothing of an earlier episode carries over
-    /// (rapier keeps internal state across a reset, so only a fresh one replays bit for bit).
+    /// A fresh environment, as a seeded reset starts a run again: the backends already forget
+    /// an episode at every reset (they rebuild their scene), and a new `NavEnv` makes the same
+    /// true of everything else it holds.
     pub fn build_env(&self) -> qnav::Result<NavEnv> {
         build_env(
             &self.spec,

@@ -4,9 +4,8 @@
 
 use crate::layout::ObsData;
 use crate::settings::{Shared, StartChoice};
-use qnav::env::{EpisodeObserver, NavEnv, Outcome, Snapshot, Step, episode_seed};
+use qnav::env::{EpisodeObserver, NavEnv, Outcome, episode_seed};
 use qnav::geom::Pose2;
-use qnav::sim::{ActionOutcome, BasicAction};
 use std::sync::Arc;
 
 /// An observer that reads nothing but says it looks, so that `NavEnv` takes the lidar scan on
@@ -15,18 +14,7 @@ use std::sync::Arc;
 /// the representation-only path is not taken anyway, so the episode is the same.
 struct ScanNeeded;
 
-impl EpisodeObserver for ScanNeeded {
-    fn begin_episode(&mut self, _: u64, _: Snapshot<'_>) {}
-    fn basic_action(
-        &mut self,
-        _: BasicAction,
-        _: &ActionOutcome,
-        _: Option<Outcome>,
-        _: Snapshot<'_>,
-    ) {
-    }
-    fn qualitative_action(&mut self, _: usize, _: Option<&[f64]>, _: &Step) {}
-}
+impl EpisodeObserver for ScanNeeded {}
 
 /// Why a step was refused.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -17,7 +17,7 @@ def test_same_seed_gives_the_same_trajectory_bit_for_bit(backend, actions):
 
 
 def test_a_seeded_reset_replays_even_after_other_episodes(actions):
-    # rapier keeps state across a reset, so a seeded reset builds the simulator afresh.
+    # A seeded reset starts the run again: nothing of the episodes before it may show.
     env = gym.make("qnav/Office-v0", max_basic_actions=200)
     first = run(env, 5, actions)
     run(env, 9, actions[:97])

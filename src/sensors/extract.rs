@@ -57,86 +57,151 @@ impl ExtractedLine {
     }
 }
 
+/// What one extraction fills and the next reuses: extraction runs at every basic action, and
+/// its many small vectors, allocated afresh, cost more than the fits.
+#[derive(Default)]
+struct Scratch {
+    /// Each ray's point and range, if it is one.
+    points: Vec<Option<(P2, f64)>>,
+    /// Whether ray `i`'s point is the neighbour of ray `i + 1`'s.
+    linked: Vec<bool>,
+    /// The runs' rays, one after another, and each run's range in it with whether it is a ring.
+    rays: Vec<usize>,
+    runs: Vec<(usize, usize, bool)>,
+    /// The current run's points and their moment sums.
+    pts: Vec<P2>,
+    sums: Vec<[f64; 5]>,
+    /// The line fitted to each extracted line, and the line owning each ray.
+    fitted: Vec<Line>,
+    owner: Vec<usize>,
+}
+
+thread_local! {
+    static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
+}
+
 /// Extracts the wall lines of `scan` with the settings `ex`.
 pub fn extract_lines(scan: &LidarScan, ex: &Extractor) -> Vec<ExtractedLine> {
+    SCRATCH.with(|s| match s.try_borrow_mut() {
+        Ok(mut s) => extract_with(scan, ex, &mut s),
+        // Only a re-entrant call (none today) would find the buffers taken.
+        Err(_) => extract_with(scan, ex, &mut Scratch::default()),
+    })
+}
+
+fn extract_with(scan: &LidarScan, ex: &Extractor, s: &mut Scratch) -> Vec<ExtractedLine> {
     let n = scan.hits.len();
     if n < 3 {
         return Vec::new();
     }
-    let points: Vec<Option<(P2, f64)>> = (0..n)
-        .map(|i| {
-            let h = scan.hits[i]?;
-            // A reading at the limit is the scanner's "no return" (noise is clamped there), not a
-            // wall: it would bend the line towards the range circle.
-            let usable = h.distance_m.is_finite()
-                && h.distance_m > 0.0
-                && h.distance_m < ex.range_m * (1.0 - 1e-9);
-            usable.then(|| scan.point_in_robot(i).map(|p| (p, h.distance_m)))?
-        })
-        .collect();
-    let linked: Vec<bool> = (0..n)
-        .map(|i| match (points[i], points[(i + 1) % n]) {
+    s.points.clear();
+    s.points.extend((0..n).map(|i| {
+        let h = scan.hits[i]?;
+        // A reading at the limit is the scanner's "no return" (noise is clamped there), not a
+        // wall: it would bend the line towards the range circle.
+        let usable = h.distance_m.is_finite()
+            && h.distance_m > 0.0
+            && h.distance_m < ex.range_m * (1.0 - 1e-9);
+        usable.then(|| scan.point_in_robot(i).map(|p| (p, h.distance_m)))?
+    }));
+    let points = &s.points;
+    s.linked.clear();
+    s.linked
+        .extend((0..n).map(|i| match (points[i], points[(i + 1) % n]) {
             (Some((p, r1)), Some((q, r2))) => (p - q).norm() <= ex.gap_limit_m(r1, r2),
             _ => false,
-        })
-        .collect();
+        }));
+    runs(&s.points, &s.linked, &mut s.rays, &mut s.runs);
     let mut lines: Vec<ExtractedLine> = Vec::new();
-    let mut fitted: Vec<Line> = Vec::new();
-    for (rays, cyclic) in runs(&points, &linked) {
-        let pts: Vec<P2> = rays
-            .iter()
-            .filter_map(|&i| points[i].map(|p| p.0))
-            .collect();
-        let (rays, pts, pieces) = if cyclic {
-            split_ring(rays, pts, ex)
+    s.fitted.clear();
+    for r in 0..s.runs.len() {
+        let (from, to, cyclic) = s.runs[r];
+        s.pts.clear();
+        s.pts.extend(
+            s.rays[from..to]
+                .iter()
+                .filter_map(|&i| s.points[i].map(|p| p.0)),
+        );
+        if cyclic {
+            let (rays, pts, pieces) = split_ring(s.rays[from..to].to_vec(), s.pts.clone(), ex);
+            let run = Run::new(&pts);
+            keep_lines(&run, &rays, &pieces, ex, &mut lines, &mut s.fitted);
         } else {
-            let pieces = split_and_merge(&Run::new(&pts), ex);
-            (rays, pts, pieces)
-        };
-        let run = Run::new(&pts);
-        for (lo, hi) in pieces {
-            if hi + 1 - lo < ex.min_points || length(&pts[lo..=hi]) < ex.min_length_m {
-                continue;
-            }
-            // Two or more distinct points always have a line; coincident ones give none rather
-            // than a wrong one.
-            let Some(line) = run.line(lo, hi) else {
-                continue;
-            };
-            let (a, b) = (line.project(&pts[lo]), line.project(&pts[hi]));
-            lines.push(ExtractedLine {
-                first_ray: rays[lo],
-                last_ray: rays[hi],
-                points: hi + 1 - lo,
-                a_in_robot: [a.x, a.y],
-                b_in_robot: [b.x, b.y],
-            });
-            fitted.push(line);
+            let run = Run::reusing(&s.pts, std::mem::take(&mut s.sums));
+            let pieces = split_and_merge(&run, ex);
+            keep_lines(
+                &run,
+                &s.rays[from..to],
+                &pieces,
+                ex,
+                &mut lines,
+                &mut s.fitted,
+            );
+            s.sums = run.into_sums();
         }
     }
-    extend_ends(scan, &linked, lines, &fitted, ex.split_m)
+    extend_ends(scan, &s.linked, lines, &s.fitted, ex.split_m, &mut s.owner)
 }
 
-/// The runs of neighbouring points, each as its rays in counter-clockwise order, and whether it
-/// closes on itself (every point linked to the next, all the way round).
-fn runs(points: &[Option<(P2, f64)>], linked: &[bool]) -> Vec<(Vec<usize>, bool)> {
+/// Adds the pieces of a run that are long enough, with their fitted lines.
+fn keep_lines(
+    run: &Run,
+    rays: &[usize],
+    pieces: &Pieces,
+    ex: &Extractor,
+    lines: &mut Vec<ExtractedLine>,
+    fitted: &mut Vec<Line>,
+) {
+    let pts = run.pts;
+    for &(lo, hi) in pieces {
+        if hi + 1 - lo < ex.min_points || length(&pts[lo..=hi]) < ex.min_length_m {
+            continue;
+        }
+        // Two or more distinct points always have a line; coincident ones give none rather than
+        // a wrong one.
+        let Some(line) = run.line(lo, hi) else {
+            continue;
+        };
+        let (a, b) = (line.project(&pts[lo]), line.project(&pts[hi]));
+        lines.push(ExtractedLine {
+            first_ray: rays[lo],
+            last_ray: rays[hi],
+            points: hi + 1 - lo,
+            a_in_robot: [a.x, a.y],
+            b_in_robot: [b.x, b.y],
+        });
+        fitted.push(line);
+    }
+}
+
+/// The runs of neighbouring points, each as its rays in counter-clockwise order (a range of
+/// `rays`), and whether it closes on itself (every point linked to the next, all the way round).
+fn runs(
+    points: &[Option<(P2, f64)>],
+    linked: &[bool],
+    rays: &mut Vec<usize>,
+    out: &mut Vec<(usize, usize, bool)>,
+) {
     let n = points.len();
+    rays.clear();
+    out.clear();
     let Some(brk) = linked.iter().position(|l| !l) else {
-        return vec![((0..n).collect(), true)];
+        rays.extend(0..n);
+        out.push((0, n, true));
+        return;
     };
     // Starting just after a break, no run is cut by the scan's seam.
-    let mut out: Vec<(Vec<usize>, bool)> = Vec::new();
-    let mut current: Vec<usize> = Vec::new();
+    let mut start = 0;
     for k in 1..=n {
         let i = (brk + k) % n;
         if points[i].is_some() {
-            current.push(i);
+            rays.push(i);
         }
-        if !linked[i] && !current.is_empty() {
-            out.push((std::mem::take(&mut current), false));
+        if !linked[i] && rays.len() > start {
+            out.push((start, rays.len(), false));
+            start = rays.len();
         }
     }
-    out
 }
 
 /// Split-and-merge of a run that goes all the way round. Split first from an arbitrary start; if
@@ -204,10 +269,12 @@ fn extend_ends(
     mut lines: Vec<ExtractedLine>,
     fitted: &[Line],
     split_m: f64,
+    owner: &mut Vec<usize>,
 ) -> Vec<ExtractedLine> {
     let n = scan.hits.len();
     let origin = P2::new(scan.origin_in_robot[0], scan.origin_in_robot[1]);
-    let mut owner = vec![usize::MAX; n];
+    owner.clear();
+    owner.resize(n, usize::MAX);
     for (k, l) in lines.iter().enumerate() {
         for r in 0..l.points.min(n) {
             owner[(l.first_ray + r) % n] = k;

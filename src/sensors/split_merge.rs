@@ -23,10 +23,16 @@ pub(super) struct Run<'a> {
 impl<'a> Run<'a> {
     /// The run of `pts`.
     pub(super) fn new(pts: &'a [P2]) -> Self {
+        Self::reusing(pts, Vec::with_capacity(pts.len() + 1))
+    }
+
+    /// The run of `pts`, with its sums in `buf` (cleared first), to be had back with
+    /// [`Run::into_sums`].
+    pub(super) fn reusing(pts: &'a [P2], mut buf: Vec<[f64; 5]>) -> Self {
         let o = pts.first().copied().unwrap_or_else(P2::origin);
-        let mut sums = Vec::with_capacity(pts.len() + 1);
+        buf.clear();
         let mut acc = [0.0; 5];
-        sums.push(acc);
+        buf.push(acc);
         for p in pts {
             let (x, y) = (p.x - o.x, p.y - o.y);
             acc = [
@@ -36,9 +42,14 @@ impl<'a> Run<'a> {
                 acc[3] + x * y,
                 acc[4] + y * y,
             ];
-            sums.push(acc);
+            buf.push(acc);
         }
-        Self { pts, sums }
+        Self { pts, sums: buf }
+    }
+
+    /// The sums' buffer, for the next run.
+    pub(super) fn into_sums(self) -> Vec<[f64; 5]> {
+        self.sums
     }
 
     /// The mean and the scatter (xx, xy, yy) of points `lo..=hi`, relative to the first point.
@@ -154,8 +165,16 @@ fn split_point(run: &Run, lo: usize, hi: usize, ex: &Extractor) -> Option<usize>
             v.norm()
         }
     };
-    let k = (lo + 1..hi).max_by(|i, j| far(i).total_cmp(&far(j)))?;
-    if far(&k) <= ex.split_m {
+    // The last of equally far points, as `Iterator::max_by` picks, with each distance computed
+    // once.
+    let (mut k, mut far_k) = (lo + 1, far(&(lo + 1)));
+    for i in lo + 2..hi {
+        let f = far(&i);
+        if f.total_cmp(&far_k).is_ge() {
+            (k, far_k) = (i, f);
+        }
+    }
+    if far_k <= ex.split_m {
         return None;
     }
     if run.fits_within(lo, hi, ex.split_m)
@@ -188,15 +207,20 @@ fn split_point(run: &Run, lo: usize, hi: usize, ex: &Extractor) -> Option<usize>
 }
 
 /// Merges neighbouring pieces that are one wall (see [`collinear`]).
-pub(super) fn merge(run: &Run, pieces: Pieces, ex: &Extractor) -> Pieces {
-    let mut out: Pieces = Vec::with_capacity(pieces.len());
-    for (lo, hi) in pieces {
-        match out.last_mut() {
-            Some(prev) if collinear(run, *prev, (lo, hi), ex) => prev.1 = hi,
-            _ => out.push((lo, hi)),
+pub(super) fn merge(run: &Run, mut pieces: Pieces, ex: &Extractor) -> Pieces {
+    // In place: the merged pieces never outnumber those read so far.
+    let mut kept = 0;
+    for r in 0..pieces.len() {
+        let (lo, hi) = pieces[r];
+        if kept > 0 && collinear(run, pieces[kept - 1], (lo, hi), ex) {
+            pieces[kept - 1].1 = hi;
+        } else {
+            pieces[kept] = (lo, hi);
+            kept += 1;
         }
     }
-    out
+    pieces.truncate(kept);
+    pieces
 }
 
 /// Whether the neighbouring pieces `a` and `b` of a run are one wall: one line holds all their
