@@ -2,13 +2,7 @@
 # Issue 17's one-field sweeps over 5 training seeds of 4 representations (Table 1 policies,
 # extracted lines): qnav reproduce --out repro --seeds 5 --only table1
 set -euo pipefail
-q=qnav
-R="$PWD/repro/runs/table1"
-P=()
-for r in color-rlpr color-grlpr coordinates color-distance; do
-  for s in 0 1 2 3 4; do P+=("$R/$r/seed-$s/best-policy.qnav"); done
-done
-mkdir -p study5 && cd study5
+source "$(dirname "$0")/policies.sh"
 for sweep in translation_noise_frac=0,0.1,0.2,0.3,0.4 wheel_slip_frac=0,0.1,0.2,0.3 \
              sensor.range_sigma_m=0,0.02,0.05,0.1 sensor.misread_prob=0,0.05,0.1,0.2 sensor.dropout_prob=0,0.05,0.1,0.2; do
   name=${sweep%%=*}
