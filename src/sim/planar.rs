@@ -108,9 +108,36 @@ impl PlanarBackend {
             probe_center: Vector::new(c.x as Real, c.y as Real),
             reach_m: fp.circumradius_m(),
         };
-        let start = world.first_start();
-        me.reset(start);
+        me.place(world.first_start());
         me
+    }
+
+    /// Puts the robot at rest at `pose` in the current scene and counts the walls it touches
+    /// there. A teleport must not look like a collision event: contacts are refreshed without the
+    /// event handler (this also fills the broad phase that ray casts need before the first step),
+    /// then counted from the contact graph.
+    fn place(&mut self, pose: Pose2) {
+        if let Some(rb) = self.world.bodies.get_mut(self.robot_body) {
+            rb.set_position(
+                Pose::new(
+                    Vector::new(pose.x_m as Real, pose.y_m as Real),
+                    pose.heading_rad as Real,
+                ),
+                true,
+            );
+            rb.set_linvel(Vector::ZERO, true);
+            rb.set_angvel(0.0, true);
+        }
+        self.world.detect_collisions(&(), &());
+        let touching = self
+            .world
+            .narrow_phase
+            .contact_pairs_with(self.contacts.robot)
+            .filter(|p| p.has_any_active_contact())
+            .count() as i64;
+        if let Ok(mut n) = self.contacts.touching.lock() {
+            *n = touching;
+        }
     }
 }
 
@@ -236,30 +263,7 @@ impl Backend for PlanarBackend {
         self.world = pw;
         self.robot_body = robot_body;
         self.contacts.robot = robot_collider;
-        if let Some(rb) = self.world.bodies.get_mut(self.robot_body) {
-            rb.set_position(
-                Pose::new(
-                    Vector::new(pose.x_m as Real, pose.y_m as Real),
-                    pose.heading_rad as Real,
-                ),
-                true,
-            );
-            rb.set_linvel(Vector::ZERO, true);
-            rb.set_angvel(0.0, true);
-        }
-        // A teleport must not look like a collision event: refresh contacts without the event
-        // handler (this also fills the broad phase that ray casts need before the first step),
-        // then count the wall contacts at the new pose from the contact graph.
-        self.world.detect_collisions(&(), &());
-        let touching = self
-            .world
-            .narrow_phase
-            .contact_pairs_with(self.contacts.robot)
-            .filter(|p| p.has_any_active_contact())
-            .count() as i64;
-        if let Ok(mut n) = self.contacts.touching.lock() {
-            *n = touching;
-        }
+        self.place(pose);
     }
 
     fn step(&mut self, wheels: &WheelCommand, dt_s: f64) {
