@@ -68,6 +68,22 @@ def check_seed(seed: Any, name: str = "seed") -> int | None:
     return int(seed)
 
 
+class RebuiltWhenUnpickled:
+    """Pickles as the arguments it was made with and is made afresh from them when unpickled (the
+    native simulator cannot be copied; the same arguments and seeds give the same episodes).
+    Subclasses keep their constructor's arguments, ``world`` among them, in ``self._kwargs``."""
+
+    _kwargs: dict[str, Any]
+
+    def __getstate__(self) -> dict[str, Any]:
+        return {"kwargs": self._kwargs}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        kwargs = dict(state["kwargs"])
+        world = kwargs.pop("world")
+        self.__init__(world, **kwargs)  # type: ignore[misc]
+
+
 class _Closed:
     """What a closed environment holds instead of its simulator: every use raises."""
 
@@ -77,7 +93,7 @@ class _Closed:
         raise gym.error.ClosedEnvironmentError("the environment is closed")
 
 
-class QnavEnv(gym.Env):
+class QnavEnv(RebuiltWhenUnpickled, gym.Env):
     """A differential-drive robot learning to reach the goal of a qnav world (Frommberger 2008).
 
     Args:
@@ -178,11 +194,3 @@ class QnavEnv(gym.Env):
         """Frees the simulator; closing again does nothing."""
         self._core = _Closed()
         super().close()
-
-    def __getstate__(self) -> dict[str, Any]:
-        return {"kwargs": self._kwargs}
-
-    def __setstate__(self, state: dict[str, Any]) -> None:
-        kwargs = dict(state["kwargs"])
-        world = kwargs.pop("world")
-        self.__init__(world, **kwargs)

@@ -12,11 +12,11 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from . import _native
-from .env import check_seed, settings_from
+from .env import RebuiltWhenUnpickled, check_seed, settings_from
 from .spaces import observation_space
 
 
-class QnavVectorEnv(VectorEnv):
+class QnavVectorEnv(RebuiltWhenUnpickled, VectorEnv):
     """``num_envs`` copies of :class:`qnav.QnavEnv` (same keyword arguments), stepped in one call
     on Rust threads with the GIL released.
 
@@ -137,11 +137,3 @@ class QnavVectorEnv(VectorEnv):
     def close_extras(self, **kwargs: Any) -> None:
         """Frees the simulators."""
         self._core = None
-
-    def __getstate__(self) -> dict[str, Any]:
-        return {"kwargs": self._kwargs}
-
-    def __setstate__(self, state: dict[str, Any]) -> None:
-        kwargs = dict(state["kwargs"])
-        world = kwargs.pop("world")
-        self.__init__(world, **kwargs)
