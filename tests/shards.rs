@@ -3,7 +3,7 @@
 //! ran it, a shard stopped by SIGTERM resumes, two processes with one index share its work, and a
 //! merge with a missing cell names it and the shard to run again.
 
-use crate::common::{fails, ok, policy_values};
+use crate::common::{QUICK_FIG8, fails, ok, policy_values};
 use std::path::Path;
 use std::process::{Command, Stdio};
 
@@ -14,19 +14,14 @@ fn read(path: &Path) -> Vec<u8> {
 /// Two training runs (300 and 100 episodes), each with one evaluation, on the analytic reference
 /// backend, the fastest. (Planar runs resume bit for bit too since a reset builds the scene afresh:
 /// `backends_agree::a_reset_forgets_the_previous_episode`.)
-const FIG8: [&str; 8] = [
-    "reproduce",
-    "--quick",
-    "--seeds",
-    "1",
-    "--only",
-    "fig8",
-    "--backend",
-    "reference",
-];
+fn fig8() -> Vec<&'static str> {
+    let mut a = QUICK_FIG8.to_vec();
+    a.extend(["--backend", "reference"]);
+    a
+}
 
 fn args<'a>(out: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
-    let mut a: Vec<&str> = FIG8.to_vec();
+    let mut a: Vec<&str> = fig8();
     a.extend(["--quiet", "--threads", "1", "--out", out]);
     a.extend(extra);
     a
@@ -150,7 +145,7 @@ fn sharded_runs_stopped_resumed_and_doubled_merge_to_the_unsharded_bytes() {
     assert_eq!(read(&d.join("n7/results.json")), results);
 
     // The batch systems' job files for the same sweep: one task per training run by default.
-    let mut emit = FIG8.to_vec();
+    let mut emit = fig8();
     emit.extend(["--out", "n7", "--emit", "k8s"]);
     let said = ok(d, &emit);
     assert!(said.contains("2 completions"), "{said}");
@@ -275,7 +270,7 @@ fn train_seeds_and_transfer_studies_shard_and_merge_like_reproductions() {
 fn the_slurm_script_stops_qnav_before_the_time_limit_and_requeues_its_task() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let mut emit: Vec<&str> = FIG8.to_vec();
+    let mut emit: Vec<&str> = fig8();
     emit.extend(["--out", "job", "--emit", "slurm", "--shards", "2"]);
     ok(d, &emit);
     // `scontrol` as a stand-in that records what it was asked.

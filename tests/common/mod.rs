@@ -121,6 +121,10 @@ y = 0.5
 heading_deg = 0
 "#;
 
+/// A quick reproduction of Fig. 8 alone with one seed: two short training runs and their
+/// evaluations, the smallest reproduction the CLI tests run end to end.
+pub const QUICK_FIG8: [&str; 6] = ["reproduce", "--quick", "--seeds", "1", "--only", "fig8"];
+
 /// Runs the `qnav` binary in `dir`.
 pub fn qnav(dir: &std::path::Path, args: &[&str]) -> std::process::Output {
     std::process::Command::new(env!("CARGO_BIN_EXE_qnav"))
@@ -185,9 +189,11 @@ pub fn wait_until(
 /// Waits until the run whose learning curve is `curve` has written its first test row, then sends
 /// process `pid` the signal `signal` (`INT`, `TERM`, `USR1`).
 pub fn signal_after_first_test(curve: &std::path::Path, pid: u32, signal: &str) {
+    // Generous: on a loaded machine (a niced test run beside training jobs) the first test row
+    // took over 2 minutes; the wait ends as soon as the row is there.
     wait_until(
         "no test was written",
-        120,
+        600,
         std::time::Duration::from_millis(5),
         || {
             std::fs::read_to_string(curve)
