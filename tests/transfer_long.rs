@@ -122,7 +122,7 @@ fn table2_policies_transfer_to_other_dimensions_and_angles() {
 /// 55 of them seed 2's. With qnav's GRLPR as it was before (uniform offsets, forward winning ties,
 /// N = 25, turns with 0.1 d forward) every run collided.
 #[test]
-#[ignore = "long: 6 runs of 40,000 episodes (about 10 minutes on two cores)"]
+#[ignore = "long: 6 runs of 40,000 episodes and 3 of 200 (about 13 minutes on two cores)"]
 fn fig8_fig9_landmark_free_runs_follow_the_walls() {
     let dir = tempfile::tempdir().unwrap();
     let before_actions = dir.path().join("before-actions.toml");
