@@ -1,7 +1,7 @@
 //! `qnav reproduce`: its plan is a pure function of its settings, its statistics are right, and a
 //! quick reproduction runs end to end, resumes to the same results and refuses bad input.
 
-use crate::common::{QUICK_FIG8, fails, ok};
+use crate::common::{fails, ok, quick_fig8};
 use qnav::experiment::reproduce::plan::Planner;
 use qnav::experiment::reproduce::{Part, ReproduceConfig, Scale};
 use qnav::experiment::stats::{mean_ci, wilson};
@@ -106,11 +106,7 @@ fn read(path: &std::path::Path) -> String {
 #[test]
 fn a_quick_reproduction_runs_end_to_end_and_an_interrupted_one_resumes_to_the_same_results() {
     let dir = tempfile::tempdir().unwrap();
-    let args = |out: &'static str| {
-        let mut a = QUICK_FIG8.to_vec();
-        a.extend(["--out", out]);
-        a
-    };
+    let args = |out: &'static str| quick_fig8(&["--out", out]);
     let out = ok(dir.path(), &args("r"));
     assert!(out.contains("REPORT.md"), "{out}");
     let r = dir.path().join("r");

@@ -3,7 +3,7 @@
 //! ran it, a shard stopped by SIGTERM resumes, two processes with one index share its work, and a
 //! merge with a missing cell names it and the shard to run again.
 
-use crate::common::{QUICK_FIG8, fails, ok, policy_values};
+use crate::common::{fails, ok, policy_values, quick_fig8};
 use std::path::Path;
 use std::process::{Command, Stdio};
 
@@ -15,13 +15,11 @@ fn read(path: &Path) -> Vec<u8> {
 /// backend, the fastest. (Planar runs resume bit for bit too since a reset builds the scene afresh:
 /// `backends_agree::a_reset_forgets_the_previous_episode`.)
 fn fig8() -> Vec<&'static str> {
-    let mut a = QUICK_FIG8.to_vec();
-    a.extend(["--backend", "reference"]);
-    a
+    quick_fig8(&["--backend", "reference"])
 }
 
 fn args<'a>(out: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
-    let mut a: Vec<&str> = fig8();
+    let mut a = fig8();
     a.extend(["--quiet", "--threads", "1", "--out", out]);
     a.extend(extra);
     a
@@ -270,7 +268,7 @@ fn train_seeds_and_transfer_studies_shard_and_merge_like_reproductions() {
 fn the_slurm_script_stops_qnav_before_the_time_limit_and_requeues_its_task() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let mut emit: Vec<&str> = fig8();
+    let mut emit = fig8();
     emit.extend(["--out", "job", "--emit", "slurm", "--shards", "2"]);
     ok(d, &emit);
     // `scontrol` as a stand-in that records what it was asked.

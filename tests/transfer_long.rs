@@ -160,24 +160,20 @@ fn fig8_fig9_landmark_free_runs_follow_the_walls() {
             }
         }
     }
-    let total = |name: &str, world: &str| -> u64 {
+    // Collisions of each noise seed's 20 runs, over the training seeds of `name` in `world`.
+    let cells = |name: &'static str, world: &'static str| {
         collided
             .iter()
-            .filter(|((n, w, _), _)| *n == name && *w == world)
-            .map(|(_, c)| c.iter().sum::<u64>())
-            .sum()
+            .filter(move |((n, w, _), _)| *n == name && *w == world)
+            .flat_map(|(_, c)| c.iter().copied())
     };
+    let total = |name, world| cells(name, world).sum::<u64>();
     assert!(total("now", "corridors") <= 12, "{collided:?}");
     assert!(total("now", "unknown") <= 22, "{collided:?}");
     // The paper's 2 of 20 after 200 episodes, within a few starts: at most 4 of 20 on average.
     assert!(total("early", "corridors") <= 72, "{collided:?}");
     for world in ["corridors", "unknown"] {
-        let safe = collided
-            .iter()
-            .filter(|((n, w, _), _)| *n == "now" && *w == world)
-            .flat_map(|(_, c)| c.iter())
-            .filter(|c| **c <= 1)
-            .count();
+        let safe = cells("now", world).filter(|c| *c <= 1).count();
         assert!(
             safe >= 6,
             "{world}: {safe} of 9 at most 1 of 20; {collided:?}"

@@ -121,9 +121,13 @@ y = 0.5
 heading_deg = 0
 "#;
 
-/// A quick reproduction of Fig. 8 alone with one seed: two short training runs and their
-/// evaluations, the smallest reproduction the CLI tests run end to end.
-pub const QUICK_FIG8: [&str; 6] = ["reproduce", "--quick", "--seeds", "1", "--only", "fig8"];
+/// The arguments of a quick reproduction of Fig. 8 alone with one seed (two short training runs
+/// and their evaluations, the smallest reproduction the CLI tests run end to end), then `extra`.
+pub fn quick_fig8<'a>(extra: &[&'a str]) -> Vec<&'a str> {
+    let mut a = vec!["reproduce", "--quick", "--seeds", "1", "--only", "fig8"];
+    a.extend_from_slice(extra);
+    a
+}
 
 /// Runs the `qnav` binary in `dir`.
 pub fn qnav(dir: &std::path::Path, args: &[&str]) -> std::process::Output {
