@@ -51,7 +51,8 @@ fn eval(policy: &Path, world: &str, noise: u64, extra: &[&str]) -> (u64, u64) {
 
 /// Table 2: trained in `office-transfer`, the best test's policy (as the paper's Sec. 5.2 runs)
 /// greedy in the modified worlds, 3 training seeds x 5 noise seeds x 18 starts = 270 runs per
-/// cell. The paper: RLPR 94 % / 88 %, GRLPR 100 % / 98 %.
+/// cell. The paper: RLPR 94 % / 88 %, GRLPR 100 % / 98 %. Measured with the defaults: RLPR 99.6 %,
+/// 94.4 %, 69.6 % (squeezed, 76-80 degrees, 63-71 degrees), GRLPR 100 %, 100 %, 99.6 %.
 #[test]
 #[ignore = "long: 6 runs of 40,000 episodes (about 8 minutes on two cores)"]
 fn table2_policies_transfer_to_other_dimensions_and_angles() {
@@ -59,14 +60,7 @@ fn table2_policies_transfer_to_other_dimensions_and_angles() {
     let mut rates = Vec::new();
     for repr in ["color-rlpr", "color-grlpr"] {
         let out = dir.path().join(repr);
-        // Table 2's figures were measured with every test repeating the first one's noise.
-        train_seeds(
-            "office-transfer",
-            repr,
-            40_000,
-            &out,
-            &["--test-noise", "repeated"],
-        );
+        train_seeds("office-transfer", repr, 40_000, &out, &[]);
         for world in [
             "office-transfer-squeezed",
             "office-transfer-skewed-mild",
@@ -98,7 +92,8 @@ fn table2_policies_transfer_to_other_dimensions_and_angles() {
         assert!(rate("color-grlpr", w) >= 0.98, "GRLPR in {w}: {rates:?}");
     }
     // RLPR: at the paper's figure where the goal is the training goal's image and the angles are
-    // mild; well below it at 63-71 degree junctions, where most of its observations are new.
+    // mild; below it at 63-71 degree junctions, where a quarter of its decisions meet
+    // observations it never saw (with 10-degree turns it reached 60 % there).
     assert!(
         rate("color-rlpr", "office-transfer-squeezed") >= 0.94,
         "{rates:?}"
@@ -108,7 +103,7 @@ fn table2_policies_transfer_to_other_dimensions_and_angles() {
         "{rates:?}"
     );
     assert!(
-        rate("color-rlpr", "office-transfer-skewed") >= 0.5,
+        rate("color-rlpr", "office-transfer-skewed") >= 0.65,
         "{rates:?}"
     );
 }
@@ -116,17 +111,18 @@ fn table2_policies_transfer_to_other_dimensions_and_angles() {
 /// Fig. 8/9: GRLPR trained in `corridors`, its best test's policy run with landmarks off and no
 /// goal from 20 starts in `corridors` and in the never-seen `unknown`, over 3 noise seeds. The
 /// paper shows one training run without collisions, and collisions from 2 of 20 starts after only
-/// 200 episodes. Measured over seeds 0-2 with the defaults: 5 of 180 runs collide in `corridors`
-/// and 11 in `unknown`, 7 of the 9 evaluations of each world (training seed x noise seed) from at
-/// most 1 of 20 starts; after 200 episodes (the last test's policy) 59 of 180 in `corridors`,
-/// 55 of them seed 2's. With qnav's GRLPR as it was before (uniform offsets, forward winning ties,
-/// N = 25, turns with 0.1 d forward) every run collided.
+/// 200 episodes. Measured over seeds 0-2 with the defaults (turns of 20 degrees): 0 of 180 runs
+/// collide in `corridors` and 3 in `unknown`, every evaluation (training seed x noise seed) from
+/// at most 1 of 20 starts; after 200 episodes (the last test's policy) 23 of 180 in `corridors`.
+/// With turns of 10 degrees (0.05 d forward, as before) 5 and 11 of 180 collided, 4 of the 18
+/// evaluations from 2-4 starts. With qnav's GRLPR as it was before that (uniform offsets, forward
+/// winning ties, N = 25, turns of 10 degrees with 0.1 d forward) every run collided.
 #[test]
 #[ignore = "long: 6 runs of 40,000 episodes and 3 of 200 (about 13 minutes on two cores)"]
 fn fig8_fig9_landmark_free_runs_follow_the_walls() {
     let dir = tempfile::tempdir().unwrap();
     let before_actions = dir.path().join("before-actions.toml");
-    std::fs::write(&before_actions, "turn_forward_d = 0.1\n").unwrap();
+    std::fs::write(&before_actions, "turn_deg = 10.0\nturn_forward_d = 0.1\n").unwrap();
     let before_actions = before_actions.to_string_lossy().into_owned();
     let off = ["--landmarks", "off", "--no-goal", "--max-actions", "1500"];
     let mut collided = Vec::new();
@@ -168,16 +164,14 @@ fn fig8_fig9_landmark_free_runs_follow_the_walls() {
             .flat_map(|(_, c)| c.iter().copied())
     };
     let total = |name, world| cells(name, world).sum::<u64>();
-    assert!(total("now", "corridors") <= 12, "{collided:?}");
-    assert!(total("now", "unknown") <= 22, "{collided:?}");
-    // The paper's 2 of 20 after 200 episodes, within a few starts: at most 4 of 20 on average.
-    assert!(total("early", "corridors") <= 72, "{collided:?}");
+    // The bar of the issue: at most 1 of 20 starts collides in every evaluation.
     for world in ["corridors", "unknown"] {
-        let safe = cells("now", world).filter(|c| *c <= 1).count();
-        assert!(
-            safe >= 6,
-            "{world}: {safe} of 9 at most 1 of 20; {collided:?}"
-        );
+        let unsafe_cells = cells("now", world).filter(|c| *c > 1).count();
+        assert_eq!(unsafe_cells, 0, "{world}: {collided:?}");
         assert!(total("before", world) >= 170, "{collided:?}");
     }
+    assert!(total("now", "corridors") <= 4, "{collided:?}");
+    assert!(total("now", "unknown") <= 8, "{collided:?}");
+    // The paper's 2 of 20 after 200 episodes, within 2 starts: at most 4 of 20 on average.
+    assert!(total("early", "corridors") <= 36, "{collided:?}");
 }

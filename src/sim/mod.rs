@@ -60,12 +60,14 @@ pub struct WheelCommand {
 
 /// What the basic actions do, in the paper's units of robot size d. The paper says only that the
 /// robot moves forward or turns "a few degrees" with "a small forward movement"; qnav's defaults:
-/// a forward action moves 0.25 d, a turn rotates 10 degrees and moves 0.05 d forward, each within
-/// a control period of 0.25 s, in one physics step of 0.25 s. A turn's forward movement sets the
-/// turning radius (0.057 m for the diffbot) and how far a left-right alternation between two
-/// observations creeps; with 0.1 d (radius 0.115 m) a robot that first sees a wall ahead at the edge
-/// of its immediate surroundings (1 d beyond its box) had 3.5-8.5 cm to spare for a 90-degree turn,
-/// and landmark-free runs crept into corners (see the README's results).
+/// a forward action moves 0.25 d, a turn rotates 20 degrees and moves 0.05 d forward, each within
+/// a control period of 0.25 s, in one physics step of 0.25 s. A turn's forward movement per degree
+/// sets the turning radius (0.029 m for the diffbot) and how far a turning robot creeps: a
+/// left-right alternation between two observations moves 0.05 d a turn, and landmark-free runs
+/// that creep 0.05 d per 10 degrees (qnav's turn before) or more end in walls far more often
+/// (see the README's results). With 0.1 d per 10 degrees (radius 0.115 m) a robot that first saw
+/// a wall ahead at the edge of its immediate surroundings (1 d beyond its box) had 3.5-8.5 cm to
+/// spare for a 90-degree turn.
 ///
 /// The substep does not change where an action takes the robot: the kinematic backends move along
 /// the exact arc at any step, motor lag drives with its exact mean over each step, and contact is
@@ -93,7 +95,7 @@ impl Default for ActionSpec {
     fn default() -> Self {
         Self {
             forward_d: 0.25,
-            turn_deg: 10.0,
+            turn_deg: 20.0,
             turn_forward_d: 0.05,
             control_period_s: 0.25,
             physics_dt_s: 0.25,

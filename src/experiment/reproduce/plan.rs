@@ -129,7 +129,11 @@ pub const VARIANTS: [Variant; 9] = [
     Variant {
         name: "color-distance-tile-0.25m",
         kind: ReprKind::ColorDistance,
-        apply: |c| c.spec.repr.distance.tile_m = 0.25,
+        // With 20-degree turns seed 1 filled the default 4M tiles at episode 14,897.
+        apply: |c| {
+            c.spec.repr.distance.tile_m = 0.25;
+            c.spec.repr.table_size = 1 << 25;
+        },
     },
     Variant {
         name: "color-distance-tile-1m",
@@ -139,7 +143,7 @@ pub const VARIANTS: [Variant; 9] = [
     Variant {
         name: "color-distance-18-rays",
         kind: ReprKind::ColorDistance,
-        // 18 distances make far more distinct tiles than 7: 4M (the default capacity) fill
+        // 18 distances make far more distinct tiles than 7: 4M (the default capacity) filled
         // after about 10,000 episodes.
         apply: |c| {
             c.spec.repr.distance.rays = 18;

@@ -76,23 +76,35 @@ pub(super) fn table1_claims(s: &mut String, sets: &[RunSet]) {
             holds(a < 0.9 && b < 1.0)
         );
     }
-    let only = find(sets, ColorOnly).is_some_and(|x| {
-        x.runs
-            .iter()
-            .any(|r| r.full_share_after_first.is_none_or(|f| f < 0.5))
-    });
+    // Fig. 5: "both metrical approaches fail to show a stable behavior and even fail to reach 100%
+    // success within the first 15,000 learning episodes"; Fig. 6 says color-only is as unstable.
+    let unstable = |k| {
+        find(sets, k).is_some_and(|x| {
+            x.runs
+                .iter()
+                .any(|r| r.full_share_after_first.is_none_or(|f| f < 0.5))
+        })
+    };
+    for k in [Coordinates, ColorDistance] {
+        let _ = writeln!(
+            s,
+            "- {} learns no stable policy (Fig. 5; some seed never at 20/20, or at it in fewer than half the tests after): {}.",
+            k.name(),
+            holds(unstable(k))
+        );
+    }
     let _ = writeln!(
         s,
         "- color-only learns no stable policy (some seed never at 20/20, or at it in fewer than half the tests after): {}.\n",
-        holds(only)
+        holds(unstable(ColorOnly))
     );
     if train(Coordinates) < train(ColorRlpr) {
         let _ = writeln!(
             s,
             "The coordinate baseline collides less than color-RLPR here, unlike in the paper. With fixed start poses its \
-             (x, y, heading) tiles fit the one task of one map, and the paper notes that its metric figures depend on \
-             the tile parameters; the baseline sweep below measures how much, and whether random start poses change \
-             the ranking.\n"
+             (x, y, heading) tiles fit the one task of one map, and a test that fails by turning until the action cap \
+             is not a collision; the paper notes that its metric figures depend on the tile parameters, and the \
+             baseline sweep below measures how much, and whether random start poses change the ranking.\n"
         );
     }
 }
