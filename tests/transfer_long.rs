@@ -1,5 +1,5 @@
 //! The paper's Sec. 5.2 results, as long checks: run with
-//! `cargo test --release --test main transfer_long:: -- --ignored --nocapture` (about 15 minutes on two
+//! `cargo test --release --test main transfer_long:: -- --ignored --nocapture` (about 20 minutes on two
 //! cores). Each trains 40,000 episodes with the defaults of `qnav train` (three seeds in parallel)
 //! and evaluates greedily, as the README's results section does.
 
