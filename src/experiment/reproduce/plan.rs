@@ -108,6 +108,10 @@ pub struct Variant {
     pub apply: fn(&mut TrainConfig),
 }
 
+/// Value-table capacity of the sweep's variants that outgrow the default 4M tiles (memory grows
+/// with the tiles trained, not with this).
+const WIDE_TABLE: usize = 1 << 25;
+
 /// The sweep of the metric baselines (the paper reports their best over a sweep it does not
 /// give), beside Table 1's set-up, and three set-ups trained from random start poses.
 pub const VARIANTS: [Variant; 9] = [
@@ -132,7 +136,7 @@ pub const VARIANTS: [Variant; 9] = [
         // With 20-degree turns seed 1 filled the default 4M tiles at episode 14,897.
         apply: |c| {
             c.spec.repr.distance.tile_m = 0.25;
-            c.spec.repr.table_size = 1 << 25;
+            c.spec.repr.table_size = WIDE_TABLE;
         },
     },
     Variant {
@@ -147,7 +151,7 @@ pub const VARIANTS: [Variant; 9] = [
         // after about 10,000 episodes.
         apply: |c| {
             c.spec.repr.distance.rays = 18;
-            c.spec.repr.table_size = 1 << 25;
+            c.spec.repr.table_size = WIDE_TABLE;
         },
     },
     Variant {

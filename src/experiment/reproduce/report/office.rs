@@ -85,19 +85,19 @@ pub(super) fn table1_claims(s: &mut String, sets: &[RunSet]) {
                 .any(|r| r.full_share_after_first.is_none_or(|f| f < 0.5))
         })
     };
-    for k in [Coordinates, ColorDistance] {
+    for (k, figure) in [
+        (Coordinates, "Fig. 5; "),
+        (ColorDistance, "Fig. 5; "),
+        (ColorOnly, ""),
+    ] {
         let _ = writeln!(
             s,
-            "- {} learns no stable policy (Fig. 5; some seed never at 20/20, or at it in fewer than half the tests after): {}.",
+            "- {} learns no stable policy ({figure}some seed never at 20/20, or at it in fewer than half the tests after): {}.",
             k.name(),
             holds(unstable(k))
         );
     }
-    let _ = writeln!(
-        s,
-        "- color-only learns no stable policy (some seed never at 20/20, or at it in fewer than half the tests after): {}.\n",
-        holds(unstable(ColorOnly))
-    );
+    let _ = writeln!(s);
     if train(Coordinates) < train(ColorRlpr) {
         let _ = writeln!(
             s,
