@@ -242,10 +242,13 @@ impl NavEnv {
         self.rng_sensors = crate::rng::stream(seed, Stream::Sensors);
         self.sim.reset(start);
         self.basic_actions = 0;
-        self.observation = self
-            .sensors
-            .observe(self.sim.backend(), &mut self.rng_sensors);
-        self.encoding = self.encoder.encode(&self.observation);
+        self.sensors.observe_into(
+            self.sim.backend(),
+            &mut self.rng_sensors,
+            &mut self.observation,
+        );
+        self.encoder
+            .encode_into(&self.observation, &mut self.encoding);
         if let Some(t) = &mut self.trajectory {
             t.clear();
             t.push(self.sim.pose());
@@ -278,15 +281,17 @@ impl NavEnv {
                 t.push(out.pose);
             }
             // A scan that neither the learner nor an observer reads is not taken.
-            self.observation = if self.landmarks_suffice && !observer.active() {
+            let (backend, obs) = (self.sim.backend(), &mut self.observation);
+            if self.landmarks_suffice && !observer.active() {
                 self.sensors
-                    .observe_landmarks(self.sim.backend(), &mut self.rng_sensors)
+                    .observe_landmarks_into(backend, &mut self.rng_sensors, obs);
             } else {
                 self.sensors
-                    .observe(self.sim.backend(), &mut self.rng_sensors)
-            };
-            self.observation.contact |= out.contact;
-            self.encoding = self.encoder.encode(&self.observation);
+                    .observe_into(backend, &mut self.rng_sensors, obs);
+            }
+            obs.contact |= out.contact;
+            self.encoder
+                .encode_into(&self.observation, &mut self.encoding);
             // A collision ends the task even if the goal was touched in the same action.
             let ended = if out.contact {
                 Some(Outcome::Collision)

@@ -76,6 +76,13 @@ impl TileCoder {
 
     /// The active tile of each tiling, in tiling order.
     pub fn tiles(&self, floats: &[f64], wrap: &[i64], ints: &[i64]) -> Vec<Tile> {
+        let mut out = Vec::with_capacity(self.tilings);
+        self.tiles_into(floats, wrap, ints, &mut out);
+        out
+    }
+
+    /// [`TileCoder::tiles`] into `out` (cleared first).
+    pub fn tiles_into(&self, floats: &[f64], wrap: &[i64], ints: &[i64], out: &mut Vec<Tile>) {
         // `coords` hashed, without building them: one tile per tiling, no allocation besides the
         // result (GRLPR encodes 24 tilings at every basic action).
         let n = self.tilings as i64;
@@ -92,19 +99,18 @@ impl TileCoder {
                 .map(|f| (f * n as f64).floor() as i64)
                 .collect::<Vec<_>>()
         };
-        (0..n)
-            .map(|t| {
-                let mut h = CoordHash::new();
-                h.add(t);
-                for (k, qk) in q.iter().enumerate() {
-                    h.add(self.coordinate(t, k, *qk, wrap));
-                }
-                for i in ints {
-                    h.add(*i);
-                }
-                h.finish()
-            })
-            .collect()
+        out.clear();
+        out.extend((0..n).map(|t| {
+            let mut h = CoordHash::new();
+            h.add(t);
+            for (k, qk) in q.iter().enumerate() {
+                h.add(self.coordinate(t, k, *qk, wrap));
+            }
+            for i in ints {
+                h.add(*i);
+            }
+            h.finish()
+        }));
     }
 
     /// Coordinate `k` (quantised to `qk`) of tiling `t`.

@@ -267,15 +267,51 @@ pub struct Encoding {
     pub landmarks: Vec<Option<LandmarkId>>,
 }
 
-/// Detected segments as plain segments.
-fn lines(found: Vec<crate::sensors::DetectedSegment>) -> Vec<Segment2> {
-    found
-        .iter()
-        .map(|s| {
-            let (a, b) = s.ends();
-            Segment2::new(a, b)
-        })
-        .collect()
+/// Detected segments as plain segments, into `out`.
+fn lines_into(found: Vec<crate::sensors::DetectedSegment>, out: &mut Vec<Segment2>) {
+    out.extend(found.iter().map(|s| {
+        let (a, b) = s.ends();
+        Segment2::new(a, b)
+    }));
+}
+
+/// What one encoding fills and the next reuses: encoding runs at every basic action.
+#[derive(Default)]
+struct Scratch {
+    segments: Vec<Segment2>,
+    lines: Vec<crate::sensors::ExtractedLine>,
+}
+
+thread_local! {
+    static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
+}
+
+/// `f` with this thread's scratch buffers, or fresh ones if a caller up the stack holds them.
+fn with_scratch<T>(f: impl FnOnce(&mut Scratch) -> T) -> T {
+    SCRATCH.with(|s| match s.try_borrow_mut() {
+        Ok(mut s) => f(&mut s),
+        Err(_) => f(&mut Scratch::default()),
+    })
+}
+
+/// The discrete key buffer of `encoded`, emptied, to be filled and put back as a key.
+fn take_key(encoded: &mut Encoded) -> Vec<u32> {
+    let mut v = match std::mem::replace(encoded, Encoded::Tiles(Vec::new())) {
+        Encoded::Key(ObsKey(v)) => v,
+        Encoded::Tiles(_) => Vec::new(),
+    };
+    v.clear();
+    v
+}
+
+/// The tile buffer of `encoded`, emptied, to be filled and put back as tiles.
+fn take_tiles(encoded: &mut Encoded) -> Vec<Tile> {
+    let mut v = match std::mem::replace(encoded, Encoded::Tiles(Vec::new())) {
+        Encoded::Tiles(v) => v,
+        Encoded::Key(_) => Vec::new(),
+    };
+    v.clear();
+    v
 }
 
 /// Encodes observations for one robot in one world.
@@ -346,50 +382,72 @@ impl Encoder {
 
     /// The segments RLPR sees for an observation, in the robot frame.
     pub fn segments(&self, obs: &Observation) -> Vec<Segment2> {
+        let mut out = Vec::new();
+        with_scratch(|s| self.segments_into(obs, &mut s.lines, &mut out));
+        out
+    }
+
+    /// [`Encoder::segments`] into `out` (cleared first), with `lines` for extracted lines.
+    fn segments_into(
+        &self,
+        obs: &Observation,
+        lines: &mut Vec<crate::sensors::ExtractedLine>,
+        out: &mut Vec<Segment2>,
+    ) {
+        out.clear();
         match self.config.segments {
-            SegmentSource::Lidar => lines(crate::sensors::detect_segments(&obs.scan)),
-            SegmentSource::LidarHits => lines(crate::sensors::hit_segments(&obs.scan)),
-            SegmentSource::Exact => segments::exact_segments(
-                &self.world,
-                &obs.pose,
-                &self.sensors.origin_in_world(&obs.pose),
-                self.sensors.lidar_range_m(),
-            )
-            .into_iter()
-            .map(|(_, s)| s)
-            .collect(),
-            SegmentSource::Extracted => self
-                .sensors
-                .extract_lines(&obs.scan)
-                .iter()
-                .map(crate::sensors::ExtractedLine::segment)
-                .collect(),
+            SegmentSource::Lidar => lines_into(crate::sensors::detect_segments(&obs.scan), out),
+            SegmentSource::LidarHits => lines_into(crate::sensors::hit_segments(&obs.scan), out),
+            SegmentSource::Exact => out.extend(
+                segments::exact_segments(
+                    &self.world,
+                    &obs.pose,
+                    &self.sensors.origin_in_world(&obs.pose),
+                    self.sensors.lidar_range_m(),
+                )
+                .into_iter()
+                .map(|(_, s)| s),
+            ),
+            SegmentSource::Extracted => {
+                crate::sensors::extract_lines_into(&obs.scan, self.sensors.extractor(), lines);
+                out.extend(lines.iter().map(crate::sensors::ExtractedLine::segment));
+            }
         }
     }
 
     /// RLPR counts of an observation.
     pub fn rlpr(&self, obs: &Observation) -> RlprCounts {
-        rlpr(&self.segments(obs), &self.regions)
+        with_scratch(|s| {
+            let Scratch { segments, lines } = s;
+            self.segments_into(obs, lines, segments);
+            rlpr(segments, &self.regions)
+        })
     }
 
     /// The landmark readings after landmarks-off.
     pub fn landmarks(&self, obs: &Observation) -> Vec<Option<LandmarkId>> {
+        let mut out = Vec::new();
+        self.landmarks_into(obs, &mut out);
+        out
+    }
+
+    /// [`Encoder::landmarks`] into `out` (cleared first).
+    fn landmarks_into(&self, obs: &Observation, out: &mut Vec<Option<LandmarkId>>) {
+        out.clear();
         if self.config.landmarks {
-            obs.landmarks.clone()
+            out.extend_from_slice(&obs.landmarks);
         } else {
-            vec![Some(UNKNOWN_CODE); obs.landmarks.len()]
+            out.resize(obs.landmarks.len(), Some(UNKNOWN_CODE));
         }
     }
 
-    fn landmark_codes(&self, landmarks: &[Option<LandmarkId>]) -> Vec<u32> {
-        landmarks
-            .iter()
-            .map(|l| match l {
-                None => NONE_CODE,
-                Some(UNKNOWN_CODE) => UNKNOWN_CODE,
-                Some(id) => id.saturating_add(1).min(UNKNOWN_CODE - 1),
-            })
-            .collect()
+    /// The landmark codes of discrete keys, appended to `out`.
+    fn landmark_codes(&self, landmarks: &[Option<LandmarkId>], out: &mut Vec<u32>) {
+        out.extend(landmarks.iter().map(|l| match l {
+            None => NONE_CODE,
+            Some(UNKNOWN_CODE) => UNKNOWN_CODE,
+            Some(id) => id.saturating_add(1).min(UNKNOWN_CODE - 1),
+        }));
     }
 
     /// GRLPR's colour index (Sec. 4.3): none 0, landmark L at L + 1, unknown (and any id beyond
@@ -403,65 +461,90 @@ impl Encoder {
         }
     }
 
-    /// GRLPR's tiles: the colour vector tile-coded, `bits` exact.
-    fn grlpr_tiles(&self, landmarks: &[Option<LandmarkId>], bits: u16) -> Encoded {
+    /// GRLPR's tiles: the colour vector tile-coded, `bits` exact, into `out` (cleared first).
+    fn grlpr_tiles(&self, landmarks: &[Option<LandmarkId>], bits: u16, out: &mut Vec<Tile>) {
         let n = self.config.grlpr_colors as f64;
-        let floats: Vec<f64> = landmarks
-            .iter()
-            .map(|l| self.grlpr_index(*l) as f64 / n)
-            .collect();
-        Encoded::Tiles(self.tiles.tiles(&floats, &[], &[i64::from(bits)]))
+        let colour = |l: &Option<LandmarkId>| self.grlpr_index(*l) as f64 / n;
+        // The colour vector on the stack when it is short (it is the 7 landmark rays).
+        let mut buf = [0.0f64; 16];
+        let long: Vec<f64>;
+        let floats: &[f64] = if landmarks.len() <= buf.len() {
+            for (f, l) in buf.iter_mut().zip(landmarks) {
+                *f = colour(l);
+            }
+            &buf[..landmarks.len()]
+        } else {
+            long = landmarks.iter().map(colour).collect();
+            &long
+        };
+        self.tiles.tiles_into(floats, &[], &[i64::from(bits)], out);
     }
 
     /// Encodes an observation.
     pub fn encode(&self, obs: &Observation) -> Encoding {
+        let mut e = Encoding {
+            encoded: Encoded::Tiles(Vec::new()),
+            rlpr: RlprBits(0),
+            counts: RlprCounts {
+                tau: [0; 13],
+                tau_prime: [0; 8],
+            },
+            landmarks: Vec::new(),
+        };
+        self.encode_into(obs, &mut e);
+        e
+    }
+
+    /// [`Encoder::encode`] into `out`, reusing its buffers: what a run does at every basic
+    /// action.
+    pub fn encode_into(&self, obs: &Observation, out: &mut Encoding) {
         let counts = self.rlpr(obs);
         let bits = counts.bits();
-        let landmarks = self.landmarks(obs);
-        let encoded = match self.config.kind {
-            ReprKind::ColorOnly => Encoded::Key(ObsKey(self.landmark_codes(&landmarks))),
-            ReprKind::ColorRlpr => {
-                let mut k = self.landmark_codes(&landmarks);
-                k.push(u32::from(bits.0));
-                Encoded::Key(ObsKey(k))
+        self.landmarks_into(obs, &mut out.landmarks);
+        let landmarks = &out.landmarks;
+        let key = |out: &mut Encoded, last: Option<u32>| {
+            let mut k = take_key(out);
+            self.landmark_codes(landmarks, &mut k);
+            k.extend(last);
+            *out = Encoded::Key(ObsKey(k));
+        };
+        let tiles = |out: &mut Encoded, bits: u16| {
+            let mut t = take_tiles(out);
+            self.grlpr_tiles(landmarks, bits, &mut t);
+            *out = Encoded::Tiles(t);
+        };
+        match self.config.kind {
+            ReprKind::ColorOnly => key(&mut out.encoded, None),
+            ReprKind::ColorRlpr => key(&mut out.encoded, Some(u32::from(bits.0))),
+            ReprKind::NearRlpr => key(&mut out.encoded, Some(u32::from(bits.0 >> 6))),
+            ReprKind::ColorGrlpr => tiles(&mut out.encoded, bits.0),
+            ReprKind::NearGrlpr => tiles(&mut out.encoded, bits.0 >> 6),
+            ReprKind::Coordinates => {
+                out.encoded = Encoded::Tiles(metric::coordinate_tiles(
+                    &self.tiles,
+                    &self.config.coordinates,
+                    &obs.pose,
+                ));
             }
-            ReprKind::NearRlpr => {
-                let mut k = self.landmark_codes(&landmarks);
-                k.push(u32::from(bits.0 >> 6));
-                Encoded::Key(ObsKey(k))
-            }
-            ReprKind::ColorGrlpr => self.grlpr_tiles(&landmarks, bits.0),
-            ReprKind::NearGrlpr => self.grlpr_tiles(&landmarks, bits.0 >> 6),
-            ReprKind::Coordinates => Encoded::Tiles(metric::coordinate_tiles(
-                &self.tiles,
-                &self.config.coordinates,
-                &obs.pose,
-            )),
             ReprKind::ColorDistance => {
-                let codes: Vec<i64> = self
-                    .landmark_codes(&landmarks)
-                    .into_iter()
-                    .map(i64::from)
-                    .collect();
+                let mut codes = Vec::with_capacity(landmarks.len());
+                self.landmark_codes(landmarks, &mut codes);
+                let codes: Vec<i64> = codes.into_iter().map(i64::from).collect();
                 let d = metric::ray_distances(
                     &self.config.distance,
                     obs,
                     self.sensors.landmark_range_m(),
                 );
-                Encoded::Tiles(metric::distance_tiles(
+                out.encoded = Encoded::Tiles(metric::distance_tiles(
                     &self.tiles,
                     &self.config.distance,
                     &d,
                     &codes,
-                ))
+                ));
             }
-        };
-        Encoding {
-            encoded,
-            rlpr: bits,
-            counts,
-            landmarks,
         }
+        out.rlpr = bits;
+        out.counts = counts;
     }
 
     /// The robot.

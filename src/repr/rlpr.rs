@@ -56,6 +56,23 @@ pub struct Rect {
 impl Rect {
     /// Whether a segment shares a point with the rectangle (Liang-Barsky clipping).
     pub fn intersects(&self, seg: &Segment2) -> bool {
+        !self.misses_box(&SegmentBox::of(seg)) && self.clips(seg)
+    }
+
+    /// Whether a segment with bounding box `b` lies clearly outside: then it fails the clipping at
+    /// the boundary it lies beyond (its parameter there is past 1 or below 0 by more than the
+    /// clipping's tolerances), so [`Rect::clips`] would say no. Most segments miss most of the
+    /// 13 regions, and this costs four comparisons instead of four divisions.
+    fn misses_box(&self, b: &SegmentBox) -> bool {
+        b.short
+            && (b.hi_x < self.min_x - BOX_MARGIN_M
+                || b.lo_x > self.max_x + BOX_MARGIN_M
+                || b.hi_y < self.min_y - BOX_MARGIN_M
+                || b.lo_y > self.max_y + BOX_MARGIN_M)
+    }
+
+    /// [`Rect::intersects`] by Liang-Barsky clipping alone.
+    fn clips(&self, seg: &Segment2) -> bool {
         let (a, d) = (seg.a, seg.b - seg.a);
         let (mut t0, mut t1) = (0.0f64, 1.0f64);
         // Each boundary as p t <= q for the parameter t along the segment.
@@ -94,6 +111,34 @@ impl Rect {
             P2::new(x1, y1),
             P2::new(x0, y1),
         ]
+    }
+}
+
+/// How clearly a bounding box must lie outside a rectangle for [`Rect::misses_box`], metres.
+const BOX_MARGIN_M: f64 = 2.0 * crate::geom::EPS_M;
+
+/// A segment's bounding box, for [`Rect::misses_box`].
+struct SegmentBox {
+    lo_x: f64,
+    hi_x: f64,
+    lo_y: f64,
+    hi_y: f64,
+    /// Short enough (under 1 km) that the margin is far above the clipping's tolerance of 1e-12
+    /// in the segment's parameter.
+    short: bool,
+}
+
+impl SegmentBox {
+    fn of(seg: &Segment2) -> Self {
+        let (lo_x, hi_x) = (seg.a.x.min(seg.b.x), seg.a.x.max(seg.b.x));
+        let (lo_y, hi_y) = (seg.a.y.min(seg.b.y), seg.a.y.max(seg.b.y));
+        Self {
+            lo_x,
+            hi_x,
+            lo_y,
+            hi_y,
+            short: (hi_x - lo_x).max(hi_y - lo_y) < 1e3,
+        }
     }
 }
 
@@ -242,7 +287,11 @@ pub fn rlpr(segments: &[Segment2], regions: &Regions) -> RlprCounts {
         tau_prime: [0; 8],
     };
     for seg in segments {
-        let cut: [bool; 13] = std::array::from_fn(|i| regions.rects[i].intersects(seg));
+        let b = SegmentBox::of(seg);
+        let cut: [bool; 13] = std::array::from_fn(|i| {
+            let r = &regions.rects[i];
+            !r.misses_box(&b) && r.clips(seg)
+        });
         for (i, c) in cut.iter().enumerate() {
             counts.tau[i] += u32::from(*c);
         }
@@ -288,6 +337,38 @@ mod tests {
             r.intersects(&seg(-1.0, -1.0, 2.0, 2.0)),
             "diagonal through the corner"
         );
+    }
+
+    #[test]
+    fn the_bounding_box_shortcut_gives_the_clipping_answer() {
+        // Segments around the boundaries of every region, many within round-off of touching one.
+        use rand::{Rng, SeedableRng};
+        let regions = Regions::new(&fp(), 0.2);
+        let mut rng = rand::rngs::StdRng::seed_from_u64(7);
+        let edges = [-0.3, -0.1, 0.1, 0.3];
+        let coord = |rng: &mut rand::rngs::StdRng| {
+            let e = edges[rng.random_range(0..edges.len())];
+            match rng.random_range(0..3) {
+                0 => e + rng.random_range(-1e-8..1e-8),
+                1 => e + rng.random_range(-0.5..0.5),
+                _ => e,
+            }
+        };
+        let (mut cut, mut missed) = (0, 0);
+        for _ in 0..200_000 {
+            let s = seg(
+                coord(&mut rng),
+                coord(&mut rng),
+                coord(&mut rng),
+                coord(&mut rng),
+            );
+            for r in &regions.rects {
+                let want = r.clips(&s);
+                assert_eq!(r.intersects(&s), want, "{r:?} {s:?}");
+                if want { cut += 1 } else { missed += 1 }
+            }
+        }
+        assert!(cut > 100_000 && missed > 100_000, "{cut} {missed}");
     }
 
     #[test]

@@ -82,37 +82,59 @@ thread_local! {
 
 /// Extracts the wall lines of `scan` with the settings `ex`.
 pub fn extract_lines(scan: &LidarScan, ex: &Extractor) -> Vec<ExtractedLine> {
-    SCRATCH.with(|s| match s.try_borrow_mut() {
-        Ok(mut s) => extract_with(scan, ex, &mut s),
-        // Only a re-entrant call (none today) would find the buffers taken.
-        Err(_) => extract_with(scan, ex, &mut Scratch::default()),
-    })
+    let mut lines = Vec::new();
+    extract_lines_into(scan, ex, &mut lines);
+    lines
 }
 
-fn extract_with(scan: &LidarScan, ex: &Extractor, s: &mut Scratch) -> Vec<ExtractedLine> {
+/// [`extract_lines`] into `lines` (cleared first).
+pub fn extract_lines_into(scan: &LidarScan, ex: &Extractor, lines: &mut Vec<ExtractedLine>) {
+    lines.clear();
+    SCRATCH.with(|s| match s.try_borrow_mut() {
+        Ok(mut s) => extract_with(scan, ex, &mut s, lines),
+        // Only a re-entrant call (none today) would find the buffers taken.
+        Err(_) => extract_with(scan, ex, &mut Scratch::default(), lines),
+    });
+}
+
+fn extract_with(scan: &LidarScan, ex: &Extractor, s: &mut Scratch, lines: &mut Vec<ExtractedLine>) {
     let n = scan.hits.len();
     if n < 3 {
-        return Vec::new();
+        return;
     }
     s.points.clear();
-    s.points.extend((0..n).map(|i| {
-        let h = scan.hits[i]?;
-        // A reading at the limit is the scanner's "no return" (noise is clamped there), not a
-        // wall: it would bend the line towards the range circle.
-        let usable = h.distance_m.is_finite()
-            && h.distance_m > 0.0
-            && h.distance_m < ex.range_m * (1.0 - 1e-9);
-        usable.then(|| scan.point_in_robot(i).map(|p| (p, h.distance_m)))?
-    }));
+    // A reading at the limit is the scanner's "no return" (noise is clamped there), not a
+    // wall: it would bend the line towards the range circle.
+    let limit_m = ex.range_m * (1.0 - 1e-9);
+    let usable = |d: f64| d.is_finite() && d > 0.0 && d < limit_m;
+    if scan.dirs_in_robot.len() == n {
+        // The points as `LidarScan::point_in_robot` computes them, in one pass.
+        let [ox, oy] = scan.origin_in_robot;
+        s.points.extend(
+            scan.hits
+                .iter()
+                .zip(scan.dirs_in_robot.iter())
+                .map(|(h, u)| {
+                    let d = h.filter(|h| usable(h.distance_m))?.distance_m;
+                    Some((P2::new(ox + d * u.x, oy + d * u.y), d))
+                }),
+        );
+    } else {
+        s.points.extend((0..n).map(|i| {
+            let h = scan.hits[i].filter(|h| usable(h.distance_m))?;
+            scan.point_in_robot(i).map(|p| (p, h.distance_m))
+        }));
+    }
     let points = &s.points;
+    let link = |a: &Option<(P2, f64)>, b: &Option<(P2, f64)>| match (a, b) {
+        (Some((p, r1)), Some((q, r2))) => (p - q).norm() <= ex.gap_limit_m(*r1, *r2),
+        _ => false,
+    };
     s.linked.clear();
     s.linked
-        .extend((0..n).map(|i| match (points[i], points[(i + 1) % n]) {
-            (Some((p, r1)), Some((q, r2))) => (p - q).norm() <= ex.gap_limit_m(r1, r2),
-            _ => false,
-        }));
+        .extend(points.windows(2).map(|w| link(&w[0], &w[1])));
+    s.linked.push(link(&points[n - 1], &points[0]));
     runs(&s.points, &s.linked, &mut s.rays, &mut s.runs);
-    let mut lines: Vec<ExtractedLine> = Vec::new();
     s.fitted.clear();
     for r in 0..s.runs.len() {
         let (from, to, cyclic) = s.runs[r];
@@ -125,22 +147,15 @@ fn extract_with(scan: &LidarScan, ex: &Extractor, s: &mut Scratch) -> Vec<Extrac
         if cyclic {
             let (rays, pts, pieces) = split_ring(s.rays[from..to].to_vec(), s.pts.clone(), ex);
             let run = Run::new(&pts);
-            keep_lines(&run, &rays, &pieces, ex, &mut lines, &mut s.fitted);
+            keep_lines(&run, &rays, &pieces, ex, lines, &mut s.fitted);
         } else {
             let run = Run::reusing(&s.pts, std::mem::take(&mut s.sums));
             let pieces = split_and_merge(&run, ex);
-            keep_lines(
-                &run,
-                &s.rays[from..to],
-                &pieces,
-                ex,
-                &mut lines,
-                &mut s.fitted,
-            );
+            keep_lines(&run, &s.rays[from..to], &pieces, ex, lines, &mut s.fitted);
             s.sums = run.into_sums();
         }
     }
-    extend_ends(scan, &s.linked, lines, &s.fitted, ex.split_m, &mut s.owner)
+    extend_ends(scan, &s.linked, lines, &s.fitted, ex.split_m, &mut s.owner);
 }
 
 /// Adds the pieces of a run that are long enough, with their fitted lines.
@@ -192,8 +207,7 @@ fn runs(
     };
     // Starting just after a break, no run is cut by the scan's seam.
     let mut start = 0;
-    for k in 1..=n {
-        let i = (brk + k) % n;
+    for i in (brk + 1..n).chain(0..=brk) {
         if points[i].is_some() {
             rays.push(i);
         }
@@ -266,19 +280,22 @@ fn rotate<T: Copy>(v: &[T], start: usize) -> Vec<T> {
 fn extend_ends(
     scan: &LidarScan,
     linked: &[bool],
-    mut lines: Vec<ExtractedLine>,
+    lines: &mut [ExtractedLine],
     fitted: &[Line],
     split_m: f64,
     owner: &mut Vec<usize>,
-) -> Vec<ExtractedLine> {
+) {
     let n = scan.hits.len();
     let origin = P2::new(scan.origin_in_robot[0], scan.origin_in_robot[1]);
     owner.clear();
     owner.resize(n, usize::MAX);
     for (k, l) in lines.iter().enumerate() {
-        for r in 0..l.points.min(n) {
-            owner[(l.first_ray + r) % n] = k;
-        }
+        // Rays first_ray, first_ray + 1, ... (cyclically), as many as the line has points.
+        let m = l.points.min(n);
+        let first = l.first_ray % n;
+        let wrapped = (first + m).saturating_sub(n);
+        owner[first..first + m - wrapped].fill(k);
+        owner[..wrapped].fill(k);
     }
     let dir = |i: usize| {
         let i = i % n;
@@ -332,5 +349,4 @@ fn extend_ends(
             }
         }
     }
-    lines
 }

@@ -16,7 +16,7 @@ use rand::Rng;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
-pub use extract::{ExtractedLine, extract_lines};
+pub use extract::{ExtractedLine, extract_lines, extract_lines_into};
 pub use line_extraction::{Extractor, LineExtraction};
 pub use lines::{DetectedSegment, detect_segments, estimate_ends, hit_segments};
 
@@ -296,25 +296,41 @@ impl Sensors {
         pose: &Pose2,
         rng: &mut R,
     ) -> (Vec<Option<LandmarkId>>, Vec<Option<f64>>) {
+        let (mut ids, mut dists) = (Vec::new(), Vec::new());
+        self.landmark_scan_into(backend, pose, rng, &mut ids, &mut dists);
+        (ids, dists)
+    }
+
+    /// [`Sensors::landmark_scan`] into `ids` and `dists` (cleared first).
+    fn landmark_scan_into<R: Rng + ?Sized>(
+        &self,
+        backend: &dyn Backend,
+        pose: &Pose2,
+        rng: &mut R,
+        ids: &mut Vec<Option<LandmarkId>>,
+        dists: &mut Vec<Option<f64>>,
+    ) {
         let origin = self.origin_in_world(pose);
         let rot = self.sensor_rotation(pose);
-        let hits: Vec<Option<RayHit>> = self
+        let hits = self
             .landmark_units
             .iter()
-            .map(|u| backend.cast_ray(&origin, &rotate(&rot, u), self.landmark_range_m))
-            .collect();
-        self.read_landmarks(&hits, rng)
+            .map(|u| backend.cast_ray(&origin, &rotate(&rot, u), self.landmark_range_m));
+        self.read_landmarks(hits, rng, ids, dists);
     }
 
     /// What the landmark rays report for their first hits: the wall's landmark (sometimes
-    /// misread) and the distance.
+    /// misread) and the distance, into `ids` and `dists` (cleared first). The hits are taken one
+    /// by one, each before its noise is drawn, as the rays are cast.
     fn read_landmarks<R: Rng + ?Sized>(
         &self,
-        hits: &[Option<RayHit>],
+        hits: impl Iterator<Item = Option<RayHit>>,
         rng: &mut R,
-    ) -> (Vec<Option<LandmarkId>>, Vec<Option<f64>>) {
-        let mut ids = Vec::with_capacity(hits.len());
-        let mut dists = Vec::with_capacity(hits.len());
+        ids: &mut Vec<Option<LandmarkId>>,
+        dists: &mut Vec<Option<f64>>,
+    ) {
+        ids.clear();
+        dists.clear();
         for hit in hits {
             let mut id = hit.and_then(|h| self.wall_landmarks.get(h.wall).copied().flatten());
             if id.is_some()
@@ -327,7 +343,6 @@ impl Sensors {
             ids.push(id);
             dists.push(hit.map(|h| h.distance_m));
         }
-        (ids, dists)
     }
 
     /// Casts the lidar rays.
@@ -365,25 +380,34 @@ impl Sensors {
 
     /// The scan the lidar reports for its rays' first hits (with dropouts and range noise).
     fn read_lidar<R: Rng + ?Sized>(&self, raw: &[Option<RayHit>], rng: &mut R) -> LidarScan {
-        let hits = raw
-            .iter()
-            .map(|hit| {
-                let hit = (*hit)?;
-                if self.noise.dropout_prob > 0.0 && rng.random_bool(self.noise.dropout_prob) {
-                    return None;
-                }
-                let mut d = hit.distance_m;
-                if self.noise.range_sigma_m > 0.0 {
-                    d = (d + self.noise.range_sigma_m * crate::rng::standard_normal(rng))
-                        .clamp(0.0, self.lidar_range_m);
-                }
-                Some(LidarHit {
-                    distance_m: d,
-                    wall: hit.wall,
-                })
+        let mut scan = self.scan_with(Vec::new());
+        self.read_lidar_into(raw, rng, &mut scan);
+        scan
+    }
+
+    /// [`Sensors::read_lidar`] into `scan`, reusing its buffer.
+    fn read_lidar_into<R: Rng + ?Sized>(
+        &self,
+        raw: &[Option<RayHit>],
+        rng: &mut R,
+        scan: &mut LidarScan,
+    ) {
+        self.reset_scan(scan);
+        scan.hits.extend(raw.iter().map(|hit| {
+            let hit = (*hit)?;
+            if self.noise.dropout_prob > 0.0 && rng.random_bool(self.noise.dropout_prob) {
+                return None;
+            }
+            let mut d = hit.distance_m;
+            if self.noise.range_sigma_m > 0.0 {
+                d = (d + self.noise.range_sigma_m * crate::rng::standard_normal(rng))
+                    .clamp(0.0, self.lidar_range_m);
+            }
+            Some(LidarHit {
+                distance_m: d,
+                wall: hit.wall,
             })
-            .collect();
-        self.scan_with(hits)
+        }));
     }
 
     /// A scan of this lidar with `hits`.
@@ -394,6 +418,31 @@ impl Sensors {
             hits,
             origin_in_robot: [self.mount.x_m, self.mount.y_m],
             range_m: self.lidar_range_m,
+        }
+    }
+
+    /// Makes `scan` a scan of this lidar without hits, keeping its buffer (and its shared ray
+    /// tables when they are this lidar's already).
+    fn reset_scan(&self, scan: &mut LidarScan) {
+        if !Arc::ptr_eq(&scan.angles_rad, &self.lidar_angles_in_robot) {
+            scan.angles_rad = Arc::clone(&self.lidar_angles_in_robot);
+        }
+        if !Arc::ptr_eq(&scan.dirs_in_robot, &self.lidar_dirs_in_robot) {
+            scan.dirs_in_robot = Arc::clone(&self.lidar_dirs_in_robot);
+        }
+        scan.hits.clear();
+        scan.origin_in_robot = [self.mount.x_m, self.mount.y_m];
+        scan.range_m = self.lidar_range_m;
+    }
+
+    /// An observation with nothing read yet, to be filled by [`Sensors::observe_into`].
+    pub fn blank_observation(&self) -> Observation {
+        Observation {
+            pose: Pose2::new(f64::NAN, f64::NAN, f64::NAN),
+            landmarks: Vec::with_capacity(self.landmark_units.len()),
+            landmark_distances_m: Vec::with_capacity(self.landmark_units.len()),
+            scan: self.scan_with(Vec::with_capacity(self.lidar_units.len())),
+            contact: false,
         }
     }
 
@@ -413,58 +462,76 @@ impl Sensors {
         backend: &dyn Backend,
         rng: &mut R,
     ) -> Observation {
+        let mut obs = self.blank_observation();
+        self.observe_landmarks_into(backend, rng, &mut obs);
+        obs
+    }
+
+    /// [`Sensors::observe_landmarks`] into `obs`, reusing its buffers.
+    pub fn observe_landmarks_into<R: Rng + ?Sized>(
+        &self,
+        backend: &dyn Backend,
+        rng: &mut R,
+        obs: &mut Observation,
+    ) {
         let pose = backend.pose();
         let (origin, rot) = (self.origin_in_world(&pose), self.sensor_rotation(&pose));
-        let (landmarks, landmark_distances_m) = self.landmark_readings(backend, &pose, rng, |i| {
+        self.landmark_readings(backend, &pose, rng, obs, |i| {
             let dir = rotate(&rot, &self.lidar_units[i]);
             backend.cast_ray(&origin, &dir, self.lidar_range_m)
         });
-        Observation {
-            pose,
-            landmarks,
-            landmark_distances_m,
-            scan: self.scan_with(Vec::new()),
-            contact: backend.in_contact(),
-        }
+        self.reset_scan(&mut obs.scan);
+        obs.pose = pose;
+        obs.contact = backend.in_contact();
     }
 
-    /// The landmark readings: from `lidar_hit` (the first hit of a lidar ray) when every landmark
-    /// ray coincides with a lidar ray, the same ray cast once; else from rays of their own.
+    /// The landmark readings into `obs`: from `lidar_hit` (the first hit of a lidar ray) when
+    /// every landmark ray coincides with a lidar ray, the same ray cast once; else from rays of
+    /// their own.
     fn landmark_readings<R: Rng + ?Sized>(
         &self,
         backend: &dyn Backend,
         pose: &Pose2,
         rng: &mut R,
+        obs: &mut Observation,
         lidar_hit: impl Fn(usize) -> Option<RayHit>,
-    ) -> (Vec<Option<LandmarkId>>, Vec<Option<f64>>) {
+    ) {
+        let (ids, dists) = (&mut obs.landmarks, &mut obs.landmark_distances_m);
         if self.landmark_lidar_ray.iter().all(Option::is_some) {
-            let hits: Vec<Option<RayHit>> = self
+            let hits = self
                 .landmark_lidar_ray
                 .iter()
-                .map(|i| i.and_then(&lidar_hit))
-                .collect();
-            self.read_landmarks(&hits, rng)
+                .map(|i| i.and_then(&lidar_hit));
+            self.read_landmarks(hits, rng, ids, dists);
         } else {
-            self.landmark_scan(backend, pose, rng)
+            self.landmark_scan_into(backend, pose, rng, ids, dists);
         }
     }
 
     /// Everything the robot senses at its current pose.
     pub fn observe<R: Rng + ?Sized>(&self, backend: &dyn Backend, rng: &mut R) -> Observation {
+        let mut obs = self.blank_observation();
+        self.observe_into(backend, rng, &mut obs);
+        obs
+    }
+
+    /// [`Sensors::observe`] into `obs`, reusing its buffers: what a run does at every basic
+    /// action.
+    pub fn observe_into<R: Rng + ?Sized>(
+        &self,
+        backend: &dyn Backend,
+        rng: &mut R,
+        obs: &mut Observation,
+    ) {
         let pose = backend.pose();
         // The landmark rays that coincide with lidar rays read the lidar's hits: the same ray
         // cast once. Noise is drawn in the same order as scanning one sensor after the other.
         SCAN_BUFFERS.with_borrow_mut(|(dirs, raw)| {
             self.cast_lidar_into(backend, &pose, dirs, raw);
-            let (landmarks, landmark_distances_m) =
-                self.landmark_readings(backend, &pose, rng, |i| raw[i]);
-            Observation {
-                pose,
-                landmarks,
-                landmark_distances_m,
-                scan: self.read_lidar(raw, rng),
-                contact: backend.in_contact(),
-            }
-        })
+            self.landmark_readings(backend, &pose, rng, obs, |i| raw[i]);
+            self.read_lidar_into(raw, rng, &mut obs.scan);
+        });
+        obs.pose = pose;
+        obs.contact = backend.in_contact();
     }
 }

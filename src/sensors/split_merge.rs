@@ -33,7 +33,7 @@ impl<'a> Run<'a> {
         buf.clear();
         let mut acc = [0.0; 5];
         buf.push(acc);
-        for p in pts {
+        buf.extend(pts.iter().map(|p| {
             let (x, y) = (p.x - o.x, p.y - o.y);
             acc = [
                 acc[0] + x,
@@ -42,8 +42,8 @@ impl<'a> Run<'a> {
                 acc[3] + x * y,
                 acc[4] + y * y,
             ];
-            buf.push(acc);
-        }
+            acc
+        }));
         Self { pts, sums: buf }
     }
 
