@@ -100,6 +100,36 @@ impl TileCoder {
                 .collect::<Vec<_>>()
         };
         out.clear();
+        if wrap.is_empty() && q.len() <= 16 {
+            // Without wrapping, coordinate k of tiling t is floor((q_k + t s_k) / n) with the
+            // dimension's displacement step s_k: kept as quotient and remainder and stepped from
+            // tiling to tiling, the same integers without a division each.
+            let mut quot = [0i64; 16];
+            let mut rem = [0i64; 16];
+            let mut step = [0i64; 16];
+            for (k, qk) in q.iter().enumerate() {
+                (quot[k], rem[k]) = (qk.div_euclid(n), qk.rem_euclid(n));
+                step[k] = self.displacement_step(k);
+            }
+            let dims = q.len();
+            out.extend((0..n).map(|t| {
+                let mut h = CoordHash::new();
+                h.add(t);
+                for k in 0..dims {
+                    h.add(quot[k]);
+                    rem[k] += step[k];
+                    while rem[k] >= n {
+                        rem[k] -= n;
+                        quot[k] += 1;
+                    }
+                }
+                for i in ints {
+                    h.add(*i);
+                }
+                h.finish()
+            }));
+            return;
+        }
         out.extend((0..n).map(|t| {
             let mut h = CoordHash::new();
             h.add(t);
@@ -113,14 +143,20 @@ impl TileCoder {
         }));
     }
 
+    /// How far dimension `k` is displaced from one tiling to the next, in 1/n of a tile.
+    #[inline]
+    fn displacement_step(&self, k: usize) -> i64 {
+        match self.displacement {
+            Displacement::Asymmetric => 1 + 2 * k as i64,
+            Displacement::Uniform => 1,
+        }
+    }
+
     /// Coordinate `k` (quantised to `qk`) of tiling `t`.
     #[inline]
     fn coordinate(&self, t: i64, k: usize, qk: i64, wrap: &[i64]) -> i64 {
         let n = self.tilings as i64;
-        let b = match self.displacement {
-            Displacement::Asymmetric => t * (1 + 2 * k as i64),
-            Displacement::Uniform => t,
-        };
+        let b = t * self.displacement_step(k);
         let width = wrap.get(k).copied().unwrap_or(0);
         if width > 0 {
             let v = (qk + b.rem_euclid(n)).div_euclid(n);
@@ -252,18 +288,23 @@ mod tests {
     /// FNV-1a + SplitMix64 steps): changing it would silently break every saved policy.
     #[test]
     fn tiles_are_the_hashed_coords() {
+        // Negative inputs take div_euclid's path; more than 16 inputs the allocating one;
+        // without wrapping, the stepped quotients (with steps above the tiling count for 2).
+        let long: Vec<f64> = (0..20).map(|i| 0.37 * f64::from(i) - 3.1).collect();
+        let grlpr: Vec<f64> = (0..7).map(|i| f64::from(i * 3 % 24) / 24.0).collect();
         for d in [Displacement::Asymmetric, Displacement::Uniform] {
-            let tc = TileCoder::new(5, d);
-            // Negative inputs take div_euclid's path; more than 16 inputs the allocating one.
-            let long: Vec<f64> = (0..20).map(|i| 0.37 * f64::from(i) - 3.1).collect();
-            for floats in [&[1.3, -0.6, 7.25][..], &long] {
-                let (wrap, ints) = ([0, 3], [7, -2]);
-                let want: Vec<Tile> = tc
-                    .coords(floats, &wrap, &ints)
-                    .iter()
-                    .map(|c| hash_coords(c))
-                    .collect();
-                assert_eq!(tc.tiles(floats, &wrap, &ints), want);
+            for tilings in [2, 5, 24] {
+                let tc = TileCoder::new(tilings, d);
+                for floats in [&[1.3, -0.6, 7.25][..], &long, &grlpr] {
+                    for (wrap, ints) in [(&[0, 3][..], &[7, -2][..]), (&[], &[2047])] {
+                        let want: Vec<Tile> = tc
+                            .coords(floats, wrap, ints)
+                            .iter()
+                            .map(|c| hash_coords(c))
+                            .collect();
+                        assert_eq!(tc.tiles(floats, wrap, ints), want);
+                    }
+                }
             }
         }
     }

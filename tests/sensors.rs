@@ -365,10 +365,14 @@ fn fan_casts_equal_ray_by_ray_casts_bit_for_bit() {
             // On the wall's line, beyond its end.
             origins.push(b + (b - a) * 0.25);
         }
-        for origin in origins {
+        for (k, origin) in origins.into_iter().enumerate() {
             let first = rng.random_range(-4.0..4.0);
-            for n in [3, 7, 72, 360] {
+            // 3000 rays: nearly the finest fan whose runs take the fast arctangent; fewer origins.
+            for n in [3, 7, 72, 360, 3000] {
                 for range in [0.5, 4.0, 50.0] {
+                    if n > 360 && (k % 15 != 0 || range != 4.0) {
+                        continue;
+                    }
                     let dirs = circle_dirs(first, n);
                     let mut fan_hits = Vec::new();
                     walls.cast_fan(

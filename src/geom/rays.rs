@@ -85,6 +85,7 @@ impl SegmentCaster {
             return;
         }
         let step_rad = TAU / n as f64;
+        let angles = RunAngles::for_fan(fan.first_rad, step_rad);
         for (wall, seg) in self.segments.iter().enumerate() {
             // Nothing beyond range can be hit: every hit is at least this far.
             let near = seg.distance_to_point(origin);
@@ -102,7 +103,7 @@ impl SegmentCaster {
                     });
                 }
             };
-            match index_run(origin, seg.a, seg.b, fan.first_rad, step_rad, near) {
+            match index_run(origin, seg.a, seg.b, &angles, near) {
                 // Each ray at most once, even when the widened run covers the whole circle:
                 // lo >= -1 and hi < lo + n, so the run is at most two ranges of indices.
                 Some((lo, hi)) if hi - lo + 1 < n as i64 => {
@@ -126,35 +127,105 @@ impl SegmentCaster {
     }
 }
 
-/// The run of ray indices (unwrapped: taken modulo the ray count) whose angles lie in the angle
-/// the segment subtends from `origin`, widened by one ray each side; `None` when the origin is
-/// (nearly) on the segment, where the angles are ill-conditioned: test every ray.
-fn index_run(
-    origin: &P2,
-    a: P2,
-    b: P2,
+/// How [`index_run`] finds the angles of a segment's ends for one fan. Only which rays are tested
+/// depends on them, never a hit: every ray the segment can reach must lie in the run, which is
+/// widened by one ray each side, so angles off by less than a ray's spacing give the same answers.
+struct RunAngles {
+    /// The fan's first ray direction in [0, 2 pi).
     first_rad: f64,
     step_rad: f64,
-    near_m: f64,
-) -> Option<(i64, i64)> {
+    /// Whether [`fast_atan2`] is far more accurate than the ray spacing (every fan of fewer than
+    /// about 3,000 rays); else `f64::atan2`.
+    fast: bool,
+    /// How close to half a turn a segment may subtend before every ray is tested instead: the
+    /// short way round from one end to the other must be told from the long way.
+    max_span_rad: f64,
+}
+
+impl RunAngles {
+    fn for_fan(first_rad: f64, step_rad: f64) -> Self {
+        let fast = step_rad > 1e3 * FAST_ATAN2_MAX_ERR_RAD;
+        Self {
+            first_rad: first_rad.rem_euclid(TAU),
+            step_rad,
+            fast,
+            max_span_rad: if fast {
+                std::f64::consts::PI - 10.0 * FAST_ATAN2_MAX_ERR_RAD
+            } else {
+                std::f64::consts::PI - 1e-9
+            },
+        }
+    }
+
+    fn angle(&self, v: V2) -> f64 {
+        if self.fast {
+            fast_atan2(v.y, v.x)
+        } else {
+            v.y.atan2(v.x)
+        }
+    }
+}
+
+/// The run of ray indices (unwrapped: taken modulo the ray count) whose angles lie in the angle
+/// the segment subtends from `origin`, widened by one ray each side; `None` when the origin is
+/// (nearly) on the segment or on its line, where the angles are ill-conditioned: test every ray.
+fn index_run(origin: &P2, a: P2, b: P2, angles: &RunAngles, near_m: f64) -> Option<(i64, i64)> {
     let (va, vb) = (a - origin, b - origin);
     if near_m < 1e-9 {
         return None;
     }
-    let ta = va.y.atan2(va.x);
-    let tb = vb.y.atan2(vb.x);
+    let ta = angles.angle(va);
+    let tb = angles.angle(vb);
     // The segment subtends less than half a turn from a point off it; the short way round
-    // from a to b is signed by the cross product.
-    let mut span = super::wrap_angle(tb - ta);
+    // from a to b is signed by the cross product. Both angles lie in [-pi, pi].
+    let mut span = tb - ta;
+    if span > std::f64::consts::PI {
+        span -= TAU;
+    } else if span <= -std::f64::consts::PI {
+        span += TAU;
+    }
     let start = if span >= 0.0 { ta } else { tb };
     span = span.abs();
-    if span.is_nan() || span >= std::f64::consts::PI - 1e-9 {
+    if span.is_nan() || span >= angles.max_span_rad {
         return None;
     }
-    let rel = (start - first_rad).rem_euclid(TAU);
-    let lo = (rel / step_rad).floor() as i64 - 1;
-    let hi = ((rel + span) / step_rad).ceil() as i64 + 1;
+    let mut rel = start - angles.first_rad;
+    while rel < 0.0 {
+        rel += TAU;
+    }
+    let lo = (rel / angles.step_rad).floor() as i64 - 1;
+    let hi = ((rel + span) / angles.step_rad).ceil() as i64 + 1;
     Some((lo, hi))
+}
+
+/// The most [`fast_atan2`] is off, radians (measured over a fine grid by a test: 1.7e-6).
+const FAST_ATAN2_MAX_ERR_RAD: f64 = 2e-6;
+
+/// `y.atan2(x)` to within [`FAST_ATAN2_MAX_ERR_RAD`], in [-pi, pi]: a minimax polynomial for the
+/// arctangent on [0, 1] and the octant's symmetries. A lidar fan needs two per wall, and the
+/// library's exact `atan2` cost more than all the ray tests of a wall.
+fn fast_atan2(y: f64, x: f64) -> f64 {
+    use std::f64::consts::{FRAC_PI_2, PI};
+    let (ax, ay) = (x.abs(), y.abs());
+    let (lo, hi) = if ax < ay { (ax, ay) } else { (ay, ax) };
+    if hi == 0.0 {
+        return 0.0;
+    }
+    let t = lo / hi;
+    let s = t * t;
+    let mut r = t
+        * (0.999_977_218_992_832_2
+            + s * (-0.332_622_825_208_236_7
+                + s * (0.193_540_357_137_578_7
+                    + s * (-0.116_426_430_637_326_34
+                        + s * (0.052_647_292_591_471_676 + s * -0.011_719_111_687_925_629)))));
+    if ay > ax {
+        r = FRAC_PI_2 - r;
+    }
+    if x < 0.0 {
+        r = PI - r;
+    }
+    if y < 0.0 { -r } else { r }
 }
 
 /// Unit vectors of `n` rays evenly over the circle from `first_rad`, as [`Fan`] wants them.
@@ -166,4 +237,28 @@ pub fn circle_dirs(first_rad: f64, n: usize) -> Vec<V2> {
             V2::new(a.cos(), a.sin())
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The bound the fan relies on, over a grid of every direction far finer than its error.
+    #[test]
+    fn fast_atan2_is_within_its_bound() {
+        let mut worst: f64 = 0.0;
+        let n = 2_000_000;
+        for i in 0..n {
+            let a = -std::f64::consts::PI + TAU * (f64::from(i) + 0.5) / f64::from(n);
+            for r in [1e-3, 1.0, 37.0] {
+                let (y, x) = (r * a.sin(), r * a.cos());
+                let d = crate::geom::wrap_angle(fast_atan2(y, x) - y.atan2(x)).abs();
+                worst = worst.max(d);
+            }
+        }
+        assert!(worst < FAST_ATAN2_MAX_ERR_RAD, "{worst}");
+        assert_eq!(fast_atan2(0.0, 0.0), 0.0);
+        assert!((fast_atan2(0.0, -1.0) - std::f64::consts::PI).abs() < 1e-15);
+        assert!((fast_atan2(-1.0, 0.0) + std::f64::consts::FRAC_PI_2).abs() < 1e-5);
+    }
 }

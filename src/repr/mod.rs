@@ -441,6 +441,16 @@ impl Encoder {
         }
     }
 
+    /// Whether `landmarks` are what [`Encoder::landmarks`] gives for `obs`.
+    fn same_landmarks(&self, obs: &Observation, landmarks: &[Option<LandmarkId>]) -> bool {
+        if self.config.landmarks {
+            obs.landmarks == landmarks
+        } else {
+            obs.landmarks.len() == landmarks.len()
+                && landmarks.iter().all(|l| *l == Some(UNKNOWN_CODE))
+        }
+    }
+
     /// The landmark codes of discrete keys, appended to `out`.
     fn landmark_codes(&self, landmarks: &[Option<LandmarkId>], out: &mut Vec<u32>) {
         out.extend(landmarks.iter().map(|l| match l {
@@ -496,10 +506,12 @@ impl Encoder {
     }
 
     /// [`Encoder::encode`] into `out`, reusing its buffers: what a run does at every basic
-    /// action.
-    pub fn encode_into(&self, obs: &Observation, out: &mut Encoding) {
+    /// action. `out` must be an encoding by this encoder: GRLPR's tiles are a function of the
+    /// landmark readings and the bits alone, so when both are `out`'s already its tiles stay.
+    pub(crate) fn encode_into(&self, obs: &Observation, out: &mut Encoding) {
         let counts = self.rlpr(obs);
         let bits = counts.bits();
+        let unchanged = out.rlpr == bits && self.same_landmarks(obs, &out.landmarks);
         self.landmarks_into(obs, &mut out.landmarks);
         let landmarks = &out.landmarks;
         let key = |out: &mut Encoded, last: Option<u32>| {
@@ -509,6 +521,9 @@ impl Encoder {
             *out = Encoded::Key(ObsKey(k));
         };
         let tiles = |out: &mut Encoded, bits: u16| {
+            if unchanged && matches!(out, Encoded::Tiles(t) if t.len() == self.tiles.tilings()) {
+                return;
+            }
             let mut t = take_tiles(out);
             self.grlpr_tiles(landmarks, bits, &mut t);
             *out = Encoded::Tiles(t);
