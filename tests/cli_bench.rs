@@ -40,6 +40,7 @@ fn json_has_every_backend_with_its_rates_and_ratios() {
             "color_rlpr_keys_per_s",
             "train_episodes_per_s",
             "train_basic_actions_per_s",
+            "train_grlpr_basic_actions_per_s",
             "parallel_control_steps_per_s",
         ] {
             let x = b[key]

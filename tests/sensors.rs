@@ -527,3 +527,55 @@ fn skipping_unread_scans_changes_no_episode() {
         );
     }
 }
+
+/// Reading into a reused observation gives what a fresh one gives, bit for bit, with the same
+/// noise draws, for the full scan and for the landmark rays alone, with every kind of noise.
+#[test]
+fn observing_in_place_equals_observing_afresh() {
+    let world = qnav::bundled::world("office").unwrap();
+    let robot = qnav::bundled::robot("diffbot").unwrap();
+    let free = qnav::world::free_space::FreeSpace::new(&world, robot.radius_m() + 0.05, 0.1);
+    let noise = qnav::sim::SensorNoise {
+        range_sigma_m: 0.01,
+        dropout_prob: 0.1,
+        misread_prob: 0.2,
+    };
+    let sensors = Sensors::new(&SensorConfig::default(), &robot, &world, noise);
+    let mut poses_rng = qnav::rng::stream(4, qnav::rng::Stream::Starts);
+    let mut backend = BackendKind::Planar.build(&world, &robot).unwrap();
+    let (mut a, mut b) = (
+        qnav::rng::stream(9, qnav::rng::Stream::Sensors),
+        qnav::rng::stream(9, qnav::rng::Stream::Sensors),
+    );
+    let mut reused = sensors.blank_observation();
+    let mut checked = 0;
+    for k in 0..60 {
+        let Some(p) = free.sample(&world, &mut poses_rng) else {
+            continue;
+        };
+        backend.reset(p);
+        let (fresh, lean) = (k % 3 == 0, k % 3 == 1);
+        let want = if lean {
+            sensors.observe_landmarks(backend.as_ref(), &mut a)
+        } else {
+            sensors.observe(backend.as_ref(), &mut a)
+        };
+        if fresh {
+            reused = sensors.blank_observation();
+        }
+        if lean {
+            sensors.observe_landmarks_into(backend.as_ref(), &mut b, &mut reused);
+        } else {
+            sensors.observe_into(backend.as_ref(), &mut b, &mut reused);
+        }
+        assert_eq!(format!("{want:?}"), format!("{reused:?}"), "pose {k}");
+        checked += 1;
+    }
+    assert!(checked > 40);
+    use rand::Rng;
+    assert_eq!(
+        a.random::<u64>(),
+        b.random::<u64>(),
+        "the streams stay in step"
+    );
+}

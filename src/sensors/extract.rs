@@ -272,8 +272,11 @@ fn split_ring(rays: Vec<usize>, pts: Vec<P2>, ex: &Extractor) -> (Vec<usize>, Ve
 
 /// `v` started at index `start`, cyclically.
 fn rotate<T: Copy>(v: &[T], start: usize) -> Vec<T> {
-    let len = v.len().max(1);
-    (0..v.len()).map(|k| v[(start + k) % len]).collect()
+    let start = start % v.len().max(1);
+    let mut out = Vec::with_capacity(v.len());
+    out.extend_from_slice(&v[start..]);
+    out.extend_from_slice(&v[..start]);
+    out
 }
 
 /// Moves each line's ends into the gap beyond its outermost rays (step 5 of the module's method).

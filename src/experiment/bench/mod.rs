@@ -187,7 +187,7 @@ pub fn run(settings: &BenchSettings, progress: &mut dyn FnMut(&Progress)) -> Res
     let start = world.first_start();
 
     let per_backend = 4 * settings.repeats
-        + usize::from(settings.train_episodes > 0) * settings.repeats
+        + 2 * usize::from(settings.train_episodes > 0) * settings.repeats
         + usize::from(settings.threads > 1) * settings.repeats
         + 1;
     let whole_runs: Vec<BackendKind> = settings
@@ -282,7 +282,7 @@ pub fn run(settings: &BenchSettings, progress: &mut dyn FnMut(&Progress)) -> Res
                     i + 1,
                     settings.repeats
                 ));
-                let t = workloads::training(kind, &world, &robot, settings)?;
+                let t = workloads::training(kind, &world, &robot, settings, ReprKind::ColorRlpr)?;
                 let secs = t.seconds.max(1e-9);
                 samples
                     .entry("train_episodes_per_s")
@@ -298,6 +298,17 @@ pub fn run(settings: &BenchSettings, progress: &mut dyn FnMut(&Progress)) -> Res
                     .push(t.basic_actions as f64 / secs);
                 r.agent_heap_bytes = t.agent.value.heap_bytes();
                 r.agent_states = t.agent.value.states();
+                tick(format!(
+                    "{name}: color-GRLPR training {} episodes {}/{}",
+                    settings.train_episodes,
+                    i + 1,
+                    settings.repeats
+                ));
+                let g = workloads::training(kind, &world, &robot, settings, ReprKind::ColorGrlpr)?;
+                samples
+                    .entry("train_grlpr_basic_actions_per_s")
+                    .or_default()
+                    .push(g.basic_actions as f64 / g.seconds.max(1e-9));
             }
         }
         if settings.threads > 1 {

@@ -58,6 +58,9 @@ pub struct BackendReport {
     pub train_qualitative_actions_per_s: f64,
     /// Basic actions per second while training.
     pub train_basic_actions_per_s: f64,
+    /// Basic actions per second while training color-GRLPR (its tile coding and 24-tiling
+    /// updates), the same episodes.
+    pub train_grlpr_basic_actions_per_s: f64,
     /// Threads of the parallel measurement (absent without `--threads`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub parallel_threads: Option<usize>,
@@ -82,7 +85,7 @@ pub struct BackendReport {
 }
 
 /// The rates that are compared across backends, in table order: (JSON key, label).
-pub const RATES: [(&str, &str); 7] = [
+pub const RATES: [(&str, &str); 8] = [
     ("physics_steps_per_s", "physics steps/s"),
     ("control_steps_per_s", "control steps/s"),
     ("rlpr_encodings_per_s", "RLPR encodings/s"),
@@ -93,6 +96,10 @@ pub const RATES: [(&str, &str); 7] = [
         "training qualitative actions/s",
     ),
     ("train_basic_actions_per_s", "training basic actions/s"),
+    (
+        "train_grlpr_basic_actions_per_s",
+        "color-GRLPR training basic actions/s",
+    ),
 ];
 
 impl BackendReport {
@@ -109,6 +116,7 @@ impl BackendReport {
             "train_episodes_per_s" => &mut self.train_episodes_per_s,
             "train_qualitative_actions_per_s" => &mut self.train_qualitative_actions_per_s,
             "train_basic_actions_per_s" => &mut self.train_basic_actions_per_s,
+            "train_grlpr_basic_actions_per_s" => &mut self.train_grlpr_basic_actions_per_s,
             "parallel_control_steps_per_s" => {
                 self.parallel_control_steps_per_s = Some(stat.median);
                 self.spread.insert(key.to_owned(), stat);

@@ -232,26 +232,34 @@ pub struct TrainingRun {
 /// The agent spec of the training workload: `qnav train`'s defaults for color-RLPR (its action
 /// spec, not the benchmark's dt, so that the figure is the one a training run sees).
 pub fn training_spec() -> AgentSpec {
+    training_spec_for(ReprKind::ColorRlpr)
+}
+
+/// [`training_spec`] for another representation.
+fn training_spec_for(kind: ReprKind) -> AgentSpec {
     AgentSpec {
-        repr: ReprConfig::new(ReprKind::ColorRlpr),
+        repr: ReprConfig::new(kind),
         sensors: SensorConfig::default(),
         actions: ActionSpec::default(),
         env: EnvConfig::default(),
     }
 }
 
-/// `s.train_episodes` learning episodes of a fresh color-RLPR agent with Watkins Q(lambda), from
-/// the world's starts in turn, with the paper's dynamics.
+/// `s.train_episodes` learning episodes of a fresh agent of representation `repr` (color-RLPR or
+/// color-GRLPR, as `qnav train` sets them up) with Watkins Q(lambda), from the world's starts in
+/// turn, with the paper's dynamics.
 pub fn training(
     kind: BackendKind,
     world: &World,
     robot: &DiffDrive,
     s: &BenchSettings,
+    repr: ReprKind,
 ) -> Result<TrainingRun> {
-    let spec = training_spec();
+    let mut spec = training_spec_for(repr);
+    spec.repr.grlpr_colors = crate::repr::colors_expected(world);
     let mut env = build_env(&spec, world, robot, kind, &DynamicsProfile::paper())?;
     let mut agent = Agent::new(
-        ReprKind::ColorRlpr,
+        repr,
         env.encoder().tiles_per_input(),
         spec.repr.table_size,
         QLambdaParams::default(),
