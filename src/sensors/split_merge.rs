@@ -153,27 +153,7 @@ fn split_point(run: &Run, lo: usize, hi: usize, ex: &Extractor) -> Option<usize>
     if hi < lo + 2 {
         return None;
     }
-    // The point farthest from the chord is where the run bends most (with both ends at one
-    // point, the point farthest from them).
-    let (o, d) = (pts[lo], pts[hi] - pts[lo]);
-    let len = d.norm();
-    let far = |i: &usize| {
-        let v = pts[*i] - o;
-        if len > 1e-12 {
-            crate::geom::cross(&d, &v).abs() / len
-        } else {
-            v.norm()
-        }
-    };
-    // The last of equally far points, as `Iterator::max_by` picks, with each distance computed
-    // once.
-    let (mut k, mut far_k) = (lo + 1, far(&(lo + 1)));
-    for i in lo + 2..hi {
-        let f = far(&i);
-        if f.total_cmp(&far_k).is_ge() {
-            (k, far_k) = (i, f);
-        }
-    }
+    let (k, far_k) = farthest_from_chord(pts, lo, hi);
     if far_k <= ex.split_m {
         return None;
     }
@@ -204,6 +184,44 @@ fn split_point(run: &Run, lo: usize, hi: usize, ex: &Extractor) -> Option<usize>
     } else {
         k - 1
     })
+}
+
+/// The point of `lo + 1..hi` farthest from the chord between points `lo` and `hi`, where the run
+/// bends most (with both ends at one point, the one farthest from them), and its distance: the
+/// last of equally far points, as `Iterator::max_by` picks.
+///
+/// The distance is |cross(d, v)| / |d|. Dividing by the same positive |d| keeps the order, so the
+/// largest numerator gives the largest distance; only numerators within a few units in the last
+/// place of it can round to the same distance, and only those are divided to find the last one.
+/// The same point and distance as dividing at every point, with one division instead of one per
+/// point (split-and-merge asks for this at every piece of every scan).
+fn farthest_from_chord(pts: &[P2], lo: usize, hi: usize) -> (usize, f64) {
+    let (o, d) = (pts[lo], pts[hi] - pts[lo]);
+    let len = d.norm();
+    if len <= 1e-12 {
+        let mut best = (lo + 1, (pts[lo + 1] - o).norm());
+        for (i, p) in pts.iter().enumerate().take(hi).skip(lo + 2) {
+            let f = (p - o).norm();
+            if f.total_cmp(&best.1).is_ge() {
+                best = (i, f);
+            }
+        }
+        return best;
+    }
+    let num = |p: &P2| crate::geom::cross(&d, &(p - o)).abs();
+    let top = pts[lo + 1..hi].iter().map(num).fold(0.0, f64::max);
+    let far = top / len;
+    // A numerator whose quotient rounds to `far` is within 2^-51 of `top` relatively; 1e-15 is
+    // wider than that and never admits one that does not (each is checked by its division).
+    let floor = top * (1.0 - 1e-15);
+    let k = (lo + 1..hi)
+        .rev()
+        .find(|&i| {
+            let c = num(&pts[i]);
+            c >= floor && c / len == far
+        })
+        .unwrap_or(hi - 1);
+    (k, far)
 }
 
 /// Merges neighbouring pieces that are one wall (see [`collinear`]).
@@ -325,5 +343,66 @@ pub(super) fn length(pts: &[P2]) -> f64 {
     match (pts.first(), pts.last()) {
         (Some(a), Some(b)) => (b - a).norm(),
         _ => 0.0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The farthest point as found by dividing at every point, as split-and-merge did.
+    fn farthest_by_division(pts: &[P2], lo: usize, hi: usize) -> (usize, f64) {
+        let (o, d) = (pts[lo], pts[hi] - pts[lo]);
+        let len = d.norm();
+        let far = |i: usize| {
+            let v = pts[i] - o;
+            if len > 1e-12 {
+                crate::geom::cross(&d, &v).abs() / len
+            } else {
+                v.norm()
+            }
+        };
+        let (mut k, mut far_k) = (lo + 1, far(lo + 1));
+        for i in lo + 2..hi {
+            let f = far(i);
+            if f.total_cmp(&far_k).is_ge() {
+                (k, far_k) = (i, f);
+            }
+        }
+        (k, far_k)
+    }
+
+    /// Noisy walls and corners, exact collinear and mirror-symmetric runs (ties), points that
+    /// differ in the last bits, and runs whose ends coincide: the same point, the same bits.
+    #[test]
+    fn farthest_point_without_dividing_at_every_point() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand::rngs::StdRng::seed_from_u64(5);
+        let mut checked = 0;
+        for case in 0..30_000 {
+            let n = rng.random_range(3..40);
+            let pts: Vec<P2> = (0..n)
+                .map(|i| {
+                    let x = i as f64 * 0.05;
+                    match case % 5 {
+                        0 => P2::new(x, rng.random_range(-0.01..0.01)),
+                        1 => P2::new(x, 0.0),
+                        2 => P2::new(x, (x - 0.025 * (n - 1) as f64).abs()),
+                        3 => P2::new(x, 1e-3 + f64::from(rng.random_range(0..3)) * 1e-18),
+                        _ => {
+                            // All the way round: the ends coincide within round-off.
+                            let a = std::f64::consts::TAU * i as f64 / (n - 1) as f64;
+                            P2::new(a.cos(), a.sin())
+                        }
+                    }
+                })
+                .collect();
+            let (lo, hi) = (0, n - 1);
+            let (k, f) = farthest_from_chord(&pts, lo, hi);
+            let (k0, f0) = farthest_by_division(&pts, lo, hi);
+            assert_eq!((k, f.to_bits()), (k0, f0.to_bits()), "case {case}: {pts:?}");
+            checked += 1;
+        }
+        assert_eq!(checked, 30_000);
     }
 }
