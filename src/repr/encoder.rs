@@ -255,7 +255,10 @@ impl Encoder {
     pub(crate) fn encode_into(&self, obs: &Observation, out: &mut Encoding) {
         let counts = self.rlpr(obs);
         let bits = counts.bits();
-        let unchanged = out.rlpr == bits && self.same_landmarks(obs, &out.landmarks);
+        // Only GRLPR's tiles are kept, so only it compares the readings.
+        let unchanged = matches!(self.config.kind, ReprKind::ColorGrlpr | ReprKind::NearGrlpr)
+            && out.rlpr == bits
+            && self.same_landmarks(obs, &out.landmarks);
         self.landmarks_into(obs, &mut out.landmarks);
         let landmarks = &out.landmarks;
         let key = |out: &mut Encoded, last: Option<u32>| {
