@@ -18,6 +18,8 @@ pub struct Agent {
     pub learner: QLambda,
     /// (observation, action) pairs taken in the last learning episode, hashed.
     visited: Vec<u64>,
+    /// Scratch for hashing one visit's features and action.
+    coords: Vec<i64>,
 }
 
 impl Agent {
@@ -43,6 +45,7 @@ impl Agent {
             value,
             learner,
             visited: Vec::new(),
+            coords: Vec::new(),
         }
     }
 
@@ -52,9 +55,12 @@ impl Agent {
     }
 
     fn visit(&mut self, f: &crate::learn::Features, a: usize) {
-        let mut coords: Vec<i64> = f.0.iter().map(|x| i64::from(*x)).collect();
-        coords.push(a as i64);
-        self.visited.push(crate::tiles::hash_coords(&coords));
+        // One buffer for every visit: collecting the features and then pushing the action
+        // allocated twice per qualitative action.
+        self.coords.clear();
+        self.coords.extend(f.0.iter().map(|x| i64::from(*x)));
+        self.coords.push(a as i64);
+        self.visited.push(crate::tiles::hash_coords(&self.coords));
     }
 }
 

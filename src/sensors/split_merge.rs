@@ -121,14 +121,17 @@ pub(super) fn split_and_merge_cut(run: &Run, ex: &Extractor, cut: Option<usize>)
     if run.pts.is_empty() {
         return Vec::new();
     }
-    let mut pieces = Vec::new();
+    // Room for a scan's usual dozen pieces, so that neither vector grows while splitting (they
+    // were a tenth of the extraction's allocations).
+    let mut pieces = Vec::with_capacity(16);
     // Depth first, left before right, so the pieces come out in order; a stack, not recursion,
     // so a long run cannot overflow it.
     let last = run.pts.len() - 1;
-    let mut stack = match cut.filter(|&c| c > 0 && c <= last) {
-        Some(c) => vec![(c, last), (0, c - 1)],
-        None => vec![(0, last)],
-    };
+    let mut stack = Vec::with_capacity(16);
+    match cut.filter(|&c| c > 0 && c <= last) {
+        Some(c) => stack.extend([(c, last), (0, c - 1)]),
+        None => stack.push((0, last)),
+    }
     while let Some((lo, hi)) = stack.pop() {
         match split_point(run, lo, hi, ex) {
             Some(k) => {
