@@ -11,8 +11,8 @@ fn read(path: &Path) -> Vec<u8> {
     std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
-/// Two training runs (300 and 100 episodes), each with one evaluation, on the analytic reference
-/// backend, the fastest. (Planar runs resume bit for bit too since a reset builds the scene afresh:
+/// Two training runs (300 and 100 episodes) on the analytic reference backend, the fastest, with
+/// three evaluations: the longer run's best and last test's policies, the shorter run's last. (Planar runs resume bit for bit too since a reset builds the scene afresh:
 /// `backends_agree::a_reset_forgets_the_previous_episode`.)
 fn fig8() -> Vec<&'static str> {
     quick_fig8(&["--backend", "reference"])
@@ -133,7 +133,7 @@ fn sharded_runs_stopped_resumed_and_doubled_merge_to_the_unsharded_bytes() {
     std::fs::remove_file(d.join("n7").join(EVAL)).unwrap();
     let report = read(&d.join("n7/REPORT.md"));
     let err = fails(d, &["merge", "n7"], 2);
-    assert!(err.contains("1 of 4 cells are not finished"), "{err}");
+    assert!(err.contains("1 of 5 cells are not finished"), "{err}");
     assert!(err.contains(EVAL.trim_end_matches(".json")), "{err}");
     assert!(err.contains("run shard 0 of 7 again"), "{err}");
     assert_eq!(read(&d.join("n7/REPORT.md")), report, "nothing written");

@@ -217,8 +217,9 @@ impl Planner {
         self.training(key, "corridors", kind, self.scale.early_episodes, seed)
     }
 
-    /// The landmark-free, goal-free runs of Fig. 8/9 of a policy in `world`.
-    fn wander(&self, run: &Training, which: Which, world: &str, plan: &mut Plan) {
+    /// The landmark-free, goal-free runs of Fig. 8/9 of a policy in `world`; with `draw`, those
+    /// of the first noise seed of training seeds 0 and 1 are drawn.
+    fn wander(&self, run: &Training, which: Which, world: &str, draw: bool, plan: &mut Plan) {
         for noise in 0..self.scale.wander_noise_seeds {
             plan.evals.push(EvalCell {
                 key: format!(
@@ -233,7 +234,7 @@ impl Planner {
                 goal: false,
                 max_basic_actions: Some(self.scale.wander_actions),
                 noise_seed: noise,
-                draw: noise == 0 && run.config.seed < 2,
+                draw: draw && noise == 0 && run.config.seed < 2,
             });
         }
     }
@@ -319,10 +320,13 @@ impl Planner {
                     };
                     for s in seeds.clone() {
                         let run = self.corridors(ReprKind::ColorGrlpr, s)?;
-                        self.wander(&run, Which::Best, world, &mut plan);
+                        self.wander(&run, Which::Best, world, true, &mut plan);
+                        // The paper's protocol takes the best test's policy, and the best test
+                        // can come early in a run: the last policy shows what the rest added.
+                        self.wander(&run, Which::Last, world, false, &mut plan);
                         plan.add(run);
                         let early = self.corridors_early(s)?;
-                        self.wander(&early, Which::Last, world, &mut plan);
+                        self.wander(&early, Which::Last, world, true, &mut plan);
                         plan.add(early);
                     }
                 }
@@ -330,7 +334,7 @@ impl Planner {
                     for kind in ABLATION {
                         for s in sweep_seeds.clone() {
                             let run = self.corridors(kind, s)?;
-                            self.wander(&run, Which::Best, "corridors", &mut plan);
+                            self.wander(&run, Which::Best, "corridors", true, &mut plan);
                             plan.add(run);
                         }
                     }

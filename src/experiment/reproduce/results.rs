@@ -234,8 +234,10 @@ pub struct Table2Row {
 pub struct Wander {
     /// The world the runs are in.
     pub world: String,
-    /// After the full training, the best test's policy.
+    /// After the full training, the best test's policy (the paper's protocol).
     pub trained: Pooled,
+    /// After the full training, the last test's policy.
+    pub last: Pooled,
     /// After the early episodes, the last test's policy.
     pub early: Pooled,
     /// Training seeds.
@@ -292,6 +294,10 @@ fn wander(out: &Path, plan: &Plan, config: &ReproduceConfig, world: &str) -> Res
         out,
         &evals_of(plan, "corridors/color-grlpr/", Which::Best, world, false),
     )?;
+    let last = records(
+        out,
+        &evals_of(plan, "corridors/color-grlpr/", Which::Last, world, false),
+    )?;
     let early = records(
         out,
         &evals_of(plan, "corridors-early/", Which::Last, world, false),
@@ -301,6 +307,7 @@ fn wander(out: &Path, plan: &Plan, config: &ReproduceConfig, world: &str) -> Res
         world: world.to_owned(),
         at_most_one_per_cell: pooled.collisions_per_cell.iter().all(|c| *c <= 1),
         trained: pooled,
+        last: pool(&last),
         early: pool(&early),
         seeds: config.seeds,
         noise_seeds: config.scale().wander_noise_seeds,

@@ -101,6 +101,7 @@ pub(super) fn wander(s: &mut String, w: &Wander, early_episodes: u64, episodes: 
         w.trained.runs_per_cell
     );
     wander_row(s, &format!("{episodes} episodes, best test's"), &w.trained);
+    wander_row(s, &format!("{episodes} episodes, last test's"), &w.last);
     wander_row(
         s,
         &format!("{early_episodes} episodes, last test's"),
@@ -112,6 +113,16 @@ pub(super) fn wander(s: &mut String, w: &Wander, early_episodes: u64, episodes: 
          seed and noise seed): {}.",
         w.trained.runs_per_cell,
         holds(w.at_most_one_per_cell)
+    );
+    // Not a claim of the paper: which of the two policies fails the bar, if one does.
+    let cells = |p: &Pooled| p.collisions_per_cell.iter().filter(|c| **c > 1).count();
+    let _ = writeln!(
+        s,
+        "- Cells above 1 of {}: {} of {} with the best test's policy, {} with the last test's.",
+        w.trained.runs_per_cell,
+        cells(&w.trained),
+        w.trained.collisions_per_cell.len(),
+        cells(&w.last)
     );
     let per_cell = w.early.collision.k as f64 / w.early.collisions_per_cell.len().max(1) as f64;
     if w.world == "corridors" {
