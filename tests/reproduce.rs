@@ -2,7 +2,7 @@
 //! quick reproduction runs end to end, resumes to the same results and refuses bad input.
 
 use crate::common::{fails, ok, quick_fig8};
-use qnav::experiment::reproduce::plan::Planner;
+use qnav::experiment::reproduce::plan::{Planner, Which};
 use qnav::experiment::reproduce::{Part, ReproduceConfig, Scale};
 use qnav::experiment::stats::{mean_ci, wilson};
 use qnav::sim::BackendKind;
@@ -70,6 +70,24 @@ fn the_plan_is_canonical_and_shares_runs_between_parts() {
     let both = planner(2).plan(&[Part::Fig8, Part::Fig9]).unwrap();
     assert_eq!(fig8.trainings, both.trainings);
     assert_eq!(both.evals.len(), 2 * fig8.evals.len());
+    // The best test's policy, as the paper ran it, and the last test's beside it (not drawn).
+    let policies = |key: &str| {
+        (fig8.evals.iter())
+            .filter(|e| e.run == key && e.world == "corridors")
+            .map(|e| (e.which, e.draw))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(
+        policies("corridors/color-grlpr/seed-1"),
+        [
+            (Which::Best, true),
+            (Which::Best, false),
+            (Which::Best, false)
+        ]
+        .into_iter()
+        .chain([(Which::Last, false); 3])
+        .collect::<Vec<_>>()
+    );
     let run = fig8.training("corridors/color-grlpr/seed-1").unwrap();
     assert_eq!((run.config.episodes, run.config.seed), (40_000, 1));
     assert_eq!(

@@ -12,7 +12,8 @@ fn read(path: &Path) -> Vec<u8> {
 }
 
 /// Two training runs (300 and 100 episodes) on the analytic reference backend, the fastest, with
-/// three evaluations: the longer run's best and last test's policies, the shorter run's last. (Planar runs resume bit for bit too since a reset builds the scene afresh:
+/// three evaluations: the longer run's best and last test's policies, the shorter run's last.
+/// (Planar runs resume bit for bit too since a reset builds the scene afresh:
 /// `backends_agree::a_reset_forgets_the_previous_episode`.)
 fn fig8() -> Vec<&'static str> {
     quick_fig8(&["--backend", "reference"])
