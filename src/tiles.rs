@@ -172,9 +172,14 @@ impl TileCoder {
 /// The name of a tile from its coordinates: FNV-1a over their little-endian bytes, then a
 /// SplitMix64 finaliser (every saved policy names its tiles by it: pinned by a test).
 pub fn hash_coords(coords: &[i64]) -> u64 {
+    hash_coord_iter(coords.iter().copied())
+}
+
+/// [`hash_coords`] of coordinates as they come, without collecting them first.
+pub fn hash_coord_iter(coords: impl IntoIterator<Item = i64>) -> u64 {
     let mut h = CoordHash::new();
     for c in coords {
-        h.add(*c);
+        h.add(c);
     }
     h.finish()
 }

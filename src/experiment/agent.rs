@@ -18,8 +18,6 @@ pub struct Agent {
     pub learner: QLambda,
     /// (observation, action) pairs taken in the last learning episode, hashed.
     visited: Vec<u64>,
-    /// Scratch for hashing one visit's features and action.
-    coords: Vec<i64>,
 }
 
 impl Agent {
@@ -45,7 +43,6 @@ impl Agent {
             value,
             learner,
             visited: Vec::new(),
-            coords: Vec::new(),
         }
     }
 
@@ -55,12 +52,8 @@ impl Agent {
     }
 
     fn visit(&mut self, f: &crate::learn::Features, a: usize) {
-        // One buffer for every visit: collecting the features and then pushing the action
-        // allocated twice per qualitative action.
-        self.coords.clear();
-        self.coords.extend(f.0.iter().map(|x| i64::from(*x)));
-        self.coords.push(a as i64);
-        self.visited.push(crate::tiles::hash_coords(&self.coords));
+        let coords = f.0.iter().map(|x| i64::from(*x)).chain([a as i64]);
+        self.visited.push(crate::tiles::hash_coord_iter(coords));
     }
 }
 

@@ -381,7 +381,6 @@ mod tests {
     fn farthest_point_without_dividing_at_every_point() {
         use rand::{Rng, SeedableRng};
         let mut rng = rand::rngs::StdRng::seed_from_u64(5);
-        let mut checked = 0;
         for case in 0..30_000 {
             let n = rng.random_range(3..40);
             let pts: Vec<P2> = (0..n)
@@ -404,8 +403,6 @@ mod tests {
             let (k, f) = farthest_from_chord(&pts, lo, hi);
             let (k0, f0) = farthest_by_division(&pts, lo, hi);
             assert_eq!((k, f.to_bits()), (k0, f0.to_bits()), "case {case}: {pts:?}");
-            checked += 1;
         }
-        assert_eq!(checked, 30_000);
     }
 }
