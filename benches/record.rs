@@ -7,13 +7,13 @@
 //! the bytes per basic action. Run: `cargo bench --bench record`.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use qnav::agent::episode::{Agent, run_episode, test_episode};
+use qnav::agent::setup::{AgentSpec, build_env};
 use qnav::env::{EnvConfig, NavEnv};
-use qnav::experiment::agent::{Agent, run_episode, test_episode};
-use qnav::experiment::drive::{DrivePolicy, OnContact, drive, drive_observed};
-use qnav::experiment::setup::{AgentSpec, build_env};
 use qnav::learn::QLambdaParams;
 use qnav::record::{McapSink, MemoryFile, Recorder, RecordingSetup, RecordingStats, RunKind};
 use qnav::repr::{ReprConfig, ReprKind};
+use qnav::run::drive::{DrivePolicy, OnContact, drive, drive_observed};
 use qnav::sensors::{SensorConfig, Sensors};
 use qnav::sim::{ActionSpec, BackendKind, DynamicsProfile, Simulator};
 use qnav::world::World;

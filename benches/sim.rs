@@ -73,7 +73,7 @@ fn sensor_sweep(c: &mut Criterion) {
 }
 
 fn control_step(c: &mut Criterion) {
-    use qnav::experiment::bench::{BenchSettings, workloads};
+    use qnav::bench::{BenchSettings, workloads};
     let (world, robot) = setup();
     let settings = BenchSettings::default();
     let sensors = Sensors::new(
@@ -136,7 +136,7 @@ fn basic_action(c: &mut Criterion) {
 }
 
 fn qualitative_action(c: &mut Criterion) {
-    use qnav::experiment::setup::{AgentSpec, build_env};
+    use qnav::agent::setup::{AgentSpec, build_env};
     let (world, robot) = setup();
     let spec = AgentSpec {
         repr: qnav::repr::ReprConfig::new(qnav::repr::ReprKind::ColorRlpr),

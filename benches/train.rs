@@ -4,9 +4,9 @@
 //! actions; episodes/s is the inverse of the time. Run: `cargo bench --bench train`.
 
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
+use qnav::agent::episode::{Agent, run_episode};
+use qnav::agent::setup::{AgentSpec, build_env};
 use qnav::env::EnvConfig;
-use qnav::experiment::agent::{Agent, run_episode};
-use qnav::experiment::setup::{AgentSpec, build_env};
 use qnav::learn::QLambdaParams;
 use qnav::repr::{ReprConfig, ReprKind};
 use qnav::sensors::SensorConfig;

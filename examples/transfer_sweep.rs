@@ -7,8 +7,8 @@
 //! cargo run --release --example transfer_sweep -- runs/transfer-example
 //! ```
 
-use qnav::experiment::shard::Shard;
-use qnav::experiment::transfer::{Outcome, Sweep, TransferConfig, transfer};
+use qnav::studies::transfer::{Outcome, Sweep, TransferConfig, transfer};
+use qnav::sweep::shard::Shard;
 use qnav::{BackendKind, ReprKind, SeedsOptions, TrainConfig, seed_runs, train_seeds};
 use std::path::PathBuf;
 

@@ -2,12 +2,13 @@
 #![doc = include_str!("../README.md")]
 #![warn(missing_docs)]
 
+pub mod agent;
+pub mod bench;
 pub mod bundled;
-#[doc(hidden)] // the `qnav` binary's; use `experiment` from code
+#[doc(hidden)] // the `qnav` binary's; use the library's modules from code
 pub mod cli;
 pub mod env;
 pub mod error;
-pub mod experiment;
 pub mod geom;
 pub mod learn;
 pub mod plot;
@@ -15,24 +16,28 @@ pub mod record;
 pub mod repr;
 pub mod rng;
 pub mod robot;
+pub mod run;
 pub mod sensors;
 pub mod sim;
+pub mod stats;
+pub mod studies;
+pub mod sweep;
 pub mod tiles;
 pub mod world;
 
 pub use error::{Error, Result};
 
 // What a library user needs to run studies, at the root; the modules hold the rest.
+pub use agent::setup::{AgentSpec, build_env};
 pub use env::{EnvConfig, EpisodeObserver, NavEnv, NullObserver, Outcome, Step};
-pub use experiment::eval::{EvalConfig, EvalResult, Evaluation, evaluate};
-pub use experiment::observe::{ObserveConfig, Observed, observe_at};
-pub use experiment::policy_file::PolicyFile;
-pub use experiment::seeds::{SeedRun, SeedsOptions, seed_runs, train_seeds};
-pub use experiment::setup::{AgentSpec, build_env};
-pub use experiment::train::{Summary, TrainConfig, train};
 pub use geom::Pose2;
 pub use learn::QLambdaParams;
 pub use repr::{ReprConfig, ReprKind, SegmentSource};
 pub use robot::DiffDrive;
+pub use run::eval::{EvalConfig, EvalResult, Evaluation, evaluate};
+pub use run::observe::{ObserveConfig, Observed, observe_at};
+pub use run::policy_file::PolicyFile;
+pub use run::train::{Summary, TrainConfig, train};
 pub use sim::{BackendKind, DynamicsProfile};
+pub use studies::seeds::{SeedRun, SeedsOptions, seed_runs, train_seeds};
 pub use world::World;

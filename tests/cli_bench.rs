@@ -87,10 +87,7 @@ fn json_has_every_backend_with_its_rates_and_ratios() {
         v["backend_order"],
         serde_json::json!(["reference", "planar", "full"])
     );
-    assert_eq!(
-        v["rapier_version"],
-        qnav::experiment::bench::system::RAPIER_VERSION
-    );
+    assert_eq!(v["rapier_version"], qnav::bench::system::RAPIER_VERSION);
     assert!(v["cpu"].as_str().is_some_and(|c| !c.is_empty()));
 }
 
@@ -152,7 +149,7 @@ fn bad_settings_are_usage_errors_naming_the_flag() {
 #[test]
 fn pinned_rapier_version_is_the_one_reported() {
     let toml = std::fs::read_to_string(common::repo_path("Cargo.toml")).unwrap();
-    let v = qnav::experiment::bench::system::RAPIER_VERSION;
+    let v = qnav::bench::system::RAPIER_VERSION;
     for krate in ["rapier2d", "rapier3d", "rapier3d-urdf"] {
         let pin = format!("{krate} = \"={v}\"");
         assert!(toml.contains(&pin), "Cargo.toml does not pin {pin}");
@@ -251,7 +248,7 @@ fn whole_run_and_instruction_count_report_a_real_training_run() {
             "a test from each of the office's starts: {r}"
         );
     }
-    if qnav::experiment::bench::whole_run::valgrind_available() {
+    if qnav::bench::whole_run::valgrind_available() {
         let c = &v["instructions"];
         let (all, basic) = (
             c["instructions"].as_u64().unwrap(),

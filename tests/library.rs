@@ -191,20 +191,20 @@ fn a_policy_whose_values_do_not_fit_its_representation_fails_to_load() {
 fn drive_starts_name_what_is_wrong() {
     let world = qnav::bundled::world("office").unwrap();
     let robot = qnav::bundled::robot("diffbot").unwrap();
-    let starts = qnav::experiment::drive::drive_starts(&world, &robot, None, 3).unwrap();
+    let starts = qnav::run::drive::drive_starts(&world, &robot, None, 3).unwrap();
     assert_eq!(starts.len(), world.starts.len());
     assert_eq!(
         starts[0], world.starts[3],
         "from the chosen start on, round"
     );
     assert_eq!(starts[starts.len() - 1], world.starts[2]);
-    let e = qnav::experiment::drive::drive_starts(&world, &robot, None, 99).unwrap_err();
+    let e = qnav::run::drive::drive_starts(&world, &robot, None, 99).unwrap_err();
     assert!(
         matches!(&e, Error::Config { field, .. } if field == "drive.start"),
         "{e:?}"
     );
     let wall = qnav::Pose2::new(0.05, 0.6, 0.0);
-    let e = qnav::experiment::drive::drive_starts(&world, &robot, Some(wall), 0).unwrap_err();
+    let e = qnav::run::drive::drive_starts(&world, &robot, Some(wall), 0).unwrap_err();
     assert!(e.to_string().contains("radius"), "{e}");
 }
 

@@ -5,16 +5,16 @@
 
 use crate::common;
 
+use qnav::agent::episode::{Agent, EpisodeResult, run_episode, test_episode, train_episode};
+use qnav::agent::setup::{AgentSpec, build_env};
 use qnav::env::{EnvConfig, NavEnv};
-use qnav::experiment::agent::{Agent, EpisodeResult, run_episode, test_episode, train_episode};
-use qnav::experiment::drive::{DrivePolicy, OnContact, drive, drive_observed};
-use qnav::experiment::setup::{AgentSpec, build_env};
 use qnav::learn::QLambdaParams;
 use qnav::record::{
     EPISODE_GAP_NS, EPOCH_NS, McapSink, MemoryFile, Recorder, RecordingSetup, RecordingStats,
     RunKind, Topic,
 };
 use qnav::repr::{ReprConfig, ReprKind};
+use qnav::run::drive::{DrivePolicy, OnContact, drive, drive_observed};
 use qnav::sensors::{SensorConfig, Sensors};
 use qnav::sim::{ActionSpec, BackendKind, DynamicsProfile, Simulator};
 use std::collections::BTreeMap;

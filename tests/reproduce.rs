@@ -2,10 +2,10 @@
 //! quick reproduction runs end to end, resumes to the same results and refuses bad input.
 
 use crate::common::{fails, ok, quick_fig8};
-use qnav::experiment::reproduce::plan::{Planner, Which};
-use qnav::experiment::reproduce::{Part, ReproduceConfig, Scale};
-use qnav::experiment::stats::{mean_ci, wilson};
 use qnav::sim::BackendKind;
+use qnav::stats::{mean_ci, wilson};
+use qnav::studies::reproduce::plan::{Planner, Which};
+use qnav::studies::reproduce::{Part, ReproduceConfig, Scale};
 use std::collections::BTreeSet;
 
 fn planner(seeds: u64) -> Planner {

@@ -487,14 +487,14 @@ fn skipping_unread_scans_changes_no_episode() {
         qnav::repr::ReprKind::Coordinates,
         qnav::repr::ReprKind::ColorOnly,
     ] {
-        let spec = qnav::experiment::setup::AgentSpec {
+        let spec = qnav::agent::setup::AgentSpec {
             repr: qnav::repr::ReprConfig::new(kind),
             sensors: SensorConfig::default(),
             actions: qnav::sim::ActionSpec::default(),
             env: qnav::env::EnvConfig::default(),
         };
         let build = || {
-            qnav::experiment::setup::build_env(
+            qnav::agent::setup::build_env(
                 &spec,
                 &world,
                 &robot,

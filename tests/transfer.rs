@@ -3,9 +3,9 @@
 //! deterministically.
 
 use crate::common::{self, fails, ok};
-use qnav::experiment::transfer::{Sweep, TransferConfig};
 use qnav::sim::BackendKind;
 use qnav::sim::randomize::{Randomize, draw};
+use qnav::studies::transfer::{Sweep, TransferConfig};
 
 #[test]
 fn sweeps_parse_and_refuse_what_a_profile_cannot_take() {

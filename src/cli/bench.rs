@@ -1,7 +1,7 @@
 //! `qnav bench`: simulation steps per second per backend, side by side.
 
+use crate::bench::{self, BenchSettings};
 use crate::error::{Error, Result};
-use crate::experiment::bench::{self, BenchSettings};
 use crate::sim::BackendKind;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};

@@ -3,9 +3,9 @@
 use super::write_output;
 use crate::env::NullObserver;
 use crate::error::Result;
-use crate::experiment::eval::{EvalConfig, Evaluation};
-use crate::experiment::policy_file::PolicyFile;
 use crate::record::{RecordingSetup, RunKind};
+use crate::run::eval::{EvalConfig, Evaluation};
+use crate::run::policy_file::PolicyFile;
 use clap::Args;
 use std::path::PathBuf;
 
@@ -124,7 +124,7 @@ pub fn run(a: EvalArgs) -> Result<()> {
         },
     );
     let r = super::sim::finish_recording(recorder, &a.record, r)?;
-    if crate::experiment::stop::requested() {
+    if crate::run::stop::requested() {
         return Err(crate::Error::Interrupted {
             message: format!(
                 "{} of {} runs done; no figure or JSON written",

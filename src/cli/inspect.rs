@@ -1,7 +1,7 @@
 //! `qnav inspect`: what a policy's decisions are made of along its greedy runs.
 
 use crate::error::Result;
-use crate::experiment::inspect::inspect;
+use crate::run::inspect::inspect;
 use clap::Args;
 
 /// Arguments of `qnav inspect`.

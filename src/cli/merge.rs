@@ -1,8 +1,8 @@
 //! `qnav merge`: the results of a sweep whose cells several processes ran.
 
 use crate::error::Result;
-use crate::experiment::reproduce::{Outcome, merge};
-use crate::experiment::sweep::{Sweep, recorded};
+use crate::studies::reproduce::{Outcome, merge};
+use crate::sweep::record::{Sweep, recorded};
 use clap::Args;
 use std::path::PathBuf;
 
@@ -29,15 +29,15 @@ pub fn run(a: MergeArgs) -> Result<()> {
             super::reproduce::report_outcome(&Outcome::Complete(Box::new(results)), &a.dir)
         }
         Sweep::Transfer(config) => {
-            let summary = crate::experiment::transfer::merge(&config, &a.dir, shards)?;
+            let summary = crate::studies::transfer::merge(&config, &a.dir, shards)?;
             super::transfer::report_outcome(
-                &crate::experiment::transfer::Outcome::Complete(Box::new(summary)),
+                &crate::studies::transfer::Outcome::Complete(Box::new(summary)),
                 &config,
                 &a.dir,
             )
         }
         Sweep::Train(seeds) => {
-            let path = crate::experiment::seeds::merge(&seeds, &a.dir, shards)?;
+            let path = crate::studies::seeds::merge(&seeds, &a.dir, shards)?;
             outln!("all seeds: {}", path.display())
         }
     }

@@ -10,6 +10,7 @@ macro_rules! outln {
 }
 
 mod bench;
+mod cluster;
 mod eval;
 mod inspect;
 mod merge;
@@ -174,10 +175,10 @@ pub(crate) fn write_line(args: std::fmt::Arguments<'_>) -> Result<()> {
 /// commit what they did; a second signal stops at once.
 pub(crate) fn stop_on_signal() {
     let handler = || {
-        if crate::experiment::stop::requested() {
+        if crate::run::stop::requested() {
             std::process::exit(130);
         }
-        crate::experiment::stop::request();
+        crate::run::stop::request();
         eprintln!(
             "\nqnav: stopping after the current episode (what is done is kept); press Ctrl-C again to stop at once"
         );
@@ -188,7 +189,7 @@ pub(crate) fn stop_on_signal() {
 
 /// The shard count a `--merge` names shards of: `--shards`, else the sweep's recorded one.
 pub(crate) fn merge_shards(shards: Option<usize>, out: &std::path::Path) -> usize {
-    let recorded = crate::experiment::sweep::recorded(out).ok();
+    let recorded = crate::sweep::record::recorded(out).ok();
     shards.or(recorded.map(|r| r.shards)).unwrap_or(1)
 }
 

@@ -2,9 +2,9 @@
 
 use super::parse_pose;
 use crate::error::{Error, Result};
-use crate::experiment::observe::{ObserveConfig, Observed, observe_at};
 use crate::repr::rlpr::BIT_NAMES;
 use crate::repr::{REGION_NAMES, SegmentSource};
+use crate::run::observe::{ObserveConfig, Observed, observe_at};
 use crate::sensors::SensorConfig;
 use crate::sim::BackendKind;
 use clap::Args;

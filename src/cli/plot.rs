@@ -2,8 +2,8 @@
 
 use super::write_output;
 use crate::error::Result;
-use crate::experiment::curve::{read_curve, run_dirs};
 use crate::plot::curves::{Metric, mean_curve, render_curves};
+use crate::run::curve::{read_curve, run_dirs};
 use clap::Args;
 use std::path::PathBuf;
 

@@ -1,10 +1,10 @@
 //! `qnav reproduce`: the paper's Section 5 in one command.
 
+use crate::cli::cluster::{BatchJob, Engine};
 use crate::error::{Error, Result};
-use crate::experiment::cluster::{BatchJob, Engine};
-use crate::experiment::reproduce::{Outcome, Part, ReproduceConfig, Work, merge, reproduce};
-use crate::experiment::shard::Shard;
 use crate::sim::BackendKind;
+use crate::studies::reproduce::{Outcome, Part, ReproduceConfig, Work, merge, reproduce};
+use crate::sweep::shard::Shard;
 use clap::Args;
 use indicatif::ProgressBar;
 use std::path::PathBuf;
@@ -140,7 +140,7 @@ fn emit(a: &ReproduceArgs, config: &ReproduceConfig, engine: Engine) -> Result<(
             path.display(),
             path.display(),
             a.claim,
-            crate::experiment::cluster::K8S_MOUNT
+            crate::cli::cluster::K8S_MOUNT
         ),
     }
 }

@@ -1,13 +1,11 @@
 //! `qnav sim`: drive the robot open-loop and record what happens.
 
 use super::{parse_pose, write_output};
+use crate::agent::setup::load_actions;
 use crate::env::NullObserver;
 use crate::error::{Error, Result};
-use crate::experiment::drive::{
-    DrivePolicy, OnContact, drive_observed, drive_starts, summarize, to_csv,
-};
-use crate::experiment::setup::load_actions;
 use crate::record::{McapSink, Recorder, RecordingSetup};
+use crate::run::drive::{DrivePolicy, OnContact, drive_observed, drive_starts, summarize, to_csv};
 use crate::sensors::{SensorConfig, Sensors};
 use crate::sim::Simulator;
 use clap::Args;
@@ -205,7 +203,7 @@ pub fn run(a: SimArgs) -> Result<()> {
         },
     );
     let records = finish_recording(recorder, &a.record, records)?;
-    if crate::experiment::stop::requested() {
+    if crate::run::stop::requested() {
         return Err(crate::Error::Interrupted {
             message: format!(
                 "stopped after {} of {} actions; no CSV or SVG written",

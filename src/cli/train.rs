@@ -1,19 +1,19 @@
 //! `qnav train`: Watkins Q(lambda) on a representation, with periodic greedy tests.
 
+use crate::agent::setup::AgentSpec;
 use crate::env::EnvConfig;
 use crate::error::{Error, Result};
-use crate::experiment::figures::draw_run;
-use crate::experiment::policy_file::PolicyFile;
-use crate::experiment::record_every::RecordEvery;
-use crate::experiment::seeds::{self, SeedRun, SeedsOptions, guard_fresh, seed_runs, train_seeds};
-use crate::experiment::setup::AgentSpec;
-use crate::experiment::shard::Shard;
-use crate::experiment::sweep::{self, Sweep, TrainSeeds};
-use crate::experiment::train::{EpisodeRecorder, Progress, TestNoise, TrainConfig, run_name};
 use crate::learn::QLambdaParams;
 use crate::learn::policy::TieBreak;
 use crate::repr::{CoordinateTiling, DistanceTiling, ReprConfig, ReprKind, SegmentSource};
+use crate::run::figures::draw_run;
+use crate::run::policy_file::PolicyFile;
+use crate::run::record_every::RecordEvery;
+use crate::run::train::{EpisodeRecorder, Progress, TestNoise, TrainConfig, run_name};
 use crate::sensors::SensorConfig;
+use crate::studies::seeds::{self, SeedRun, SeedsOptions, guard_fresh, seed_runs, train_seeds};
+use crate::sweep::record::{self, Sweep, TrainSeeds};
+use crate::sweep::shard::Shard;
 use crate::tiles::Displacement;
 use clap::Args;
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
@@ -251,7 +251,7 @@ impl TrainArgs {
             spec: AgentSpec {
                 repr,
                 sensors: SensorConfig::default(),
-                actions: crate::experiment::setup::load_actions(self.actions.as_deref())?,
+                actions: crate::agent::setup::load_actions(self.actions.as_deref())?,
                 env: EnvConfig {
                     max_basic_actions: self.max_actions,
                     max_repeats: self.max_repeats,
@@ -365,7 +365,7 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
         recorder: recording.as_ref().map(|r| r as &dyn EpisodeRecorder),
     };
     if let Some(s) = &sweep {
-        sweep::record(&a.out, &Sweep::Train(Box::new(s.clone())), shard.count)?;
+        record::record(&a.out, &Sweep::Train(Box::new(s.clone())), shard.count)?;
     }
     super::stop_on_signal();
     let summaries = train_seeds(&runs, &options, &|i, p| on_progress(&bars[i], p));

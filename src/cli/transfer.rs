@@ -1,11 +1,11 @@
 //! `qnav transfer`: learned policies under other dynamics, robots, backends and sensing.
 
 use crate::error::Result;
-use crate::experiment::shard::Shard;
-use crate::experiment::transfer::train_grid::TrainGrid;
-use crate::experiment::transfer::{Outcome, Sweep, TransferConfig, merge, transfer};
 use crate::sim::BackendKind;
 use crate::sim::randomize::Randomize;
+use crate::studies::transfer::train_grid::TrainGrid;
+use crate::studies::transfer::{Outcome, Sweep, TransferConfig, merge, transfer};
+use crate::sweep::shard::Shard;
 use clap::Args;
 use std::path::PathBuf;
 
@@ -30,7 +30,7 @@ pub struct TransferArgs {
     #[arg(long, default_value_t = 3)]
     pub train_seeds: u64,
     /// Episodes per training run.
-    #[arg(long, default_value_t = crate::experiment::train::TrainConfig::EPISODES)]
+    #[arg(long, default_value_t = crate::run::train::TrainConfig::EPISODES)]
     pub train_episodes: u64,
     /// World the matrix's policies are trained in.
     #[arg(long, default_value = "office")]

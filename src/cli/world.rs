@@ -2,7 +2,7 @@
 
 use super::{parse_pose, write_output};
 use crate::error::{Error, Result};
-use crate::experiment::observe::{ObserveConfig, Observed, observe_at};
+use crate::run::observe::{ObserveConfig, Observed, observe_at};
 use crate::sim::BackendKind;
 use crate::world::transform::WorldTransform;
 use crate::world::{Goal, World};

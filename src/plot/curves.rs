@@ -85,8 +85,7 @@ pub fn mean_band(curves: &[Curve], label: String) -> (Curve, Vec<(f64, f64)>) {
             let (min, max) = ys
                 .iter()
                 .fold((f64::MAX, f64::MIN), |(a, b), y| (a.min(*y), b.max(*y)));
-            crate::experiment::stats::mean_ci(&ys)
-                .map_or((0.0, 0.0), |m| (m.lo.max(min), m.hi.min(max)))
+            crate::stats::mean_ci(&ys).map_or((0.0, 0.0), |m| (m.lo.max(min), m.hi.min(max)))
         })
         .collect();
     (mean, band)

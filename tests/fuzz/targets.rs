@@ -83,7 +83,7 @@ pub(super) fn in_file(dir: &Path, file: &str, input: &[u8], load: impl Fn(&Path)
 
 pub(super) fn action_case(dir: &Path, input: &[u8]) -> bool {
     let accepted = in_file(dir, "actions.toml", input, |p| {
-        qnav::experiment::setup::load_actions(Some(p)).is_ok()
+        qnav::agent::setup::load_actions(Some(p)).is_ok()
     });
     // The same text as a library user parses it.
     if let Ok(spec) = toml::from_str::<qnav::sim::ActionSpec>(&String::from_utf8_lossy(input)) {
@@ -176,7 +176,7 @@ pub(super) fn policy_seeds() -> &'static [Vec<u8>] {
                     ..qnav::TrainConfig::paper(&world, kind).unwrap()
                 };
                 let out = dir.path().join(kind.name());
-                qnav::experiment::train::train(&config, &out, false, &|_| {}).unwrap();
+                qnav::run::train::train(&config, &out, false, &|_| {}).unwrap();
                 let policy = std::fs::read(out.join("policy.qnav")).unwrap();
                 eprintln!(
                     "fuzz policy: seed {} of {} bytes",
@@ -191,6 +191,6 @@ pub(super) fn policy_seeds() -> &'static [Vec<u8>] {
 
 pub(super) fn policy_case(dir: &Path, input: &[u8]) -> bool {
     in_file(dir, "policy.qnav", input, |p| {
-        qnav::experiment::policy_file::PolicyFile::load(p).is_ok()
+        qnav::run::policy_file::PolicyFile::load(p).is_ok()
     })
 }

@@ -1,0 +1,86 @@
+//! A run's figures, `summary.json`: what a reader of the run directory or a caller of
+//! [`super::train::train`] gets back.
+
+use super::policy_file::{BestTest, TrainCounters};
+use super::train::{TrainConfig, run_name};
+use crate::agent::episode::Agent;
+use serde::{Deserialize, Serialize};
+
+/// The figures of a run (`summary.json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// The configuration.
+    pub config: TrainConfig,
+    /// Run name, like `office_color-grlpr_seed3`.
+    pub name: String,
+    /// Training episodes done.
+    pub episodes: u64,
+    /// Successes in the last test.
+    pub final_test_successes: usize,
+    /// Number of test starts.
+    pub test_starts: usize,
+    /// Training collisions.
+    pub train_collisions: u64,
+    /// Training successes.
+    pub train_successes: u64,
+    /// Collisions over all test runs.
+    pub test_collisions: u64,
+    /// Wall-clock seconds.
+    pub wall_time_s: f64,
+    /// Training episodes per wall-clock second.
+    pub episodes_per_s: f64,
+    /// Basic actions in training.
+    pub basic_actions: u64,
+    /// Basic actions per wall-clock second.
+    pub basic_actions_per_s: f64,
+    /// Qualitative actions in training.
+    pub qualitative_actions: u64,
+    /// Distinct states seen (tabular) or non-zero tiles (tile-coded).
+    pub states: usize,
+    /// Distinct (observation, action) pairs taken in training since this process started the run
+    /// (a resumed run counts only what it trained after resuming; the pairs are not kept).
+    pub state_action_pairs_this_session: usize,
+    /// Episode of the first test with every start successful.
+    pub first_full_success: Option<u64>,
+    /// Episode since which every test has been fully successful.
+    pub full_success_since: Option<u64>,
+    /// The best test (its policy is `best-policy.qnav`).
+    pub best_test: Option<BestTest>,
+    /// Stopped by a signal before `episodes` were done (everything done is committed).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub interrupted: bool,
+}
+
+/// The summary of a run after its counters `c`, its last test (`successes` of `starts`) and the
+/// state-action pairs of this session.
+pub(super) fn make_summary(
+    config: &TrainConfig,
+    c: &TrainCounters,
+    agent: &Agent,
+    successes: usize,
+    starts: usize,
+    pairs: usize,
+) -> Summary {
+    let wall = c.wall_time_s.max(1e-9);
+    Summary {
+        config: config.clone(),
+        name: run_name(config),
+        episodes: c.episodes,
+        final_test_successes: successes,
+        test_starts: starts,
+        train_collisions: c.train_collisions,
+        train_successes: c.train_successes,
+        test_collisions: c.test_collisions,
+        wall_time_s: c.wall_time_s,
+        episodes_per_s: c.episodes as f64 / wall,
+        basic_actions: c.basic_actions,
+        basic_actions_per_s: c.basic_actions as f64 / wall,
+        qualitative_actions: c.qualitative_actions,
+        states: agent.value.states(),
+        state_action_pairs_this_session: pairs,
+        first_full_success: c.first_full_success,
+        full_success_since: c.full_success_since,
+        best_test: c.best,
+        interrupted: false,
+    }
+}

@@ -1,0 +1,328 @@
+//! Running a plan's cells: training runs first, longest first so that the last to finish is a
+//! short one, then the evaluations; each on the first free thread. A finished cell is skipped,
+//! an interrupted training run resumed; the first failure is returned after every other cell has
+//! had its turn, so one bad cell does not waste the rest.
+//!
+//! Sharded, a process runs the training runs `i` of the plan's order that its [`Shard`] owns,
+//! each with the evaluations of its policies (they need its policy files, and so the same
+//! process). A training run that another process holds (its run-directory lock) is left to it,
+//! with its evaluations: two processes given the same shard index divide its work between them.
+
+use super::evals;
+use super::plan::{Plan, Training};
+use crate::error::{Error, Result};
+use crate::run::stop;
+use crate::run::train::{Summary, TrainConfig, train};
+use crate::sweep::shard::{Missing, Shard};
+use std::path::Path;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+
+/// Progress of a whole reproduction, in work units: a training episode is one, an evaluation
+/// [`EVAL_UNITS`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Work {
+    /// Units done (finished cells count from the start).
+    pub done: u64,
+    /// Units in all.
+    pub total: u64,
+    /// Training runs finished, of `trainings`.
+    pub trained: usize,
+    /// Training runs.
+    pub trainings: usize,
+    /// Evaluations finished, of `evals`.
+    pub evaluated: usize,
+    /// Evaluations.
+    pub evals: usize,
+}
+
+/// An evaluation's weight against a training episode (20 greedy runs of up to 1,500 basic
+/// actions cost about as much as 50 training episodes).
+pub const EVAL_UNITS: u64 = 50;
+
+/// Cost of a training run relative to others: tile-coded kinds take about twice as long a step.
+fn cost(t: &Training) -> u64 {
+    let factor = if t.config.spec.repr.kind.is_tile_coded() {
+        2
+    } else {
+        1
+    };
+    t.config.episodes * factor
+}
+
+/// The run directory of `t`.
+pub fn run_dir(out: &Path, t: &Training) -> std::path::PathBuf {
+    out.join("runs").join(&t.key)
+}
+
+/// The summary of a finished run in `dir` with configuration `config`, if it is finished.
+pub fn finished(dir: &Path, config: &TrainConfig) -> Result<Option<Summary>> {
+    let (summary_path, config_path) = (dir.join("summary.json"), dir.join("config.json"));
+    if !dir.join("policy.qnav").exists() || !summary_path.exists() {
+        return Ok(None);
+    }
+    let have: TrainConfig = serde_json::from_str(&crate::error::read_to_string(&config_path)?)
+        .map_err(|e| Error::invalid(&config_path, "-", e.to_string()))?;
+    if &have != config {
+        return Err(Error::invalid(
+            &config_path,
+            "-",
+            "this run was trained with another configuration than the reproduction's; move it away",
+        ));
+    }
+    let s: Summary = serde_json::from_str(&crate::error::read_to_string(&summary_path)?)
+        .map_err(|e| Error::invalid(&summary_path, "-", e.to_string()))?;
+    Ok((s.episodes >= config.episodes && !s.interrupted).then_some(s))
+}
+
+/// Episodes the run in `dir` has committed (its summary's), 0 if none.
+fn episodes_committed(dir: &Path) -> u64 {
+    std::fs::read_to_string(dir.join("summary.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|v| v["episodes"].as_u64())
+        .filter(|_| dir.join("policy.qnav").exists())
+        .unwrap_or(0)
+}
+
+/// Trains the run in `dir` where other processes may train it too (the shards of a sweep): a
+/// finished run is left as it is, an interrupted one resumed, and one that another process holds
+/// is left to it (`None`).
+pub fn train_shared(
+    config: &TrainConfig,
+    dir: &Path,
+    progress: &(dyn Fn(crate::run::train::Progress) + Sync),
+) -> Result<Option<Summary>> {
+    if let Some(s) = finished(dir, config)? {
+        return Ok(Some(s));
+    }
+    match train(config, dir, dir.join("policy.qnav").exists(), progress) {
+        Ok(s) => Ok(Some(s)),
+        Err(Error::Busy { .. }) => Ok(None),
+        // Finished by another process between the look and the lock.
+        Err(e) => finished(dir, config)?.map_or(Err(e), |s| Ok(Some(s))),
+    }
+}
+
+/// Runs `work(i)` for every index in `order` on `threads` threads; returns the failures by index.
+pub(crate) fn pool(
+    order: &[usize],
+    threads: usize,
+    work: &(dyn Fn(usize) -> Result<()> + Sync),
+) -> Vec<(usize, Error)> {
+    let next = AtomicUsize::new(0);
+    let failures = Mutex::new(Vec::new());
+    std::thread::scope(|scope| {
+        for _ in 0..threads.min(order.len()).max(1) {
+            scope.spawn(|| {
+                while !stop::requested() {
+                    let Some(&i) = order.get(next.fetch_add(1, Ordering::Relaxed)) else {
+                        break;
+                    };
+                    if let Err(e) = work(i) {
+                        failures
+                            .lock()
+                            .unwrap_or_else(std::sync::PoisonError::into_inner)
+                            .push((i, e));
+                    }
+                }
+            });
+        }
+    });
+    let mut failures = failures
+        .into_inner()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    failures.sort_by_key(|(i, _)| *i);
+    failures
+}
+
+/// For each evaluation of `plan`, the index in the plan's order of its training run, whose shard
+/// runs the evaluations of its policies.
+fn owners(plan: &Plan) -> Result<Vec<usize>> {
+    let index: std::collections::BTreeMap<&str, usize> = (plan.trainings.iter().enumerate())
+        .map(|(i, t)| (t.key.as_str(), i))
+        .collect();
+    (plan.evals.iter())
+        .map(|e| {
+            index.get(e.run.as_str()).copied().ok_or_else(|| {
+                Error::config("reproduce.plan", format!("{} has no training run", e.run))
+            })
+        })
+        .collect()
+}
+
+/// Every cell of `plan` that `out` does not hold finished, in the plan's order: training runs,
+/// then evaluations, each with the index of the training run whose shard owns it.
+pub fn missing(plan: &Plan, out: &Path) -> Result<Vec<Missing>> {
+    let mut missing = Vec::new();
+    for (i, t) in plan.trainings.iter().enumerate() {
+        if finished(&run_dir(out, t), &t.config)?.is_none() {
+            missing.push(Missing {
+                key: format!("runs/{}", t.key),
+                index: i,
+            });
+        }
+    }
+    for (e, owner) in plan.evals.iter().zip(owners(plan)?) {
+        if evals::load(out, e)?.is_none() {
+            missing.push(Missing {
+                key: format!("evals/{}", e.key),
+                index: owner,
+            });
+        }
+    }
+    Ok(missing)
+}
+
+/// Runs every cell of `plan` that `shard` owns and is not finished.
+pub fn run_all(
+    plan: &Plan,
+    out: &Path,
+    threads: usize,
+    shard: Shard,
+    progress: &(dyn Fn(Work) + Sync),
+) -> Result<()> {
+    let runs = out.join("runs");
+    let mut done = 0;
+    let mut trained = 0;
+    let mut pending = Vec::new();
+    // Episodes an unfinished run has committed: counted as done, and where its progress resumes.
+    let mut committed = vec![0; plan.trainings.len()];
+    let owned = |i: usize| shard.owns(i);
+    for (i, t) in plan.trainings.iter().enumerate().filter(|(i, _)| owned(*i)) {
+        let dir = run_dir(out, t);
+        match finished(&dir, &t.config)? {
+            Some(_) => {
+                done += t.config.episodes;
+                trained += 1;
+            }
+            None => {
+                committed[i] = episodes_committed(&dir);
+                done += committed[i];
+                pending.push(i);
+            }
+        }
+    }
+    let mut evaluated = 0;
+    let mut pending_evals = Vec::new();
+    let mut owned_evals = 0;
+    for ((i, e), owner) in plan.evals.iter().enumerate().zip(owners(plan)?) {
+        if !owned(owner) {
+            continue;
+        }
+        owned_evals += 1;
+        if evals::load(out, e)?.is_some() {
+            done += EVAL_UNITS;
+            evaluated += 1;
+        } else {
+            pending_evals.push(i);
+        }
+    }
+    let owned_trainings: Vec<&Training> = (plan.trainings.iter().enumerate())
+        .filter(|(i, _)| owned(*i))
+        .map(|(_, t)| t)
+        .collect();
+    let total = owned_trainings
+        .iter()
+        .map(|t| t.config.episodes)
+        .sum::<u64>()
+        + EVAL_UNITS * owned_evals as u64;
+    let state = Mutex::new(Work {
+        done,
+        total,
+        trained,
+        trainings: owned_trainings.len(),
+        evaluated,
+        evals: owned_evals,
+    });
+    let report = |f: &dyn Fn(&mut Work)| {
+        let mut w = state
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        f(&mut w);
+        progress(*w);
+    };
+    report(&|_| {});
+
+    pending.sort_by_key(|&i| std::cmp::Reverse(cost(&plan.trainings[i])));
+    // Runs another process trains now: left to it, with their evaluations.
+    let busy = Mutex::new(Vec::new());
+    let train_one = |i: usize| -> Result<()> {
+        let t = &plan.trainings[i];
+        let dir = run_dir(out, t);
+        // Episodes counted as done: those committed when the plan was read, then each reported.
+        let seen = AtomicU64::new(committed[i]);
+        let Some(s) = train_shared(&t.config, &dir, &|p| {
+            let before = seen.swap(p.episode, Ordering::Relaxed);
+            let step = p.episode.saturating_sub(before);
+            report(&|w| w.done += step);
+        })?
+        else {
+            busy.lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner)
+                .push(t.key.as_str());
+            return Ok(());
+        };
+        if !s.interrupted {
+            // A run another process finished meanwhile reported none of its episodes.
+            let rest = t
+                .config
+                .episodes
+                .saturating_sub(seen.load(Ordering::Relaxed));
+            report(&|w| {
+                w.done += rest;
+                w.trained += 1;
+            });
+        }
+        Ok(())
+    };
+    let mut failures = pool(&pending, threads, &train_one);
+    if stop::requested() {
+        return Err(interrupted());
+    }
+    // Evaluations of runs that failed to train are left for the error to explain.
+    let failed: Vec<&str> = failures
+        .iter()
+        .map(|(i, _)| plan.trainings[*i].key.as_str())
+        .collect();
+    let busy = busy
+        .into_inner()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    pending_evals.retain(|&i| {
+        let run = plan.evals[i].run.as_str();
+        !failed.contains(&run) && !busy.contains(&run)
+    });
+    let eval_one = |i: usize| -> Result<()> {
+        let cell = &plan.evals[i];
+        let t = plan.training(&cell.run).ok_or_else(|| {
+            Error::config(
+                "reproduce.plan",
+                format!("{} has no training run", cell.key),
+            )
+        })?;
+        if evals::run(out, &runs, cell, t)?.is_some() {
+            report(&|w| {
+                w.done += EVAL_UNITS;
+                w.evaluated += 1;
+            });
+        }
+        Ok(())
+    };
+    let eval_failures = pool(&pending_evals, threads, &eval_one);
+    if stop::requested() {
+        return Err(interrupted());
+    }
+    failures.extend(eval_failures);
+    match failures.into_iter().next() {
+        Some((_, e)) => Err(e),
+        None => Ok(()),
+    }
+}
+
+fn interrupted() -> Error {
+    Error::Interrupted {
+        message: "every finished cell is kept and an unfinished training run is committed at its \
+                  last episode; run the same command again to continue"
+            .into(),
+    }
+}

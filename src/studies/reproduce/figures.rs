@@ -1,0 +1,104 @@
+//! The reproduction's figures: mean learning curves with 95 % bands over seeds (Fig. 5/6), and
+//! the saving of every figure as SVG with a PNG beside it.
+
+use super::cells::run_dir;
+use super::plan::{Plan, TABLE1};
+use crate::error::{Error, Result, write_atomic};
+use crate::plot::curves::{Metric, mean_band, render_banded};
+use crate::repr::ReprKind;
+use crate::run::curve::read_curve;
+use std::path::{Path, PathBuf};
+
+/// Writes `svg` to `path` and its rendering to the same path with `.png`.
+pub fn save(path: &Path, svg: &str) -> Result<()> {
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    }
+    write_atomic(path, svg.as_bytes())?;
+    let png = crate::plot::png::render(svg).map_err(|m| Error::invalid(path, "-", m))?;
+    write_atomic(&path.with_extension("png"), &png)
+}
+
+/// A mean curve and its band.
+type Banded = (crate::plot::curves::Curve, Vec<(f64, f64)>);
+
+/// The mean curve and band of a representation's runs under `prefix` in `metric`.
+fn band(
+    out: &Path,
+    plan: &Plan,
+    prefix: &str,
+    metric: Metric,
+    label: String,
+) -> Result<Option<Banded>> {
+    let curves: Vec<_> = plan
+        .trainings
+        .iter()
+        .filter(|t| t.key.starts_with(prefix))
+        .map(|t| read_curve(&run_dir(out, t), metric))
+        .collect::<Result<_>>()?;
+    Ok((!curves.is_empty()).then(|| mean_band(&curves, label)))
+}
+
+fn draw(
+    out: &Path,
+    plan: &Plan,
+    kinds: &[ReprKind],
+    metric: Metric,
+    name: &str,
+    title: &str,
+) -> Result<PathBuf> {
+    let (mut curves, mut bands) = (Vec::new(), Vec::new());
+    for k in kinds {
+        let prefix = format!("table1/{}/", k.name());
+        let n = plan
+            .trainings
+            .iter()
+            .filter(|t| t.key.starts_with(&prefix))
+            .count();
+        if let Some((c, b)) = band(
+            out,
+            plan,
+            &prefix,
+            metric,
+            format!("{} ({n} seeds)", k.name()),
+        )? {
+            curves.push(c);
+            bands.push(b);
+        }
+    }
+    let path = out.join("figures").join(name);
+    save(&path, &render_banded(&curves, &bands, metric, title))?;
+    Ok(path)
+}
+
+/// Fig. 5 (the metric representations against color-RLPR), Fig. 6 (the qualitative ones) and
+/// the training collisions of all five, as mean curves with 95 % bands; their paths.
+pub fn table1(out: &Path, plan: &Plan) -> Result<Vec<PathBuf>> {
+    use ReprKind::*;
+    Ok(vec![
+        draw(
+            out,
+            plan,
+            &[Coordinates, ColorDistance, ColorRlpr],
+            Metric::Successes,
+            "fig5-office-metric.svg",
+            "Fig. 5: test runs reaching the goal in office (mean, 95 % band)",
+        )?,
+        draw(
+            out,
+            plan,
+            &[ColorOnly, ColorRlpr, ColorGrlpr],
+            Metric::Successes,
+            "fig6-office-qualitative.svg",
+            "Fig. 6: test runs reaching the goal in office (mean, 95 % band)",
+        )?,
+        draw(
+            out,
+            plan,
+            &TABLE1,
+            Metric::TrainCollisions,
+            "table1-office-train-collisions.svg",
+            "Training collisions so far in office (mean, 95 % band)",
+        )?,
+    ])
+}

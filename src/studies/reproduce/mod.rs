@@ -1,0 +1,298 @@
+//! `qnav reproduce`: the paper's Section 5 as one resumable job. It plans every training run and
+//! evaluation ([`plan`]), runs the missing ones in parallel ([`cells`]), and writes `REPORT.md`,
+//! `results.json` and the figures from what is on disk ([`results`], [`report`]).
+//!
+//! Layout of the output directory:
+//! - `reproduce.json`: the settings (a later run on the directory must use the same);
+//! - `sweep.json`: the last invocation's whole configuration, for `qnav merge DIR` ([`crate::sweep::record`]);
+//! - `runs/KEY/`: one training run directory per cell (`table1/color-rlpr/seed-3`, ...);
+//! - `evals/KEY.json`: one record per evaluation cell;
+//! - `figures/`: learning curves and trajectory figures (SVG, with PNG beside them);
+//! - `results.json`, `REPORT.md`: written last, from the cells alone.
+
+pub mod cells;
+pub mod evals;
+pub mod figures;
+pub mod plan;
+pub mod report;
+pub mod results;
+
+use crate::error::{Error, Result, write_atomic};
+use crate::sim::BackendKind;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+use crate::sweep::record::Sweep;
+use crate::sweep::shard::{Missing, Shard};
+pub use cells::Work;
+pub use results::Results;
+
+/// The experiments of the paper's Section 5 that a reproduction can run.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize, clap::ValueEnum,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum Part {
+    /// Table 1 and Fig. 5/6: five representations in `office`.
+    Table1,
+    /// The metric baselines over a sweep of their tilings, and from random start poses.
+    Baselines,
+    /// Table 2 and Fig. 7: transfer to worlds with other dimensions and angles.
+    Table2,
+    /// Fig. 8: landmarks off, no goal, in the training world `corridors`.
+    Fig8,
+    /// Fig. 9: the same policies in the unknown world.
+    Fig9,
+    /// Sec. 5.2's last paragraph: only the immediate surroundings (R9..R13) against full RLPR.
+    Ablation,
+}
+
+impl Part {
+    /// Every part, in report order.
+    pub const ALL: [Part; 6] = [
+        Part::Table1,
+        Part::Baselines,
+        Part::Table2,
+        Part::Fig8,
+        Part::Fig9,
+        Part::Ablation,
+    ];
+}
+
+/// Episode counts and evaluation sizes. [`Scale::paper`] is the paper's where it gives them
+/// (15,000 and 40,000 episodes, 200 for the early test, 20 starts) and qnav's choice where it
+/// does not (noise seeds, the action cap of a goal-free run, test interval, sweep seeds).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Scale {
+    /// Table 1's episodes in `office`.
+    pub office_episodes: u64,
+    /// Table 2's and Fig. 8's episodes.
+    pub transfer_episodes: u64,
+    /// Fig. 8's early test after this many episodes.
+    pub early_episodes: u64,
+    /// A greedy test every this many episodes.
+    pub test_every: u64,
+    /// Basic actions of a goal-free run at most (qnav's choice).
+    pub wander_actions: usize,
+    /// Noise seeds per Table 2 cell (qnav's choice).
+    pub table2_noise_seeds: u64,
+    /// Noise seeds per Fig. 8/9 run (qnav's choice).
+    pub wander_noise_seeds: u64,
+    /// Training seeds of the baseline sweep and the ablation at most (qnav's choice).
+    pub sweep_seeds: u64,
+}
+
+impl Scale {
+    /// The paper's episode counts.
+    pub fn paper() -> Self {
+        Self {
+            office_episodes: 15_000,
+            transfer_episodes: 40_000,
+            early_episodes: 200,
+            test_every: 100,
+            wander_actions: 1500,
+            table2_noise_seeds: 5,
+            wander_noise_seeds: 3,
+            sweep_seeds: 3,
+        }
+    }
+
+    /// Every experiment through the same code with small counts, to try it and for CI.
+    pub fn quick() -> Self {
+        Self {
+            office_episodes: 300,
+            transfer_episodes: 300,
+            early_episodes: 100,
+            test_every: 100,
+            wander_actions: 200,
+            table2_noise_seeds: 2,
+            wander_noise_seeds: 1,
+            sweep_seeds: 1,
+        }
+    }
+}
+
+/// A reproduction's settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReproduceConfig {
+    /// Training seeds 0..seeds per representation.
+    pub seeds: u64,
+    /// The experiments, in report order.
+    pub parts: Vec<Part>,
+    /// Small episode counts ([`Scale::quick`]).
+    pub quick: bool,
+    /// Backend of every run.
+    pub backend: BackendKind,
+    /// Where RLPR's segments come from in every run.
+    #[serde(default = "crate::repr::SegmentSource::before_it_was_named")]
+    pub segments: crate::repr::SegmentSource,
+}
+
+impl ReproduceConfig {
+    /// The scale of its runs.
+    pub fn scale(&self) -> Scale {
+        if self.quick {
+            Scale::quick()
+        } else {
+            Scale::paper()
+        }
+    }
+
+    /// Checks the settings.
+    pub fn validate(&self) -> Result<()> {
+        if self.seeds == 0 || self.seeds > 100 {
+            return Err(Error::config(
+                "reproduce.seeds",
+                format!("{}; expected 1 to 100", self.seeds),
+            ));
+        }
+        if self.parts.is_empty() {
+            return Err(Error::config("reproduce.parts", "no experiment chosen"));
+        }
+        Ok(())
+    }
+
+    /// Every cell.
+    pub fn plan(&self) -> Result<plan::Plan> {
+        plan::Planner {
+            seeds: self.seeds,
+            scale: self.scale(),
+            backend: self.backend,
+            segments: self.segments,
+        }
+        .plan(&self.parts)
+    }
+}
+
+/// What a directory's reproductions must share: cells of another scale or backend would be mixed
+/// into the tables otherwise.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DirSettings {
+    quick: bool,
+    backend: BackendKind,
+    #[serde(default = "crate::repr::SegmentSource::before_it_was_named")]
+    segments: crate::repr::SegmentSource,
+    scale: Scale,
+}
+
+/// Refuses a directory that holds a reproduction with other settings; records them otherwise.
+fn claim_dir(out: &Path, config: &ReproduceConfig) -> Result<()> {
+    let path = out.join(DIR_SETTINGS);
+    let want = DirSettings {
+        quick: config.quick,
+        backend: config.backend,
+        segments: config.segments,
+        scale: config.scale(),
+    };
+    if path.exists() {
+        let text = crate::error::read_to_string(&path)?;
+        let have: DirSettings =
+            serde_json::from_str(&text).map_err(|e| Error::invalid(&path, "-", e.to_string()))?;
+        if have != want {
+            return Err(Error::config(
+                "out",
+                format!(
+                    "{} holds a reproduction with other settings (quick {}, backend {}); use another --out",
+                    out.display(),
+                    have.quick,
+                    have.backend.name()
+                ),
+            ));
+        }
+        return Ok(());
+    }
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let json = serde_json::to_string_pretty(&want)
+        .map_err(|e| Error::invalid(&path, "-", e.to_string()))?;
+    write_atomic(&path, json.as_bytes())
+}
+
+/// What a (possibly sharded) reproduction left in its directory.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outcome {
+    /// Every cell is finished and the results, report and figures are written.
+    Complete(Box<Results>),
+    /// This shard's cells are finished; these cells of other shards are not yet, so nothing is
+    /// merged. [`merge`] (`qnav merge DIR`) writes the results once they are.
+    Waiting {
+        /// The cells not finished, in the plan's order.
+        missing: Vec<Missing>,
+        /// Cells in all (training runs and evaluations).
+        cells: usize,
+    },
+}
+
+/// Runs every missing cell of `config` that `shard` owns into `out` with `threads` at once
+/// (`None`: one per core). Finished cells are skipped and interrupted ones resumed, so the same
+/// command continues a reproduction. When every cell of the plan is finished (always, unsharded)
+/// it writes `results.json`, `REPORT.md` and the figures, from the cells on disk alone: the
+/// results do not depend on how many shards ran them.
+pub fn reproduce(
+    config: &ReproduceConfig,
+    out: &Path,
+    threads: Option<usize>,
+    shard: Shard,
+    progress: &(dyn Fn(Work) + Sync),
+) -> Result<Outcome> {
+    config.validate()?;
+    let threads = match threads {
+        Some(0) => return Err(Error::config("parallelism", "0; expected at least 1")),
+        Some(n) => n,
+        None => std::thread::available_parallelism().map_or(1, std::num::NonZero::get),
+    };
+    let plan = config.plan()?;
+    claim_dir(out, config)?;
+    crate::sweep::record::record(out, &Sweep::Reproduce(config.clone()), shard.count)?;
+    let started = std::time::Instant::now();
+    cells::run_all(&plan, out, threads, shard, progress)?;
+    let missing = cells::missing(&plan, out)?;
+    if !missing.is_empty() && shard.is_partial() {
+        return Ok(Outcome::Waiting {
+            missing,
+            cells: plan.trainings.len() + plan.evals.len(),
+        });
+    }
+    write_results(config, &plan, out, &missing, shard.count, started)
+        .map(|r| Outcome::Complete(Box::new(r)))
+}
+
+/// Writes the results of a reproduction whose cells are all in `out` (by any number of shards),
+/// or fails listing the missing ones with the shards of `shards` that own them.
+pub fn merge(config: &ReproduceConfig, out: &Path, shards: usize) -> Result<Results> {
+    config.validate()?;
+    let plan = config.plan()?;
+    if !out.join(DIR_SETTINGS).exists() {
+        return Err(Error::config(
+            "out",
+            format!("{} holds no reproduction ({DIR_SETTINGS})", out.display()),
+        ));
+    }
+    claim_dir(out, config)?;
+    let started = std::time::Instant::now();
+    let missing = cells::missing(&plan, out)?;
+    write_results(config, &plan, out, &missing, shards, started)
+}
+
+fn write_results(
+    config: &ReproduceConfig,
+    plan: &plan::Plan,
+    out: &Path,
+    missing: &[Missing],
+    shards: usize,
+    started: std::time::Instant,
+) -> Result<Results> {
+    if !missing.is_empty() {
+        let cells = plan.trainings.len() + plan.evals.len();
+        return Err(Error::config(
+            "reproduce.cells",
+            crate::sweep::shard::missing_message(missing, cells, shards),
+        ));
+    }
+    let results = results::collect(config, plan, out)?;
+    results::save(&results, out)?;
+    report::write(&results, plan, out, started.elapsed().as_secs_f64())?;
+    Ok(results)
+}
+
+const DIR_SETTINGS: &str = "reproduce.json";

@@ -1,0 +1,428 @@
+//! `results.json`: every figure of a reproduction, computed from the cells on disk alone (run
+//! directories and evaluation records), in the plan's canonical order, without wall-clock times,
+//! so that the same cells always give the same file.
+
+use super::cells::{finished, run_dir};
+use super::evals::{self, EvalRecord};
+use super::plan::{
+    ABLATION, EvalCell, Plan, TABLE1, TABLE2, TABLE2_WORLDS, Training, VARIANTS, Which,
+};
+use super::{Part, ReproduceConfig, Scale};
+use crate::env::Outcome;
+use crate::error::{Error, Result};
+use crate::repr::ReprKind;
+use crate::run::curve::read_rows;
+use crate::stats::{MeanCi, Rate, mean_ci, wilson};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The paper's Table 1: training and test collisions summed over its two seeds.
+pub fn paper_table1(kind: ReprKind) -> Option<(u64, u64)> {
+    match kind {
+        ReprKind::Coordinates => Some((9_635, 2_095)),
+        ReprKind::ColorDistance => Some((10_586, 1_800)),
+        ReprKind::ColorOnly => Some((21_388, 2_385)),
+        ReprKind::ColorRlpr => Some((8_513, 1_095)),
+        ReprKind::ColorGrlpr => Some((3_986, 424)),
+        _ => None,
+    }
+}
+
+/// The paper's Table 2, success in % with other dimensions and other angles.
+pub fn paper_table2(kind: ReprKind) -> Option<(f64, f64)> {
+    match kind {
+        ReprKind::ColorRlpr => Some((94.0, 88.0)),
+        ReprKind::ColorGrlpr => Some((100.0, 98.0)),
+        _ => None,
+    }
+}
+
+/// One training run's figures.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunFigures {
+    /// Its key.
+    pub key: String,
+    /// Seed.
+    pub seed: u64,
+    /// Episode of the first test with every start successful.
+    pub first_full_success: Option<u64>,
+    /// Episode since which every test was fully successful.
+    pub full_success_since: Option<u64>,
+    /// Successes in the last test.
+    pub final_successes: usize,
+    /// Starts of a test.
+    pub test_starts: usize,
+    /// Share of the tests after the first full one that were full.
+    pub full_share_after_first: Option<f64>,
+    /// Training collisions.
+    pub train_collisions: u64,
+    /// Collisions over all tests.
+    pub test_collisions: u64,
+}
+
+fn run_figures(out: &Path, t: &Training) -> Result<RunFigures> {
+    let dir = run_dir(out, t);
+    let s = finished(&dir, &t.config)?.ok_or_else(|| {
+        Error::config(
+            "reproduce.runs",
+            format!("{} is not finished", dir.display()),
+        )
+    })?;
+    let rows = read_rows(&dir.join(crate::run::curve::CURVE_FILE))?;
+    let full_share_after_first = s.first_full_success.map(|first| {
+        let after: Vec<_> = rows.iter().filter(|r| r.episode >= first).collect();
+        let full = after
+            .iter()
+            .filter(|r| r.test_successes == r.test_starts)
+            .count();
+        full as f64 / after.len().max(1) as f64
+    });
+    Ok(RunFigures {
+        key: t.key.clone(),
+        seed: t.config.seed,
+        first_full_success: s.first_full_success,
+        full_success_since: s.full_success_since,
+        final_successes: s.final_test_successes,
+        test_starts: s.test_starts,
+        full_share_after_first,
+        train_collisions: s.train_collisions,
+        test_collisions: s.test_collisions,
+    })
+}
+
+/// A set of runs of one set-up (a representation or a sweep variant) over seeds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunSet {
+    /// The set-up's name.
+    pub name: String,
+    /// The representation.
+    pub repr: ReprKind,
+    /// Each seed's figures.
+    pub runs: Vec<RunFigures>,
+    /// Training collisions per seed.
+    pub train_collisions: Option<MeanCi>,
+    /// Test collisions per seed.
+    pub test_collisions: Option<MeanCi>,
+    /// Final successes per seed.
+    pub final_successes: Option<MeanCi>,
+    /// Training and test collisions of seeds 0 and 1 summed, as the paper's Table 1 counts.
+    pub seeds_0_1: Option<(u64, u64)>,
+    /// The paper's Table 1 figures.
+    pub paper: Option<(u64, u64)>,
+}
+
+fn run_set(out: &Path, name: &str, repr: ReprKind, runs: &[&Training]) -> Result<RunSet> {
+    let runs: Vec<RunFigures> = runs
+        .iter()
+        .map(|t| run_figures(out, t))
+        .collect::<Result<_>>()?;
+    let f = |g: fn(&RunFigures) -> f64| mean_ci(&runs.iter().map(g).collect::<Vec<_>>());
+    let first_two: Vec<_> = runs.iter().filter(|r| r.seed < 2).collect();
+    Ok(RunSet {
+        name: name.to_owned(),
+        repr,
+        train_collisions: f(|r| r.train_collisions as f64),
+        test_collisions: f(|r| r.test_collisions as f64),
+        final_successes: f(|r| r.final_successes as f64),
+        seeds_0_1: (first_two.len() == 2).then(|| {
+            (
+                first_two.iter().map(|r| r.train_collisions).sum(),
+                first_two.iter().map(|r| r.test_collisions).sum(),
+            )
+        }),
+        paper: if name == repr.name() {
+            paper_table1(repr)
+        } else {
+            None
+        },
+        runs,
+    })
+}
+
+/// The runs of `plan` whose keys start with `prefix`, in plan order.
+fn runs_under<'a>(plan: &'a Plan, prefix: &str) -> Vec<&'a Training> {
+    plan.trainings
+        .iter()
+        .filter(|t| t.key.starts_with(prefix))
+        .collect()
+}
+
+/// Evaluations pooled: outcomes over every run of every cell.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Pooled {
+    /// Runs that reached the goal, with the interval.
+    pub success: Rate,
+    /// Runs that collided, with the interval.
+    pub collision: Rate,
+    /// Collisions of each cell (one per training seed and noise seed, in that order).
+    pub collisions_per_cell: Vec<u64>,
+    /// Runs per cell.
+    pub runs_per_cell: usize,
+    /// Mean share of the world one run explored.
+    pub explored_per_run: f64,
+    /// Mean share of the world all runs of a cell explored together.
+    pub explored_per_cell: f64,
+    /// Metres moved per basic action, over all runs (low: turning in place).
+    pub metres_per_basic_action: f64,
+}
+
+fn pool(records: &[EvalRecord]) -> Pooled {
+    let all: Vec<_> = records.iter().flat_map(|r| &r.runs).collect();
+    let n = all.len() as u64;
+    let count = |o: Outcome| all.iter().filter(|r| r.outcome == o).count() as u64;
+    let actions: usize = all.iter().map(|r| r.basic_actions).sum();
+    Pooled {
+        success: wilson(count(Outcome::Goal), n),
+        collision: wilson(count(Outcome::Collision), n),
+        collisions_per_cell: records
+            .iter()
+            .map(|r| r.count(Outcome::Collision))
+            .collect(),
+        runs_per_cell: records.first().map_or(0, |r| r.runs.len()),
+        explored_per_run: all.iter().map(|r| r.explored).sum::<f64>() / all.len().max(1) as f64,
+        explored_per_cell: records.iter().map(|r| r.explored_all).sum::<f64>()
+            / records.len().max(1) as f64,
+        metres_per_basic_action: all.iter().map(|r| r.path_m).sum::<f64>() / actions.max(1) as f64,
+    }
+}
+
+fn records(out: &Path, cells: &[&EvalCell]) -> Result<Vec<EvalRecord>> {
+    cells
+        .iter()
+        .map(|c| {
+            evals::load(out, c)?.ok_or_else(|| {
+                Error::config("reproduce.evals", format!("{} is not evaluated", c.key))
+            })
+        })
+        .collect()
+}
+
+/// The evaluations of `plan` of runs under `prefix`, of policy `which`, in `world`.
+fn evals_of<'a>(
+    plan: &'a Plan,
+    prefix: &str,
+    which: Which,
+    world: &str,
+    landmarks: bool,
+) -> Vec<&'a EvalCell> {
+    plan.evals
+        .iter()
+        .filter(|e| {
+            e.run.starts_with(prefix)
+                && e.which == which
+                && e.world == world
+                && e.landmarks == landmarks
+        })
+        .collect()
+}
+
+/// Table 2: one row per representation and policy.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Table2Row {
+    /// Representation.
+    pub repr: ReprKind,
+    /// The best test's policy or the last one's.
+    pub which: Which,
+    /// One entry per world of [`TABLE2_WORLDS`].
+    pub worlds: Vec<(String, Pooled)>,
+    /// The paper's (dimensions, angles) in %.
+    pub paper: Option<(f64, f64)>,
+}
+
+/// Fig. 8 or 9: goal-free, landmark-free runs of the corridor policies.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Wander {
+    /// The world the runs are in.
+    pub world: String,
+    /// After the full training, the best test's policy (the paper's protocol).
+    pub trained: Pooled,
+    /// After the full training, the last test's policy.
+    pub last: Pooled,
+    /// After the early episodes, the last test's policy.
+    pub early: Pooled,
+    /// Training seeds.
+    pub seeds: u64,
+    /// Noise seeds per training seed.
+    pub noise_seeds: u64,
+    /// Whether every (training seed, noise seed) has at most one colliding start (the issue's
+    /// bar for "collision-free"; the paper shows 0 of 20).
+    pub at_most_one_per_cell: bool,
+}
+
+/// The ablation in `corridors`: the goal task and the landmark-free runs per representation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AblationRow {
+    /// Representation.
+    pub repr: ReprKind,
+    /// Its training runs in `corridors`.
+    pub training: RunSet,
+    /// Their episodes.
+    pub training_episodes: u64,
+    /// Its landmark-free, goal-free runs.
+    pub landmarks_off: Pooled,
+}
+
+/// Everything a reproduction measured.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Results {
+    /// The settings.
+    pub settings: ReproduceConfig,
+    /// Episode counts and evaluation sizes.
+    pub scale: Scale,
+    /// Table 1, one set per representation.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub table1: Option<Vec<RunSet>>,
+    /// The baselines' sweep, Table 1's set-ups first (the sweep's seeds only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub baselines: Option<Vec<RunSet>>,
+    /// Table 2.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub table2: Option<Vec<Table2Row>>,
+    /// Fig. 8.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fig8: Option<Wander>,
+    /// Fig. 9.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fig9: Option<Wander>,
+    /// The ablation.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ablation: Option<Vec<AblationRow>>,
+}
+
+fn wander(out: &Path, plan: &Plan, config: &ReproduceConfig, world: &str) -> Result<Wander> {
+    let trained = records(
+        out,
+        &evals_of(plan, "corridors/color-grlpr/", Which::Best, world, false),
+    )?;
+    let last = records(
+        out,
+        &evals_of(plan, "corridors/color-grlpr/", Which::Last, world, false),
+    )?;
+    let early = records(
+        out,
+        &evals_of(plan, "corridors-early/", Which::Last, world, false),
+    )?;
+    let pooled = pool(&trained);
+    Ok(Wander {
+        world: world.to_owned(),
+        at_most_one_per_cell: pooled.collisions_per_cell.iter().all(|c| *c <= 1),
+        trained: pooled,
+        last: pool(&last),
+        early: pool(&early),
+        seeds: config.seeds,
+        noise_seeds: config.scale().wander_noise_seeds,
+    })
+}
+
+/// Computes the results of `config`'s plan from the cells in `out`.
+pub fn collect(config: &ReproduceConfig, plan: &Plan, out: &Path) -> Result<Results> {
+    let has = |p: Part| config.parts.contains(&p);
+    let mut r = Results {
+        settings: config.clone(),
+        scale: config.scale(),
+        table1: None,
+        baselines: None,
+        table2: None,
+        fig8: None,
+        fig9: None,
+        ablation: None,
+    };
+    if has(Part::Table1) {
+        r.table1 = Some(
+            TABLE1
+                .iter()
+                .map(|k| {
+                    run_set(
+                        out,
+                        k.name(),
+                        *k,
+                        &runs_under(plan, &format!("table1/{}/", k.name())),
+                    )
+                })
+                .collect::<Result<_>>()?,
+        );
+    }
+    if has(Part::Baselines) {
+        let sweep = config.seeds.min(config.scale().sweep_seeds);
+        let mut sets = Vec::new();
+        for k in [
+            ReprKind::Coordinates,
+            ReprKind::ColorDistance,
+            ReprKind::ColorRlpr,
+        ] {
+            let runs: Vec<_> = runs_under(plan, &format!("table1/{}/", k.name()))
+                .into_iter()
+                .filter(|t| t.config.seed < sweep)
+                .collect();
+            sets.push(run_set(out, k.name(), k, &runs)?);
+        }
+        for v in VARIANTS {
+            sets.push(run_set(
+                out,
+                v.name,
+                v.kind,
+                &runs_under(plan, &format!("baselines/{}/", v.name)),
+            )?);
+        }
+        r.baselines = Some(sets);
+    }
+    if has(Part::Table2) {
+        let mut rows = Vec::new();
+        for k in TABLE2 {
+            for which in [Which::Best, Which::Last] {
+                let prefix = format!("table2/{}/", k.name());
+                let worlds = TABLE2_WORLDS
+                    .iter()
+                    .map(|w| {
+                        Ok((
+                            (*w).to_owned(),
+                            pool(&records(out, &evals_of(plan, &prefix, which, w, true))?),
+                        ))
+                    })
+                    .collect::<Result<_>>()?;
+                rows.push(Table2Row {
+                    repr: k,
+                    which,
+                    worlds,
+                    paper: paper_table2(k),
+                });
+            }
+        }
+        r.table2 = Some(rows);
+    }
+    if has(Part::Fig8) {
+        r.fig8 = Some(wander(out, plan, config, "corridors")?);
+    }
+    if has(Part::Fig9) {
+        r.fig9 = Some(wander(out, plan, config, "unknown")?);
+    }
+    if has(Part::Ablation) {
+        let sweep = config.seeds.min(config.scale().sweep_seeds);
+        let mut rows = Vec::new();
+        for k in ABLATION {
+            let prefix = format!("corridors/{}/", k.name());
+            let runs: Vec<_> = runs_under(plan, &prefix)
+                .into_iter()
+                .filter(|t| t.config.seed < sweep)
+                .collect();
+            let cells: Vec<_> = evals_of(plan, &prefix, Which::Best, "corridors", false)
+                .into_iter()
+                .filter(|e| plan.training(&e.run).is_some_and(|t| t.config.seed < sweep))
+                .collect();
+            rows.push(AblationRow {
+                repr: k,
+                training: run_set(out, k.name(), k, &runs)?,
+                training_episodes: config.scale().transfer_episodes,
+                landmarks_off: pool(&records(out, &cells)?),
+            });
+        }
+        r.ablation = Some(rows);
+    }
+    Ok(r)
+}
+
+/// Writes `out/results.json`.
+pub fn save(r: &Results, out: &Path) -> Result<()> {
+    let path = out.join("results.json");
+    crate::error::write_json(&path, r)
+}

@@ -1,0 +1,322 @@
+//! `qnav transfer`: how learned policies hold up under other dynamics, robots, backends and
+//! sensing. A study is a grid of cells (policy x world x backend x robot x test profile x swept
+//! field values x noise seed), each one greedy evaluation from every start, kept in its own file
+//! so that a study resumes; `transfer.csv`, `summary.json` and the figures are written from the
+//! cells alone ([`table`], [`figures`]).
+
+pub mod figures;
+mod run;
+pub mod table;
+pub mod train_grid;
+
+pub use run::{Outcome, Progress, merge, transfer};
+
+use super::reproduce::evals::EvalRecord;
+use crate::error::{Error, Result, write_atomic};
+use crate::run::eval::EvalConfig;
+use crate::run::policy_file::PolicyFile;
+use crate::sim::{BackendKind, DynamicsProfile};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// One swept field of the dynamics profile and its values, as `FIELD=V1,V2,...`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Sweep {
+    /// A numeric field of a dynamics profile, like `wheel_slip_frac` or `sensor.range_sigma_m`.
+    pub field: String,
+    /// Its values, in the order given.
+    pub values: Vec<f64>,
+}
+
+impl Sweep {
+    /// Parses `FIELD=V1,V2,...`, checking that every value is a valid setting of the field.
+    pub fn parse(s: &str) -> Result<Self> {
+        let bad = |m: String| Error::config("transfer.sweep", m);
+        let (field, values) = s.split_once('=').ok_or_else(|| {
+            bad(format!(
+                "{s:?}; expected FIELD=V1,V2 like wheel_slip_frac=0,0.1,0.2"
+            ))
+        })?;
+        let values: Vec<f64> = values
+            .split(',')
+            .map(|v| {
+                v.trim()
+                    .parse::<f64>()
+                    .map_err(|_| bad(format!("{v:?} in {s:?} is not a number")))
+            })
+            .collect::<Result<_>>()?;
+        if values.is_empty() || values.len() > 100 {
+            return Err(bad(format!("{s:?}: expected 1 to 100 values")));
+        }
+        let field = field.trim().to_owned();
+        for v in &values {
+            DynamicsProfile::paper().set(&format!("{field}={v}"))?;
+        }
+        Ok(Self { field, values })
+    }
+}
+
+/// A transfer study.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TransferConfig {
+    /// Policy files (several training seeds and representations).
+    pub policies: Vec<PathBuf>,
+    /// Worlds (empty: each policy's own).
+    pub worlds: Vec<String>,
+    /// Test profiles the swept fields are set on (names or files).
+    pub profiles: Vec<String>,
+    /// Swept fields, a grid.
+    pub sweeps: Vec<Sweep>,
+    /// Backends.
+    pub backends: Vec<BackendKind>,
+    /// Robots (empty: each policy's own).
+    pub robots: Vec<String>,
+    /// Noise seeds per cell.
+    pub noise_seeds: u64,
+    /// Landmarks seen.
+    pub landmarks: bool,
+    /// Basic actions per run at most (default: each policy's episode cap).
+    pub max_basic_actions: Option<usize>,
+    /// Policies to train first, under each of several profiles (a train-under/test-under
+    /// matrix); their best policies join `policies`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub train: Option<train_grid::TrainGrid>,
+}
+
+/// One evaluation of a study.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cell {
+    /// Index into the study's policies.
+    pub policy: usize,
+    /// World (`None`: the policy's own).
+    pub world: Option<String>,
+    /// Backend.
+    pub backend: BackendKind,
+    /// Robot (`None`: the policy's own).
+    pub robot: Option<String>,
+    /// Test profile.
+    pub profile: String,
+    /// The swept fields' values, one per sweep.
+    pub values: Vec<f64>,
+    /// Noise seed.
+    pub noise_seed: u64,
+}
+
+/// A name's last path component without extension, for keys and labels.
+pub fn stem(s: &str) -> String {
+    Path::new(s)
+        .file_stem()
+        .map_or_else(|| s.to_owned(), |x| x.to_string_lossy().into_owned())
+}
+
+impl Cell {
+    /// Its key, also its file under `cells/`.
+    pub fn key(&self, config: &TransferConfig) -> String {
+        let sweep: Vec<String> = config
+            .sweeps
+            .iter()
+            .zip(&self.values)
+            .map(|(s, v)| format!("{}={v}", s.field))
+            .collect();
+        format!(
+            "policy{}/{}/{}/{}/{}/{}/noise{}",
+            self.policy,
+            self.world.as_deref().map_or_else(|| "own".into(), stem),
+            self.backend.name(),
+            self.robot.as_deref().map_or_else(|| "own".into(), stem),
+            stem(&self.profile),
+            if sweep.is_empty() {
+                "-".into()
+            } else {
+                sweep.join(",")
+            },
+            self.noise_seed
+        )
+    }
+}
+
+/// Every combination of the swept fields' values, the first field varying slowest.
+fn grid(sweeps: &[Sweep]) -> Vec<Vec<f64>> {
+    sweeps.iter().fold(vec![vec![]], |acc, s| {
+        acc.iter()
+            .flat_map(|prefix| {
+                s.values.iter().map(move |v| {
+                    let mut p = prefix.clone();
+                    p.push(*v);
+                    p
+                })
+            })
+            .collect()
+    })
+}
+
+impl TransferConfig {
+    /// Checks the settings.
+    pub fn validate(&self) -> Result<()> {
+        let bad = |f: &str, m: &str| Err(Error::config(f, m));
+        if let Some(g) = &self.train {
+            if g.profiles.is_empty() || g.reprs.is_empty() || g.seeds == 0 || g.episodes == 0 {
+                return bad(
+                    "transfer.train",
+                    "expected training profiles, representations, seeds and episodes",
+                );
+            }
+            for p in &g.profiles {
+                let base = DynamicsProfile::resolve(p)?;
+                for r in &g.randomize {
+                    r.validate(&base)?;
+                }
+            }
+        }
+        if self.policies.is_empty() && self.train.is_none() {
+            return bad("transfer.policies", "no policy given");
+        }
+        if self.profiles.is_empty() || self.backends.is_empty() {
+            return bad("transfer.profiles", "no test profile or backend");
+        }
+        if self.noise_seeds == 0 || self.noise_seeds > 1000 {
+            return bad("transfer.noise_seeds", "expected 1 to 1000 noise seeds");
+        }
+        for p in &self.profiles {
+            DynamicsProfile::resolve(p)?;
+        }
+        let cells = self.cells().len();
+        if cells > 1_000_000 {
+            return Err(Error::config(
+                "transfer.sweep",
+                format!("{cells} cells; at most 1,000,000"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Every cell, in canonical order: policy, world, backend, robot, profile, grid point, noise.
+    pub fn cells(&self) -> Vec<Cell> {
+        let worlds: Vec<Option<String>> = if self.worlds.is_empty() {
+            vec![None]
+        } else {
+            self.worlds.iter().cloned().map(Some).collect()
+        };
+        let robots: Vec<Option<String>> = if self.robots.is_empty() {
+            vec![None]
+        } else {
+            self.robots.iter().cloned().map(Some).collect()
+        };
+        let grid = grid(&self.sweeps);
+        let mut out = Vec::new();
+        for policy in 0..self.policies.len() {
+            for world in &worlds {
+                for &backend in &self.backends {
+                    for robot in &robots {
+                        for profile in &self.profiles {
+                            for values in &grid {
+                                for noise_seed in 0..self.noise_seeds {
+                                    out.push(Cell {
+                                        policy,
+                                        world: world.clone(),
+                                        backend,
+                                        robot: robot.clone(),
+                                        profile: profile.clone(),
+                                        values: values.clone(),
+                                        noise_seed,
+                                    });
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// The test dynamics of `cell`: its profile with the swept values set.
+    pub fn dynamics(&self, cell: &Cell) -> Result<DynamicsProfile> {
+        let mut p = DynamicsProfile::resolve(&cell.profile)?;
+        for (s, v) in self.sweeps.iter().zip(&cell.values) {
+            p.set(&format!("{}={v}", s.field))?;
+        }
+        Ok(p)
+    }
+
+    /// The evaluation of `cell` with `policy`.
+    pub fn eval_config(&self, cell: &Cell, policy: &PolicyFile) -> Result<EvalConfig> {
+        let world_name = cell.world.clone().unwrap_or_else(|| policy.world.clone());
+        Ok(EvalConfig {
+            world: crate::bundled::world(&world_name)?,
+            robot: cell.robot.clone().unwrap_or_else(|| policy.robot.clone()),
+            xacro_args: if cell.robot.is_none() {
+                policy.xacro_args.clone()
+            } else {
+                crate::robot::urdf::XacroArgs::new()
+            },
+            backend: cell.backend,
+            dynamics: self.dynamics(cell)?,
+            landmarks: self.landmarks,
+            goal: true,
+            max_basic_actions: self.max_basic_actions,
+            seed: cell.noise_seed,
+        })
+    }
+}
+
+/// The training dynamics of the run a policy file belongs to (its directory's `config.json`), or
+/// `unknown` without one.
+pub fn training_dynamics(policy: &Path) -> String {
+    policy
+        .parent()
+        .map(|d| d.join("config.json"))
+        .and_then(|p| std::fs::read_to_string(p).ok())
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|v| {
+            let name = v["dynamics"]["name"].as_str()?.to_owned();
+            let randomized = v["randomize"].as_array().is_some_and(|r| !r.is_empty());
+            Some(if randomized {
+                name + "~randomized"
+            } else {
+                name
+            })
+        })
+        .unwrap_or_else(|| "unknown".into())
+}
+
+pub(crate) fn record_path(out: &Path, key: &str) -> PathBuf {
+    out.join("cells").join(format!("{key}.json"))
+}
+
+/// The record of the cell `key` if it was finished before.
+pub fn load_record(out: &Path, key: &str) -> Result<Option<EvalRecord>> {
+    let path = record_path(out, key);
+    if !path.exists() {
+        return Ok(None);
+    }
+    let text = crate::error::read_to_string(&path)?;
+    serde_json::from_str(&text)
+        .map(Some)
+        .map_err(|e| Error::invalid(&path, "-", e.to_string()))
+}
+
+pub(crate) const DIR_SETTINGS: &str = "transfer.json";
+
+/// Refuses a directory that holds a study with other settings; records them otherwise.
+pub(crate) fn claim_dir(out: &Path, config: &TransferConfig) -> Result<()> {
+    let path = out.join(DIR_SETTINGS);
+    if path.exists() {
+        let have: TransferConfig = serde_json::from_str(&crate::error::read_to_string(&path)?)
+            .map_err(|e| Error::invalid(&path, "-", e.to_string()))?;
+        if &have != config {
+            return Err(Error::config(
+                "out",
+                format!(
+                    "{} holds a transfer study with other settings; use another --out",
+                    out.display()
+                ),
+            ));
+        }
+        return Ok(());
+    }
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let json = serde_json::to_string_pretty(config)
+        .map_err(|e| Error::invalid(&path, "-", e.to_string()))?;
+    write_atomic(&path, json.as_bytes())
+}
