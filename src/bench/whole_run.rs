@@ -8,7 +8,8 @@
 use super::BenchSettings;
 use crate::error::{Error, Result};
 use crate::repr::ReprKind;
-use crate::run::train::{TrainConfig, train};
+use crate::run::config::TrainConfig;
+use crate::run::train::train;
 use crate::sim::BackendKind;
 use serde::Serialize;
 use std::path::PathBuf;

@@ -2,7 +2,7 @@
 
 use crate::error::Result;
 use crate::studies::reproduce::{Outcome, merge};
-use crate::sweep::record::{Sweep, recorded};
+use crate::studies::{StudyConfig, recorded};
 use clap::Args;
 use std::path::PathBuf;
 
@@ -23,12 +23,12 @@ pub struct MergeArgs {
 pub fn run(a: MergeArgs) -> Result<()> {
     let record = recorded(&a.dir)?;
     let shards = a.shards.unwrap_or(record.shards);
-    match record.sweep {
-        Sweep::Reproduce(config) => {
+    match record.study {
+        StudyConfig::Reproduce(config) => {
             let results = merge(&config, &a.dir, shards)?;
             super::reproduce::report_outcome(&Outcome::Complete(Box::new(results)), &a.dir)
         }
-        Sweep::Transfer(config) => {
+        StudyConfig::Transfer(config) => {
             let summary = crate::studies::transfer::merge(&config, &a.dir, shards)?;
             super::transfer::report_outcome(
                 &crate::studies::transfer::Outcome::Complete(Box::new(summary)),
@@ -36,7 +36,7 @@ pub fn run(a: MergeArgs) -> Result<()> {
                 &a.dir,
             )
         }
-        Sweep::Train(seeds) => {
+        StudyConfig::Train(seeds) => {
             let path = crate::studies::seeds::merge(&seeds, &a.dir, shards)?;
             outln!("all seeds: {}", path.display())
         }

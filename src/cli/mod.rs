@@ -189,7 +189,7 @@ pub(crate) fn stop_on_signal() {
 
 /// The shard count a `--merge` names shards of: `--shards`, else the sweep's recorded one.
 pub(crate) fn merge_shards(shards: Option<usize>, out: &std::path::Path) -> usize {
-    let recorded = crate::sweep::record::recorded(out).ok();
+    let recorded = crate::studies::recorded(out).ok();
     shards.or(recorded.map(|r| r.shards)).unwrap_or(1)
 }
 

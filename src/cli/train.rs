@@ -6,13 +6,16 @@ use crate::error::{Error, Result};
 use crate::learn::QLambdaParams;
 use crate::learn::policy::TieBreak;
 use crate::repr::{CoordinateTiling, DistanceTiling, ReprConfig, ReprKind, SegmentSource};
+use crate::run::config::{TestNoise, TrainConfig, run_name};
 use crate::run::figures::draw_run;
 use crate::run::policy_file::PolicyFile;
 use crate::run::record_every::RecordEvery;
-use crate::run::train::{EpisodeRecorder, Progress, TestNoise, TrainConfig, run_name};
+use crate::run::train::{EpisodeRecorder, Progress};
 use crate::sensors::SensorConfig;
-use crate::studies::seeds::{self, SeedRun, SeedsOptions, guard_fresh, seed_runs, train_seeds};
-use crate::sweep::record::{self, Sweep, TrainSeeds};
+use crate::studies::StudyConfig;
+use crate::studies::seeds::{
+    self, SeedRun, SeedsOptions, TrainSeeds, guard_fresh, seed_runs, train_seeds,
+};
 use crate::sweep::shard::Shard;
 use crate::tiles::Displacement;
 use clap::Args;
@@ -342,7 +345,7 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
     })?;
     if resume {
         for r in &runs {
-            let policy = r.dir.join("policy.qnav");
+            let policy = r.dir.join(crate::run::config::POLICY_FILE);
             if policy.exists() {
                 let done = PolicyFile::load(&policy)?.counters.episodes;
                 if done >= r.config.episodes {
@@ -365,7 +368,11 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
         recorder: recording.as_ref().map(|r| r as &dyn EpisodeRecorder),
     };
     if let Some(s) = &sweep {
-        record::record(&a.out, &Sweep::Train(Box::new(s.clone())), shard.count)?;
+        crate::studies::record(
+            &a.out,
+            &StudyConfig::Train(Box::new(s.clone())),
+            shard.count,
+        )?;
     }
     super::stop_on_signal();
     let summaries = train_seeds(&runs, &options, &|i, p| on_progress(&bars[i], p));

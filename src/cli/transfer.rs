@@ -30,7 +30,7 @@ pub struct TransferArgs {
     #[arg(long, default_value_t = 3)]
     pub train_seeds: u64,
     /// Episodes per training run.
-    #[arg(long, default_value_t = crate::run::train::TrainConfig::EPISODES)]
+    #[arg(long, default_value_t = crate::run::config::TrainConfig::EPISODES)]
     pub train_episodes: u64,
     /// World the matrix's policies are trained in.
     #[arg(long, default_value = "office")]

@@ -2,7 +2,9 @@
 //! in DejaVu Sans, bundled (`assets/fonts`, its licence beside it), so a figure looks the same on
 //! a machine without fonts.
 
+use crate::error::{Error, Result, write_atomic};
 use resvg::{tiny_skia, usvg};
+use std::path::Path;
 use std::sync::{Arc, OnceLock};
 
 /// The fonts: DejaVu Sans, also standing in for the figures' other families.
@@ -19,7 +21,7 @@ fn fonts() -> Arc<usvg::fontdb::Database> {
 }
 
 /// Renders an SVG document to PNG bytes at its own size, on white.
-pub fn render(svg: &str) -> Result<Vec<u8>, String> {
+pub fn render(svg: &str) -> std::result::Result<Vec<u8>, String> {
     let options = usvg::Options {
         fontdb: fonts(),
         ..Default::default()
@@ -33,4 +35,14 @@ pub fn render(svg: &str) -> Result<Vec<u8>, String> {
     pixmap
         .encode_png()
         .map_err(|e| format!("PNG not written: {e}"))
+}
+
+/// Writes `svg` to `path` and its rendering to the same path with `.png`, creating the directory.
+pub fn save_svg_png(path: &Path, svg: &str) -> Result<()> {
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    }
+    write_atomic(path, svg.as_bytes())?;
+    let png = render(svg).map_err(|m| Error::invalid(path, "-", m))?;
+    write_atomic(&path.with_extension("png"), &png)
 }

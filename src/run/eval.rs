@@ -37,7 +37,7 @@ pub struct EvalConfig {
 impl EvalConfig {
     /// A greedy test as the training run of `config` tested: its world, robot, backend and
     /// dynamics, landmarks on, the goal ending a run, the run's seed.
-    pub fn for_run(config: &super::train::TrainConfig) -> Result<Self> {
+    pub fn for_run(config: &super::config::TrainConfig) -> Result<Self> {
         Ok(Self {
             world: crate::bundled::world(&config.world)?,
             robot: config.robot.clone(),

@@ -4,7 +4,7 @@
 use super::curve::read_curve;
 use super::eval::{EvalConfig, evaluate};
 use super::policy_file::PolicyFile;
-use super::train::Summary;
+use super::summary::Summary;
 use crate::error::{Result, write_atomic};
 use crate::plot::curves::{Metric, render_curves};
 use crate::plot::trajectories::render_trajectories;
@@ -20,7 +20,7 @@ pub fn draw_run(s: &Summary, dir: &Path) -> Result<Vec<PathBuf>> {
         &curve_path,
         render_curves(&[curve], Metric::Successes, &title).as_bytes(),
     )?;
-    let policy = PolicyFile::load(&dir.join("policy.qnav"))?;
+    let policy = PolicyFile::load(&dir.join(super::config::POLICY_FILE))?;
     let eval = EvalConfig::for_run(&s.config)?;
     let r = evaluate(&policy, &eval)?;
     let world = eval.world;

@@ -129,7 +129,7 @@ fn written_body(text: &str) -> Option<String> {
 impl PolicyFile {
     /// The file of a training run with `config` at `counters`.
     pub fn of_run(
-        config: &super::train::TrainConfig,
+        config: &super::config::TrainConfig,
         counters: &TrainCounters,
         value: &ValueFunction,
     ) -> Self {

@@ -1,8 +1,8 @@
 //! A run's figures, `summary.json`: what a reader of the run directory or a caller of
 //! [`super::train::train`] gets back.
 
+use super::config::{TrainConfig, run_name};
 use super::policy_file::{BestTest, TrainCounters};
-use super::train::{TrainConfig, run_name};
 use crate::agent::episode::Agent;
 use serde::{Deserialize, Serialize};
 

@@ -15,129 +15,22 @@
 //! - `checkpoints/policy-EEEEEEE.qnav` with `checkpoint_every`: the policy after every K-th
 //!   episode, to study how what is learnt changes with training time.
 
+use super::config::{
+    BEST_POLICY, CONFIG_FILE, POLICY_FILE, SUMMARY_FILE, TrainConfig, checkpoint_path, run_name,
+};
 use super::curve::{self, CurveRow};
 use super::policy_file::{BestTest, PolicyFile, TrainCounters};
-pub use super::summary::Summary;
-use super::summary::make_summary;
+use super::summary::{Summary, make_summary};
 use crate::agent::episode::{Agent, test_all, train_episode};
-use crate::agent::setup::{AgentSpec, build_env};
+use crate::agent::setup::build_env;
 use crate::env::{ClosingObserver, EpisodeObserver, NavEnv, NullObserver, Outcome};
 use crate::error::{Error, Result, write_json};
-use crate::learn::QLambdaParams;
 use crate::rng::{Stream, stream};
-use crate::robot::urdf::XacroArgs;
-use crate::sim::{BackendKind, DynamicsProfile};
 use crate::world::free_space::FreeSpace;
 use rand::Rng;
-use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
 use std::path::Path;
 use std::time::Instant;
-
-/// A training run's configuration.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TrainConfig {
-    /// World (name or path).
-    pub world: String,
-    /// Robot (name or path).
-    pub robot: String,
-    /// Values for the robot description's `<xacro:arg>`s.
-    #[serde(default, skip_serializing_if = "XacroArgs::is_empty")]
-    pub xacro_args: XacroArgs,
-    /// Backend.
-    pub backend: BackendKind,
-    /// Dynamics profile.
-    pub dynamics: DynamicsProfile,
-    /// Representation, sensors, actions, episode rules.
-    pub spec: AgentSpec,
-    /// Learning parameters.
-    pub params: QLambdaParams,
-    /// Training episodes.
-    pub episodes: u64,
-    /// Test every this many episodes.
-    pub test_every: u64,
-    /// Seed.
-    pub seed: u64,
-    /// Start training episodes from random free poses instead of the world's starts.
-    pub random_starts: bool,
-    /// Keep the policy after every this many episodes in `checkpoints/` (a multiple of
-    /// `test_every`).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub checkpoint_every: Option<u64>,
-    /// Whether each test draws new noise or every test repeats the first one's. Runs written
-    /// before it was a setting repeated it.
-    #[serde(default = "TestNoise::legacy")]
-    pub test_noise: TestNoise,
-    /// Dynamics fields drawn per training episode (domain randomisation); tests run under
-    /// `dynamics` itself.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub randomize: Vec<crate::sim::randomize::Randomize>,
-}
-
-/// The noise of the periodic greedy tests.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
-#[serde(rename_all = "kebab-case")]
-pub enum TestNoise {
-    /// Every test draws noise of its own: a curve shows the policy, not one lucky or unlucky draw
-    /// repeated at every point.
-    #[default]
-    Fresh,
-    /// Every test repeats the noise of the first (qnav before this setting).
-    Repeated,
-}
-
-impl TestNoise {
-    fn legacy() -> Self {
-        TestNoise::Repeated
-    }
-
-    /// The episode number of the first run of the test after `episodes` training episodes, for
-    /// `starts` starts: tests never share a noise draw with each other unless repeated.
-    pub fn first_run(self, episodes: u64, starts: usize) -> u64 {
-        match self {
-            TestNoise::Fresh => episodes.saturating_mul(starts as u64),
-            TestNoise::Repeated => 0,
-        }
-    }
-}
-
-impl TrainConfig {
-    /// Training episodes of a run unless told otherwise.
-    pub const EPISODES: u64 = 3000;
-    /// Episodes between greedy tests unless told otherwise.
-    pub const TEST_EVERY: u64 = 100;
-
-    /// The paper's set-up for `kind` in `world` (a bundled name or a path): the bundled
-    /// `diffbot`, the planar backend under the `paper` dynamics, the paper's learning parameters,
-    /// GRLPR's N from the world, [`Self::EPISODES`] episodes tested every [`Self::TEST_EVERY`],
-    /// seed 0.
-    pub fn paper(world: &str, kind: crate::repr::ReprKind) -> Result<Self> {
-        let mut repr = crate::repr::ReprConfig::new(kind);
-        repr.grlpr_colors = crate::repr::colors_expected(&crate::bundled::world(world)?);
-        Ok(Self {
-            world: world.to_owned(),
-            robot: "diffbot".to_owned(),
-            xacro_args: XacroArgs::new(),
-            backend: BackendKind::Planar,
-            dynamics: DynamicsProfile::resolve("paper")?,
-            spec: AgentSpec {
-                repr,
-                sensors: crate::sensors::SensorConfig::default(),
-                actions: crate::sim::ActionSpec::default(),
-                env: crate::env::EnvConfig::default(),
-            },
-            params: QLambdaParams::default(),
-            episodes: Self::EPISODES,
-            test_every: Self::TEST_EVERY,
-            seed: 0,
-            random_starts: false,
-            checkpoint_every: None,
-            test_noise: TestNoise::Fresh,
-            randomize: Vec::new(),
-        })
-    }
-}
 
 /// Progress reported after each episode.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -148,33 +41,6 @@ pub struct Progress {
     pub episodes: u64,
     /// Successes in the latest test (and its number of starts), once there was one.
     pub last_test: Option<(usize, usize)>,
-}
-
-/// The run's name: world, representation, seed.
-pub fn run_name(config: &TrainConfig) -> String {
-    let world = Path::new(&config.world).file_stem().map_or_else(
-        || config.world.clone(),
-        |s| s.to_string_lossy().into_owned(),
-    );
-    let off = if config.spec.repr.landmarks {
-        ""
-    } else {
-        "-nolandmarks"
-    };
-    format!(
-        "{world}_{}{off}_seed{}",
-        config.spec.repr.kind.name(),
-        config.seed
-    )
-}
-
-/// The file name of a run's best policy.
-pub const BEST_POLICY: &str = "best-policy.qnav";
-
-/// Where the checkpoint after `episodes` episodes of the run in `dir` is kept.
-pub fn checkpoint_path(dir: &Path, episodes: u64) -> std::path::PathBuf {
-    dir.join("checkpoints")
-        .join(format!("policy-{episodes:07}.qnav"))
 }
 
 /// Chooses training episodes to observe (`qnav train --record-every`); shared by the seeds
@@ -253,10 +119,10 @@ pub fn train_recorded(
     let _lock = super::lock::RunLock::acquire(dir)?;
     super::lock::remove_stale_temporaries(dir)?;
     let (config_path, curve_path, policy_path, summary_path) = (
-        dir.join("config.json"),
+        dir.join(CONFIG_FILE),
         dir.join(curve::CURVE_FILE),
-        dir.join("policy.qnav"),
-        dir.join("summary.json"),
+        dir.join(POLICY_FILE),
+        dir.join(SUMMARY_FILE),
     );
 
     if !resume && policy_path.exists() {

@@ -2,11 +2,22 @@
 //! own run directory, with the guard against overwriting a finished run and the cross-seed figure.
 
 use crate::error::{Error, Result};
-use crate::run::train::{EpisodeRecorder, Progress, Summary, TrainConfig, train_recorded};
-use crate::sweep::record::TrainSeeds;
+use crate::run::config::{POLICY_FILE, TrainConfig};
+use crate::run::summary::Summary;
+use crate::run::train::{EpisodeRecorder, Progress, train_recorded};
 use crate::sweep::shard::Missing;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
+
+/// The runs of `qnav train --seeds`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrainSeeds {
+    /// Every run's configuration but its seed.
+    pub base: TrainConfig,
+    /// The seeds, in the order given.
+    pub seeds: Vec<u64>,
+}
 
 /// One run of a set: its configuration and its directory.
 #[derive(Debug, Clone, PartialEq)]
@@ -48,7 +59,7 @@ pub fn guard_fresh(runs: &[SeedRun], resume: bool) -> Result<()> {
     if resume {
         return Ok(());
     }
-    match runs.iter().find(|r| r.dir.join("policy.qnav").exists()) {
+    match runs.iter().find(|r| r.dir.join(POLICY_FILE).exists()) {
         Some(r) => Err(Error::config(
             "out",
             format!("{} already holds a run", r.dir.display()),
@@ -107,7 +118,7 @@ pub fn draw_all_seeds(base: &TrainConfig, dirs: &[PathBuf], out: &Path) -> Resul
 pub fn missing(seeds: &TrainSeeds, out: &Path) -> Result<Vec<Missing>> {
     let mut missing = Vec::new();
     for (i, run) in seed_runs(&seeds.base, &seeds.seeds, out).iter().enumerate() {
-        if super::reproduce::cells::finished(&run.dir, &run.config)?.is_none() {
+        if crate::sweep::cells::finished(&run.dir, &run.config)?.is_none() {
             missing.push(Missing {
                 key: format!("seed-{}", run.config.seed),
                 index: i,

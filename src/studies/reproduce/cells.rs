@@ -12,29 +12,13 @@ use super::evals;
 use super::plan::{Plan, Training};
 use crate::error::{Error, Result};
 use crate::run::stop;
-use crate::run::train::{Summary, TrainConfig, train};
+use crate::sweep::Work;
+use crate::sweep::cells::{episodes_committed, finished, train_shared};
+use crate::sweep::pool::pool;
 use crate::sweep::shard::{Missing, Shard};
 use std::path::Path;
 use std::sync::Mutex;
-use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
-
-/// Progress of a whole reproduction, in work units: a training episode is one, an evaluation
-/// [`EVAL_UNITS`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Work {
-    /// Units done (finished cells count from the start).
-    pub done: u64,
-    /// Units in all.
-    pub total: u64,
-    /// Training runs finished, of `trainings`.
-    pub trained: usize,
-    /// Training runs.
-    pub trainings: usize,
-    /// Evaluations finished, of `evals`.
-    pub evaluated: usize,
-    /// Evaluations.
-    pub evals: usize,
-}
+use std::sync::atomic::{AtomicU64, Ordering};
 
 /// An evaluation's weight against a training episode (20 greedy runs of up to 1,500 basic
 /// actions cost about as much as 50 training episodes).
@@ -48,92 +32,6 @@ fn cost(t: &Training) -> u64 {
         1
     };
     t.config.episodes * factor
-}
-
-/// The run directory of `t`.
-pub fn run_dir(out: &Path, t: &Training) -> std::path::PathBuf {
-    out.join("runs").join(&t.key)
-}
-
-/// The summary of a finished run in `dir` with configuration `config`, if it is finished.
-pub fn finished(dir: &Path, config: &TrainConfig) -> Result<Option<Summary>> {
-    let (summary_path, config_path) = (dir.join("summary.json"), dir.join("config.json"));
-    if !dir.join("policy.qnav").exists() || !summary_path.exists() {
-        return Ok(None);
-    }
-    let have: TrainConfig = serde_json::from_str(&crate::error::read_to_string(&config_path)?)
-        .map_err(|e| Error::invalid(&config_path, "-", e.to_string()))?;
-    if &have != config {
-        return Err(Error::invalid(
-            &config_path,
-            "-",
-            "this run was trained with another configuration than the reproduction's; move it away",
-        ));
-    }
-    let s: Summary = serde_json::from_str(&crate::error::read_to_string(&summary_path)?)
-        .map_err(|e| Error::invalid(&summary_path, "-", e.to_string()))?;
-    Ok((s.episodes >= config.episodes && !s.interrupted).then_some(s))
-}
-
-/// Episodes the run in `dir` has committed (its summary's), 0 if none.
-fn episodes_committed(dir: &Path) -> u64 {
-    std::fs::read_to_string(dir.join("summary.json"))
-        .ok()
-        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-        .and_then(|v| v["episodes"].as_u64())
-        .filter(|_| dir.join("policy.qnav").exists())
-        .unwrap_or(0)
-}
-
-/// Trains the run in `dir` where other processes may train it too (the shards of a sweep): a
-/// finished run is left as it is, an interrupted one resumed, and one that another process holds
-/// is left to it (`None`).
-pub fn train_shared(
-    config: &TrainConfig,
-    dir: &Path,
-    progress: &(dyn Fn(crate::run::train::Progress) + Sync),
-) -> Result<Option<Summary>> {
-    if let Some(s) = finished(dir, config)? {
-        return Ok(Some(s));
-    }
-    match train(config, dir, dir.join("policy.qnav").exists(), progress) {
-        Ok(s) => Ok(Some(s)),
-        Err(Error::Busy { .. }) => Ok(None),
-        // Finished by another process between the look and the lock.
-        Err(e) => finished(dir, config)?.map_or(Err(e), |s| Ok(Some(s))),
-    }
-}
-
-/// Runs `work(i)` for every index in `order` on `threads` threads; returns the failures by index.
-pub(crate) fn pool(
-    order: &[usize],
-    threads: usize,
-    work: &(dyn Fn(usize) -> Result<()> + Sync),
-) -> Vec<(usize, Error)> {
-    let next = AtomicUsize::new(0);
-    let failures = Mutex::new(Vec::new());
-    std::thread::scope(|scope| {
-        for _ in 0..threads.min(order.len()).max(1) {
-            scope.spawn(|| {
-                while !stop::requested() {
-                    let Some(&i) = order.get(next.fetch_add(1, Ordering::Relaxed)) else {
-                        break;
-                    };
-                    if let Err(e) = work(i) {
-                        failures
-                            .lock()
-                            .unwrap_or_else(std::sync::PoisonError::into_inner)
-                            .push((i, e));
-                    }
-                }
-            });
-        }
-    });
-    let mut failures = failures
-        .into_inner()
-        .unwrap_or_else(std::sync::PoisonError::into_inner);
-    failures.sort_by_key(|(i, _)| *i);
-    failures
 }
 
 /// For each evaluation of `plan`, the index in the plan's order of its training run, whose shard
@@ -156,7 +54,7 @@ fn owners(plan: &Plan) -> Result<Vec<usize>> {
 pub fn missing(plan: &Plan, out: &Path) -> Result<Vec<Missing>> {
     let mut missing = Vec::new();
     for (i, t) in plan.trainings.iter().enumerate() {
-        if finished(&run_dir(out, t), &t.config)?.is_none() {
+        if finished(&t.dir(out), &t.config)?.is_none() {
             missing.push(Missing {
                 key: format!("runs/{}", t.key),
                 index: i,
@@ -190,7 +88,7 @@ pub fn run_all(
     let mut committed = vec![0; plan.trainings.len()];
     let owned = |i: usize| shard.owns(i);
     for (i, t) in plan.trainings.iter().enumerate().filter(|(i, _)| owned(*i)) {
-        let dir = run_dir(out, t);
+        let dir = t.dir(out);
         match finished(&dir, &t.config)? {
             Some(_) => {
                 done += t.config.episodes;
@@ -249,7 +147,7 @@ pub fn run_all(
     let busy = Mutex::new(Vec::new());
     let train_one = |i: usize| -> Result<()> {
         let t = &plan.trainings[i];
-        let dir = run_dir(out, t);
+        let dir = t.dir(out);
         // Episodes counted as done: those committed when the plan was read, then each reported.
         let seen = AtomicU64::new(committed[i]);
         let Some(s) = train_shared(&t.config, &dir, &|p| {

@@ -1,23 +1,12 @@
-//! The reproduction's figures: mean learning curves with 95 % bands over seeds (Fig. 5/6), and
-//! the saving of every figure as SVG with a PNG beside it.
+//! The reproduction's figures: mean learning curves with 95 % bands over seeds (Fig. 5/6).
 
-use super::cells::run_dir;
 use super::plan::{Plan, TABLE1};
-use crate::error::{Error, Result, write_atomic};
+use crate::error::Result;
 use crate::plot::curves::{Metric, mean_band, render_banded};
+use crate::plot::png::save_svg_png;
 use crate::repr::ReprKind;
 use crate::run::curve::read_curve;
 use std::path::{Path, PathBuf};
-
-/// Writes `svg` to `path` and its rendering to the same path with `.png`.
-pub fn save(path: &Path, svg: &str) -> Result<()> {
-    if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-    }
-    write_atomic(path, svg.as_bytes())?;
-    let png = crate::plot::png::render(svg).map_err(|m| Error::invalid(path, "-", m))?;
-    write_atomic(&path.with_extension("png"), &png)
-}
 
 /// A mean curve and its band.
 type Banded = (crate::plot::curves::Curve, Vec<(f64, f64)>);
@@ -34,7 +23,7 @@ fn band(
         .trainings
         .iter()
         .filter(|t| t.key.starts_with(prefix))
-        .map(|t| read_curve(&run_dir(out, t), metric))
+        .map(|t| read_curve(&t.dir(out), metric))
         .collect::<Result<_>>()?;
     Ok((!curves.is_empty()).then(|| mean_band(&curves, label)))
 }
@@ -67,7 +56,7 @@ fn draw(
         }
     }
     let path = out.join("figures").join(name);
-    save(&path, &render_banded(&curves, &bands, metric, title))?;
+    save_svg_png(&path, &render_banded(&curves, &bands, metric, title))?;
     Ok(path)
 }
 

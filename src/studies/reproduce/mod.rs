@@ -4,7 +4,7 @@
 //!
 //! Layout of the output directory:
 //! - `reproduce.json`: the settings (a later run on the directory must use the same);
-//! - `sweep.json`: the last invocation's whole configuration, for `qnav merge DIR` ([`crate::sweep::record`]);
+//! - `sweep.json`: the last invocation's whole configuration, for `qnav merge DIR` ([`crate::studies::SweepRecord`]);
 //! - `runs/KEY/`: one training run directory per cell (`table1/color-rlpr/seed-3`, ...);
 //! - `evals/KEY.json`: one record per evaluation cell;
 //! - `figures/`: learning curves and trajectory figures (SVG, with PNG beside them);
@@ -17,14 +17,13 @@ pub mod plan;
 pub mod report;
 pub mod results;
 
-use crate::error::{Error, Result, write_atomic};
+use crate::error::{Error, Result};
 use crate::sim::BackendKind;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-use crate::sweep::record::Sweep;
+pub use crate::sweep::Work;
 use crate::sweep::shard::{Missing, Shard};
-pub use cells::Work;
 pub use results::Results;
 
 /// The experiments of the paper's Section 5 that a reproduction can run.
@@ -178,34 +177,20 @@ struct DirSettings {
 
 /// Refuses a directory that holds a reproduction with other settings; records them otherwise.
 fn claim_dir(out: &Path, config: &ReproduceConfig) -> Result<()> {
-    let path = out.join(DIR_SETTINGS);
     let want = DirSettings {
         quick: config.quick,
         backend: config.backend,
         segments: config.segments,
         scale: config.scale(),
     };
-    if path.exists() {
-        let text = crate::error::read_to_string(&path)?;
-        let have: DirSettings =
-            serde_json::from_str(&text).map_err(|e| Error::invalid(&path, "-", e.to_string()))?;
-        if have != want {
-            return Err(Error::config(
-                "out",
-                format!(
-                    "{} holds a reproduction with other settings (quick {}, backend {}); use another --out",
-                    out.display(),
-                    have.quick,
-                    have.backend.name()
-                ),
-            ));
-        }
-        return Ok(());
-    }
-    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-    let json = serde_json::to_string_pretty(&want)
-        .map_err(|e| Error::invalid(&path, "-", e.to_string()))?;
-    write_atomic(&path, json.as_bytes())
+    crate::sweep::record::claim(out, DIR_SETTINGS, &want, |have| {
+        format!(
+            "{} holds a reproduction with other settings (quick {}, backend {}); use another --out",
+            out.display(),
+            have.quick,
+            have.backend.name()
+        )
+    })
 }
 
 /// What a (possibly sharded) reproduction left in its directory.
@@ -243,7 +228,11 @@ pub fn reproduce(
     };
     let plan = config.plan()?;
     claim_dir(out, config)?;
-    crate::sweep::record::record(out, &Sweep::Reproduce(config.clone()), shard.count)?;
+    super::record(
+        out,
+        &super::StudyConfig::Reproduce(config.clone()),
+        shard.count,
+    )?;
     let started = std::time::Instant::now();
     cells::run_all(&plan, out, threads, shard, progress)?;
     let missing = cells::missing(&plan, out)?;

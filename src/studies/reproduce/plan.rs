@@ -5,7 +5,7 @@
 use super::{Part, Scale};
 use crate::error::Result;
 use crate::repr::ReprKind;
-use crate::run::train::TrainConfig;
+use crate::run::config::TrainConfig;
 use crate::sim::BackendKind;
 
 /// One training run.
@@ -15,6 +15,13 @@ pub struct Training {
     pub key: String,
     /// Its configuration.
     pub config: TrainConfig,
+}
+
+impl Training {
+    /// Its run directory in the reproduction's directory `out`.
+    pub fn dir(&self, out: &std::path::Path) -> std::path::PathBuf {
+        out.join("runs").join(&self.key)
+    }
 }
 
 /// Which of a run's policies an evaluation uses.
@@ -31,8 +38,8 @@ impl Which {
     /// The policy file's name in a run directory.
     pub fn file(self) -> &'static str {
         match self {
-            Which::Best => crate::run::train::BEST_POLICY,
-            Which::Last => "policy.qnav",
+            Which::Best => crate::run::config::BEST_POLICY,
+            Which::Last => crate::run::config::POLICY_FILE,
         }
     }
 }

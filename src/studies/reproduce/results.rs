@@ -2,8 +2,7 @@
 //! directories and evaluation records), in the plan's canonical order, without wall-clock times,
 //! so that the same cells always give the same file.
 
-use super::cells::{finished, run_dir};
-use super::evals::{self, EvalRecord};
+use super::evals;
 use super::plan::{
     ABLATION, EvalCell, Plan, TABLE1, TABLE2, TABLE2_WORLDS, Training, VARIANTS, Which,
 };
@@ -13,6 +12,7 @@ use crate::error::{Error, Result};
 use crate::repr::ReprKind;
 use crate::run::curve::read_rows;
 use crate::stats::{MeanCi, Rate, mean_ci, wilson};
+use crate::sweep::cells::{EvalRecord, finished};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -61,7 +61,7 @@ pub struct RunFigures {
 }
 
 fn run_figures(out: &Path, t: &Training) -> Result<RunFigures> {
-    let dir = run_dir(out, t);
+    let dir = t.dir(out);
     let s = finished(&dir, &t.config)?.ok_or_else(|| {
         Error::config(
             "reproduce.runs",

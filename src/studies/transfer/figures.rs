@@ -7,7 +7,7 @@ use super::table::{Group, Summary};
 use crate::error::Result;
 use crate::plot::curves::{Axes, Curve, render_xy};
 use crate::plot::heatmap::render_heatmap;
-use crate::studies::reproduce::figures::save;
+use crate::plot::png::save_svg_png;
 use std::path::Path;
 
 /// Mean success (%) over `groups` and the mean of their 95 % intervals over policies.
@@ -98,7 +98,7 @@ pub fn draw(out: &Path, c: &TransferConfig, summary: &Summary) -> Result<()> {
             whole_numbers: false,
         };
         let name = format!("success-vs-{}.svg", sweep.field.replace('.', "-"));
-        save(
+        save_svg_png(
             &out.join("figures").join(name),
             &render_xy(&curves, &bands, &axes, &title),
         )?;
@@ -136,7 +136,7 @@ pub fn draw(out: &Path, c: &TransferConfig, summary: &Summary) -> Result<()> {
                 .collect();
             let title = format!("{}: runs reaching the goal", repr.name());
             let svg = render_heatmap(&rows, &cols, &values, (&b.field, &a.field), &title);
-            save(
+            save_svg_png(
                 &out.join("figures")
                     .join(format!("heatmap-{}.svg", repr.name())),
                 &svg,
@@ -182,7 +182,7 @@ pub fn draw(out: &Path, c: &TransferConfig, summary: &Summary) -> Result<()> {
                 ("tested under", "trained under, on"),
                 &title,
             );
-            save(
+            save_svg_png(
                 &out.join("figures")
                     .join(format!("matrix-{}.svg", repr.name())),
                 &svg,

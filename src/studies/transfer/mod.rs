@@ -11,11 +11,11 @@ pub mod train_grid;
 
 pub use run::{Outcome, Progress, merge, transfer};
 
-use super::reproduce::evals::EvalRecord;
-use crate::error::{Error, Result, write_atomic};
+use crate::error::{Error, Result};
 use crate::run::eval::EvalConfig;
 use crate::run::policy_file::PolicyFile;
 use crate::sim::{BackendKind, DynamicsProfile};
+use crate::sweep::cells::EvalRecord;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -265,7 +265,7 @@ impl TransferConfig {
 pub fn training_dynamics(policy: &Path) -> String {
     policy
         .parent()
-        .map(|d| d.join("config.json"))
+        .map(|d| d.join(crate::run::config::CONFIG_FILE))
         .and_then(|p| std::fs::read_to_string(p).ok())
         .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
         .and_then(|v| {
@@ -286,37 +286,17 @@ pub(crate) fn record_path(out: &Path, key: &str) -> PathBuf {
 
 /// The record of the cell `key` if it was finished before.
 pub fn load_record(out: &Path, key: &str) -> Result<Option<EvalRecord>> {
-    let path = record_path(out, key);
-    if !path.exists() {
-        return Ok(None);
-    }
-    let text = crate::error::read_to_string(&path)?;
-    serde_json::from_str(&text)
-        .map(Some)
-        .map_err(|e| Error::invalid(&path, "-", e.to_string()))
+    crate::sweep::cells::load_record(&record_path(out, key))
 }
 
 pub(crate) const DIR_SETTINGS: &str = "transfer.json";
 
 /// Refuses a directory that holds a study with other settings; records them otherwise.
 pub(crate) fn claim_dir(out: &Path, config: &TransferConfig) -> Result<()> {
-    let path = out.join(DIR_SETTINGS);
-    if path.exists() {
-        let have: TransferConfig = serde_json::from_str(&crate::error::read_to_string(&path)?)
-            .map_err(|e| Error::invalid(&path, "-", e.to_string()))?;
-        if &have != config {
-            return Err(Error::config(
-                "out",
-                format!(
-                    "{} holds a transfer study with other settings; use another --out",
-                    out.display()
-                ),
-            ));
-        }
-        return Ok(());
-    }
-    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-    let json = serde_json::to_string_pretty(config)
-        .map_err(|e| Error::invalid(&path, "-", e.to_string()))?;
-    write_atomic(&path, json.as_bytes())
+    crate::sweep::record::claim(out, DIR_SETTINGS, config, |_| {
+        format!(
+            "{} holds a transfer study with other settings; use another --out",
+            out.display()
+        )
+    })
 }

@@ -6,7 +6,7 @@ use super::{
 };
 use crate::error::{Error, Result};
 use crate::run::policy_file::PolicyFile;
-use crate::studies::reproduce::evals::{self, EvalRecord};
+use crate::sweep::cells::{self, EvalRecord};
 use crate::sweep::shard::{Missing, Shard};
 use std::path::Path;
 
@@ -47,7 +47,7 @@ impl Units {
             Some(grid) => grid
                 .runs(out)?
                 .into_iter()
-                .map(|(_, dir)| dir.join(crate::run::train::BEST_POLICY))
+                .map(|(_, dir)| dir.join(crate::run::config::BEST_POLICY))
                 .collect(),
             None => Vec::new(),
         };
@@ -110,9 +110,9 @@ pub fn transfer(
 ) -> Result<Outcome> {
     config.validate()?;
     claim_dir(out, config)?;
-    crate::sweep::record::record(
+    crate::studies::record(
         out,
-        &crate::sweep::record::Sweep::Transfer(Box::new(config.clone())),
+        &crate::studies::StudyConfig::Transfer(Box::new(config.clone())),
         shard.count,
     )?;
     // The matrix's training runs first: their policies are cells' policies like the others.
@@ -150,14 +150,14 @@ pub fn transfer(
             return Ok(());
         };
         let eval = units.config.eval_config(cell, policy)?;
-        if let Some((record, _)) = evals::measure(&keys[i], policy, &eval)? {
-            evals::save(&record_path(out, &keys[i]), &record)?;
+        if let Some((record, _)) = cells::measure(&keys[i], policy, &eval)? {
+            cells::save(&record_path(out, &keys[i]), &record)?;
             let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             progress(n, owned.len());
         }
         Ok(())
     };
-    let failures = crate::studies::reproduce::cells::pool(&pending, threads, &work);
+    let failures = crate::sweep::pool::pool(&pending, threads, &work);
     if crate::run::stop::requested() {
         return Err(Error::Interrupted {
             message: "every finished cell is kept; run the same command again to continue".into(),

@@ -8,7 +8,7 @@ use crate::repr::ReprKind;
 use crate::run::policy_file::PolicyFile;
 use crate::sim::BackendKind;
 use crate::stats::{MeanCi, Rate, mean_ci, wilson};
-use crate::studies::reproduce::evals::EvalRecord;
+use crate::sweep::cells::EvalRecord;
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::Path;

@@ -4,10 +4,11 @@
 
 use crate::error::Result;
 use crate::repr::ReprKind;
-use crate::run::train::{BEST_POLICY, TrainConfig};
+use crate::run::config::{BEST_POLICY, TrainConfig};
 use crate::sim::randomize::Randomize;
 use crate::sim::{BackendKind, DynamicsProfile};
-use crate::studies::reproduce::cells::{finished, pool, train_shared};
+use crate::sweep::cells::{finished, train_shared};
+use crate::sweep::pool::pool;
 use crate::sweep::shard::{Missing, Shard};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};

@@ -71,7 +71,7 @@ pub fn write(r: &Results, plan: &Plan, out: &Path, seconds: f64) -> Result<()> {
         .iter()
         .filter_map(|t| {
             let text =
-                std::fs::read_to_string(super::cells::run_dir(out, t).join("summary.json")).ok()?;
+                std::fs::read_to_string(t.dir(out).join(crate::run::config::SUMMARY_FILE)).ok()?;
             serde_json::from_str::<serde_json::Value>(&text).ok()?["wall_time_s"].as_f64()
         })
         .sum();

@@ -1,0 +1,174 @@
+//! The cells of a sweep on disk. A training cell is a run directory, finished when its policy and
+//! its summary of every episode are there under the configuration asked for; it is trained where
+//! other processes may train it too. An evaluation cell is one record of greedy runs from every
+//! start: outcomes, path lengths and the share of the world explored.
+
+use crate::env::Outcome;
+use crate::error::{Error, Result, write_atomic};
+use crate::geom::{P2, Pose2};
+use crate::run::config::{CONFIG_FILE, POLICY_FILE, SUMMARY_FILE, TrainConfig};
+use crate::run::eval::{EvalConfig, EvalResult, evaluate};
+use crate::run::policy_file::PolicyFile;
+use crate::run::summary::Summary;
+use crate::run::train::train;
+use crate::world::free_space::FreeSpace;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The summary of a finished run in `dir` with configuration `config`, if it is finished.
+pub fn finished(dir: &Path, config: &TrainConfig) -> Result<Option<Summary>> {
+    let (summary_path, config_path) = (dir.join(SUMMARY_FILE), dir.join(CONFIG_FILE));
+    if !dir.join(POLICY_FILE).exists() || !summary_path.exists() {
+        return Ok(None);
+    }
+    let have: TrainConfig = serde_json::from_str(&crate::error::read_to_string(&config_path)?)
+        .map_err(|e| Error::invalid(&config_path, "-", e.to_string()))?;
+    if &have != config {
+        return Err(Error::invalid(
+            &config_path,
+            "-",
+            "this run was trained with another configuration than the reproduction's; move it away",
+        ));
+    }
+    let s: Summary = serde_json::from_str(&crate::error::read_to_string(&summary_path)?)
+        .map_err(|e| Error::invalid(&summary_path, "-", e.to_string()))?;
+    Ok((s.episodes >= config.episodes && !s.interrupted).then_some(s))
+}
+
+/// Episodes the run in `dir` has committed (its summary's), 0 if none.
+pub fn episodes_committed(dir: &Path) -> u64 {
+    std::fs::read_to_string(dir.join(SUMMARY_FILE))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|v| v["episodes"].as_u64())
+        .filter(|_| dir.join(POLICY_FILE).exists())
+        .unwrap_or(0)
+}
+
+/// Trains the run in `dir` where other processes may train it too (the shards of a sweep): a
+/// finished run is left as it is, an interrupted one resumed, and one that another process holds
+/// is left to it (`None`).
+pub fn train_shared(
+    config: &TrainConfig,
+    dir: &Path,
+    progress: &(dyn Fn(crate::run::train::Progress) + Sync),
+) -> Result<Option<Summary>> {
+    if let Some(s) = finished(dir, config)? {
+        return Ok(Some(s));
+    }
+    match train(config, dir, dir.join(POLICY_FILE).exists(), progress) {
+        Ok(s) => Ok(Some(s)),
+        Err(Error::Busy { .. }) => Ok(None),
+        // Finished by another process between the look and the lock.
+        Err(e) => finished(dir, config)?.map_or(Err(e), |s| Ok(Some(s))),
+    }
+}
+
+/// Grid cell of the explored-share measure, metres.
+pub const COVERAGE_CELL_M: f64 = 0.25;
+
+/// One greedy run of an evaluation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunRecord {
+    /// How it ended.
+    pub outcome: Outcome,
+    /// Basic actions.
+    pub basic_actions: usize,
+    /// Path length, metres.
+    pub path_m: f64,
+    /// Share of the world's free cells this run passed through.
+    pub explored: f64,
+}
+
+/// What an evaluation cell found.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EvalRecord {
+    /// The cell's key.
+    pub key: String,
+    /// Runs (one per start).
+    pub runs: Vec<RunRecord>,
+    /// Share of the world's free cells that all runs together passed through.
+    pub explored_all: f64,
+}
+
+impl EvalRecord {
+    /// Runs that ended as `o`.
+    pub fn count(&self, o: Outcome) -> u64 {
+        self.runs.iter().filter(|r| r.outcome == o).count() as u64
+    }
+}
+
+/// The evaluation record at `path`, if it was finished before.
+pub fn load_record(path: &Path) -> Result<Option<EvalRecord>> {
+    if !path.exists() {
+        return Ok(None);
+    }
+    let text = crate::error::read_to_string(path)?;
+    serde_json::from_str(&text)
+        .map(Some)
+        .map_err(|e| Error::invalid(path, "-", e.to_string()))
+}
+
+/// Points along a path at most half a coverage cell apart.
+fn dense(path: &[Pose2]) -> Vec<P2> {
+    let mut pts = Vec::with_capacity(path.len());
+    for w in path.windows(2) {
+        let (a, b) = (w[0].position(), w[1].position());
+        let steps = ((b - a).norm() / (0.5 * COVERAGE_CELL_M)).ceil().max(1.0) as usize;
+        for k in 0..steps {
+            pts.push(a + (b - a) * (k as f64 / steps as f64));
+        }
+    }
+    if let Some(p) = path.last() {
+        pts.push(p.position());
+    }
+    pts
+}
+
+/// Runs `policy` greedily under `config` from every start and measures the runs as `key`, with
+/// the runs' trajectories; `None` if a stop request cut it short.
+pub fn measure(
+    key: &str,
+    policy: &PolicyFile,
+    config: &EvalConfig,
+) -> Result<Option<(EvalRecord, EvalResult)>> {
+    let result = evaluate(policy, config)?;
+    if result.trajectories.len() < config.world.starts.len() {
+        return Ok(None);
+    }
+    let robot = crate::bundled::robot_with_args(&config.robot, &config.xacro_args)?;
+    let free = FreeSpace::new(&config.world, robot.radius_m(), COVERAGE_CELL_M);
+    let points: Vec<Vec<P2>> = result.trajectories.iter().map(|t| dense(t)).collect();
+    let runs = result
+        .test
+        .per_run
+        .iter()
+        .zip(&result.trajectories)
+        .zip(&points)
+        .map(|((r, t), p)| RunRecord {
+            outcome: r.outcome,
+            basic_actions: r.basic_actions,
+            path_m: t
+                .windows(2)
+                .map(|w| (w[1].position() - w[0].position()).norm())
+                .sum(),
+            explored: free.visited_share(p),
+        })
+        .collect();
+    let record = EvalRecord {
+        key: key.to_owned(),
+        runs,
+        explored_all: free.visited_share(points.iter().flatten()),
+    };
+    Ok(Some((record, result)))
+}
+
+/// Writes `record` to `path` atomically, creating its directory.
+pub fn save(path: &Path, record: &EvalRecord) -> Result<()> {
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    }
+    let json = serde_json::to_string_pretty(record)
+        .map_err(|e| Error::invalid(path, "-", e.to_string()))?;
+    write_atomic(path, json.as_bytes())
+}
