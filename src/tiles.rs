@@ -13,9 +13,7 @@
 //! tiles, and `learn` indexes them.
 
 /// How the tilings are displaced against each other.
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, clap::ValueEnum,
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Displacement {
     /// The offsets of Sutton's tile-coding software (tiles.C, tiles3): tiling t shifts dimension k
@@ -26,6 +24,19 @@ pub enum Displacement {
     /// tile boundaries (qnav's GRLPR before the offsets were a setting). A vector of one colour
     /// then shares tiles with every vector whose colours all lie above a common threshold.
     Uniform,
+}
+
+impl Displacement {
+    /// Both displacements.
+    pub const ALL: [Displacement; 2] = [Displacement::Asymmetric, Displacement::Uniform];
+
+    /// Lower-case name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Displacement::Asymmetric => "asymmetric",
+            Displacement::Uniform => "uniform",
+        }
+    }
 }
 
 /// A tile coder for inputs already scaled so that one unit is one tile width.

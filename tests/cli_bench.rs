@@ -248,7 +248,11 @@ fn whole_run_and_instruction_count_report_a_real_training_run() {
             "a test from each of the office's starts: {r}"
         );
     }
-    if qnav::bench::whole_run::valgrind_available() {
+    let valgrind = std::process::Command::new("valgrind")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if valgrind {
         let c = &v["instructions"];
         let (all, basic) = (
             c["instructions"].as_u64().unwrap(),

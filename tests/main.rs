@@ -8,6 +8,8 @@
 
 mod common;
 
+mod architecture;
+
 mod backends_agree;
 mod cli;
 mod cli_bench;

@@ -164,8 +164,19 @@ pub struct Progress {
     pub what: String,
 }
 
-/// Runs the benchmark. `progress` is called before every measurement.
-pub fn run(settings: &BenchSettings, progress: &mut dyn FnMut(&Progress)) -> Result<BenchReport> {
+/// Counts the instructions of a color-RLPR training run of `instruction_episodes`, for [`run`]:
+/// the caller knows how to start one as a process of its own (`qnav bench` runs its own
+/// executable's `train` under callgrind), or gives `None` where it cannot.
+pub type InstructionCounter<'a> =
+    &'a dyn Fn(&BenchSettings) -> Result<Option<whole_run::InstructionCount>>;
+
+/// Runs the benchmark. `progress` is called before every measurement; `count_instructions` counts
+/// the instructions of a short training run when `settings.instruction_episodes` asks for them.
+pub fn run(
+    settings: &BenchSettings,
+    progress: &mut dyn FnMut(&Progress),
+    count_instructions: InstructionCounter<'_>,
+) -> Result<BenchReport> {
     settings.validate()?;
     // Bad input fails before anything is measured.
     let trained_agent = match &settings.agent {
@@ -358,7 +369,7 @@ pub fn run(settings: &BenchSettings, progress: &mut dyn FnMut(&Progress)) -> Res
             "planar: instructions of {} episodes under callgrind",
             settings.instruction_episodes
         ));
-        whole_run::count_instructions(settings)?
+        count_instructions(settings)?
     } else {
         None
     };

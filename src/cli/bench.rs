@@ -1,10 +1,12 @@
 //! `qnav bench`: simulation steps per second per backend, side by side.
 
+use crate::bench::whole_run::{InstructionCount, Scratch};
 use crate::bench::{self, BenchSettings};
 use crate::error::{Error, Result};
 use crate::sim::BackendKind;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
+use std::process::Command;
 
 /// Arguments of `qnav bench`.
 #[derive(Debug, Args)]
@@ -124,11 +126,15 @@ pub fn run(a: BenchArgs) -> Result<()> {
             .unwrap_or_else(|_| ProgressStyle::default_bar())
             .progress_chars("=> "),
     );
-    let report = bench::run(&settings, &mut |p| {
-        bar.set_length(p.total as u64);
-        bar.set_position(p.done as u64);
-        bar.set_message(p.what.clone());
-    })?;
+    let report = bench::run(
+        &settings,
+        &mut |p| {
+            bar.set_length(p.total as u64);
+            bar.set_position(p.done as u64);
+            bar.set_message(p.what.clone());
+        },
+        &count_instructions,
+    )?;
     bar.finish_and_clear();
     if a.json {
         let text = serde_json::to_string_pretty(&report)
@@ -138,4 +144,71 @@ pub fn run(a: BenchArgs) -> Result<()> {
         outln!("{}", report.to_table().trim_end_matches('\n'))?;
     }
     Ok(())
+}
+
+/// Whether `valgrind` runs here.
+fn valgrind_available() -> bool {
+    Command::new("valgrind")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success())
+}
+
+/// The instructions of `qnav train` (this executable) for `settings.instruction_episodes`
+/// color-RLPR episodes on the planar backend, under callgrind; `None` without valgrind.
+fn count_instructions(settings: &BenchSettings) -> Result<Option<InstructionCount>> {
+    if !valgrind_available() {
+        return Ok(None);
+    }
+    let dir = Scratch::new("callgrind");
+    let exe = std::env::current_exe().map_err(|e| Error::io("current executable", e))?;
+    let run_dir = dir.0.join("run");
+    let mut cmd = Command::new("valgrind");
+    cmd.arg("--tool=callgrind")
+        .arg(format!(
+            "--callgrind-out-file={}",
+            dir.0.join("callgrind.out").display()
+        ))
+        .arg(&exe)
+        .args(["train", "--repr", "color-rlpr", "--backend", "planar"])
+        .args(["--world", &settings.world, "--robot", &settings.robot])
+        .args(["--episodes", &settings.instruction_episodes.to_string()])
+        .args(["--seed", &settings.seed.to_string(), "--quiet", "--out"])
+        .arg(&run_dir);
+    for (k, v) in settings.xacro_args.iter() {
+        cmd.arg("--xacro-arg").arg(format!("{k}={v}"));
+    }
+    std::fs::create_dir_all(&dir.0).map_err(|e| Error::io(&dir.0, e))?;
+    let out = cmd.output().map_err(|e| Error::io("valgrind", e))?;
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let collected = stderr
+        .lines()
+        .find_map(|l| {
+            l.split_once("Collected :")
+                .map(|(_, n)| n.trim().to_owned())
+        })
+        .and_then(|n| n.replace(',', "").parse::<u64>().ok());
+    let Some(instructions) = collected.filter(|_| out.status.success()) else {
+        return Err(Error::config(
+            "bench.instructions",
+            format!(
+                "callgrind did not count the training run: {}",
+                stderr.lines().last().unwrap_or("no output")
+            ),
+        ));
+    };
+    let summary = run_dir.join("summary.json");
+    let s: serde_json::Value = std::fs::read(&summary)
+        .map_err(|e| Error::io(&summary, e))
+        .and_then(|b| {
+            serde_json::from_slice(&b)
+                .map_err(|e| Error::config("bench.instructions", e.to_string()))
+        })?;
+    let count = |k: &str| s.get(k).and_then(serde_json::Value::as_u64).unwrap_or(0);
+    Ok(Some(InstructionCount {
+        episodes: count("episodes"),
+        instructions,
+        basic_actions: count("basic_actions"),
+        per_basic_action: instructions as f64 / count("basic_actions").max(1) as f64,
+    }))
 }

@@ -25,7 +25,8 @@ pub fn run(a: MergeArgs) -> Result<()> {
     let shards = a.shards.unwrap_or(record.shards);
     match record.study {
         StudyConfig::Reproduce(config) => {
-            let results = merge(&config, &a.dir, shards)?;
+            let command = super::reproduce::report_command(&config, &a.dir);
+            let results = merge(&config, &a.dir, shards, Some(&command))?;
             super::reproduce::report_outcome(&Outcome::Complete(Box::new(results)), &a.dir)
         }
         StudyConfig::Transfer(config) => {

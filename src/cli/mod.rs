@@ -22,6 +22,7 @@ mod robot;
 mod sim;
 mod train;
 mod transfer;
+mod values;
 mod world;
 
 use crate::error::{Error, Result};
@@ -125,17 +126,56 @@ const FLAGS: &[(&str, &str)] = &[
     ("bench.backends", "--backend"),
     ("live.address", "--live"),
     ("repair.output", "-o/--output"),
+    ("shard", "--shard"),
+    ("shards", "--shards"),
 ];
 
-/// A library error about a config field, as an error about the flag that set it.
+/// The flag that sets a config field.
+fn flag_of(field: &str) -> Option<&'static str> {
+    FLAGS
+        .iter()
+        .find(|(f, _)| *f == field)
+        .map(|(_, flag)| *flag)
+}
+
+/// A library error about a config field, as an error about the flag that set it. The fields its
+/// message names in backticks (`` `episodes` ``) are named by their flags too, but for the xacro
+/// arguments' messages, whose backticks quote a robot description's argument names.
 fn as_flag_error(e: Error) -> Error {
     match e {
-        Error::Config { field, message } => match FLAGS.iter().find(|(f, _)| *f == field) {
-            Some((_, flag)) => Error::usage(*flag, message),
-            None => Error::Config { field, message },
-        },
+        Error::Config { field, message } => {
+            let message = if field == "xacro_args" {
+                message
+            } else {
+                flags_in(&message)
+            };
+            match flag_of(&field) {
+                Some(flag) => Error::usage(flag, message),
+                None => Error::Config { field, message },
+            }
+        }
         e => e,
     }
+}
+
+/// `message` with every `` `field` `` that a flag sets replaced by the flag.
+fn flags_in(message: &str) -> String {
+    let mut out = String::with_capacity(message.len());
+    let mut rest = message;
+    while let Some(open) = rest.find('`') {
+        let Some(len) = rest[open + 1..].find('`') else {
+            break;
+        };
+        let quoted = &rest[open + 1..open + 1 + len];
+        out.push_str(&rest[..open]);
+        match flag_of(quoted) {
+            Some(flag) => out.push_str(flag),
+            None => out.push_str(&rest[open..open + len + 2]),
+        }
+        rest = &rest[open + len + 2..];
+    }
+    out.push_str(rest);
+    out
 }
 
 /// Runs a parsed command line.
@@ -260,6 +300,22 @@ pub(crate) fn write_output(path: &std::path::Path, content: &[u8]) -> Result<()>
     crate::error::write_atomic(path, content)?;
     eprintln!("wrote {}", path.display());
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn fields_in_backticks_become_their_flags() {
+        assert_eq!(
+            super::flags_in("only `episodes` may change; use another `out`"),
+            "only --episodes may change; use another --out"
+        );
+        // Other quoted words stay, and so does a lone backtick.
+        assert_eq!(
+            super::flags_in("`namespace` has no value; `shard` K/N ` left"),
+            "`namespace` has no value; --shard K/N ` left"
+        );
+    }
 }
 
 /// Values for a robot description's `<xacro:arg>`s, shared by every command with `--robot`.

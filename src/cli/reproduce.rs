@@ -66,26 +66,9 @@ pub struct ReproduceArgs {
     pub claim: String,
 }
 
-fn part_name(p: Part) -> &'static str {
-    match p {
-        Part::Table1 => "table1",
-        Part::Baselines => "baselines",
-        Part::Table2 => "table2",
-        Part::Fig8 => "fig8",
-        Part::Fig9 => "fig9",
-        Part::Ablation => "ablation",
-    }
-}
-
-fn value_name<T: clap::ValueEnum>(v: &T) -> String {
-    v.to_possible_value()
-        .map(|p| p.get_name().to_owned())
-        .unwrap_or_default()
-}
-
 /// The arguments after `qnav` that run `config` again (without --out and the shard flags).
 fn command_args(config: &ReproduceConfig) -> Vec<String> {
-    let parts: Vec<&str> = config.parts.iter().map(|p| part_name(*p)).collect();
+    let parts: Vec<&str> = config.parts.iter().map(|p| p.name()).collect();
     let mut args: Vec<String> = [
         "reproduce",
         "--seeds",
@@ -93,9 +76,9 @@ fn command_args(config: &ReproduceConfig) -> Vec<String> {
         "--only",
         &parts.join(","),
         "--backend",
-        &value_name(&config.backend),
+        config.backend.name(),
         "--segments",
-        &value_name(&config.segments),
+        config.segments.name(),
     ]
     .map(str::to_owned)
     .to_vec();
@@ -103,6 +86,18 @@ fn command_args(config: &ReproduceConfig) -> Vec<String> {
         args.push("--quick".into());
     }
     args
+}
+
+/// The command line REPORT.md names as the one that reproduces it.
+pub(crate) fn report_command(config: &ReproduceConfig, out: &std::path::Path) -> String {
+    format!(
+        "qnav reproduce --out {} --seeds {}{} --backend {} --segments {}",
+        out.display(),
+        config.seeds,
+        if config.quick { " --quick" } else { "" },
+        config.backend.name(),
+        config.segments.name()
+    )
 }
 
 fn emit(a: &ReproduceArgs, config: &ReproduceConfig, engine: Engine) -> Result<()> {
@@ -175,7 +170,15 @@ pub fn run(a: ReproduceArgs) -> Result<()> {
     }
     let outcome = if a.merge {
         let shards = super::merge_shards(a.shards, &a.out);
-        Outcome::Complete(Box::new(merge(&config, &a.out, shards).map_err(out_flag)?))
+        Outcome::Complete(Box::new(
+            merge(
+                &config,
+                &a.out,
+                shards,
+                Some(&report_command(&config, &a.out)),
+            )
+            .map_err(out_flag)?,
+        ))
     } else {
         let shard = Shard::from_args(a.shard.as_deref(), a.shards)?;
         let pb = super::work_bar(
@@ -183,7 +186,15 @@ pub fn run(a: ReproduceArgs) -> Result<()> {
             "reproduce [{bar:40}] {percent:>3}%  {elapsed_precise} (about {eta} left)  {msg}",
         );
         super::stop_on_signal();
-        let result = reproduce(&config, &a.out, a.threads, shard, &|w| on_work(&pb, w));
+        let command = report_command(&config, &a.out);
+        let result = reproduce(
+            &config,
+            &a.out,
+            a.threads,
+            shard,
+            &|w| on_work(&pb, w),
+            Some(&command),
+        );
         pb.finish();
         result.map_err(out_flag)?
     };
@@ -201,12 +212,7 @@ fn out_flag(e: Error) -> Error {
 pub(crate) fn report_outcome(outcome: &Outcome, out: &std::path::Path) -> Result<()> {
     match outcome {
         Outcome::Complete(results) => {
-            let parts: Vec<&str> = results
-                .settings
-                .parts
-                .iter()
-                .map(|p| part_name(*p))
-                .collect();
+            let parts: Vec<&str> = results.settings.parts.iter().map(|p| p.name()).collect();
             outln!(
                 "reproduced {} with {} seeds -> {}",
                 parts.join(", "),

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 /// How the greedy action is chosen among actions of equal value. Ties are common where values
 /// are untouched (a tabular state never seen, a tile never trained: every action is 0), and there
 /// the rule decides what the robot does.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum TieBreak {
     /// Uniformly at random among the best, from the episode's policy stream (Sutton & Barto's
@@ -20,6 +20,17 @@ pub enum TieBreak {
 }
 
 impl TieBreak {
+    /// Both rules.
+    pub const ALL: [TieBreak; 2] = [TieBreak::Random, TieBreak::Lowest];
+
+    /// Lower-case name.
+    pub fn name(self) -> &'static str {
+        match self {
+            TieBreak::Random => "random",
+            TieBreak::Lowest => "lowest",
+        }
+    }
+
     /// The rule of policy files that do not name one.
     pub fn legacy() -> Self {
         TieBreak::Lowest

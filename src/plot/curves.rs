@@ -12,7 +12,7 @@ pub struct Curve {
 }
 
 /// Which column of `curve.csv` to plot.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Metric {
     /// Test successes out of the starts.
     Successes,
@@ -25,6 +25,24 @@ pub enum Metric {
 }
 
 impl Metric {
+    /// Every metric.
+    pub const ALL: [Metric; 4] = [
+        Metric::Successes,
+        Metric::TestCollisions,
+        Metric::TrainCollisions,
+        Metric::BasicActions,
+    ];
+
+    /// Lower-case name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Metric::Successes => "successes",
+            Metric::TestCollisions => "test-collisions",
+            Metric::TrainCollisions => "train-collisions",
+            Metric::BasicActions => "basic-actions",
+        }
+    }
+
     fn axis(self) -> &'static str {
         match self {
             Metric::Successes => "test runs reaching the goal",

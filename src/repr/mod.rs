@@ -36,7 +36,7 @@ pub const NONE_CODE: u32 = 0;
 pub const UNKNOWN_CODE: u32 = u32::MAX;
 
 /// The representations of the paper.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ReprKind {
     /// (x, y, heading), tile-coded.

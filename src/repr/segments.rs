@@ -8,7 +8,7 @@ use crate::world::{WallIndex, World};
 use serde::{Deserialize, Serialize};
 
 /// The source of the segments RLPR is computed from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum SegmentSource {
     /// Consecutive lidar hits on one wall, their ends moved to where the wall most likely ends
@@ -26,6 +26,14 @@ pub enum SegmentSource {
 }
 
 impl SegmentSource {
+    /// Every source.
+    pub const ALL: [SegmentSource; 4] = [
+        SegmentSource::Lidar,
+        SegmentSource::LidarHits,
+        SegmentSource::Exact,
+        SegmentSource::Extracted,
+    ];
+
     /// The source of files written before they named one (`reproduce.json` and its results):
     /// `lidar`, the default until `extracted` replaced it.
     pub fn before_it_was_named() -> Self {

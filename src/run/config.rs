@@ -50,7 +50,7 @@ pub struct TrainConfig {
 }
 
 /// The noise of the periodic greedy tests.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum TestNoise {
     /// Every test draws noise of its own: a curve shows the policy, not one lucky or unlucky draw
@@ -62,6 +62,17 @@ pub enum TestNoise {
 }
 
 impl TestNoise {
+    /// Both kinds.
+    pub const ALL: [TestNoise; 2] = [TestNoise::Fresh, TestNoise::Repeated];
+
+    /// Lower-case name.
+    pub fn name(self) -> &'static str {
+        match self {
+            TestNoise::Fresh => "fresh",
+            TestNoise::Repeated => "repeated",
+        }
+    }
+
     fn legacy() -> Self {
         TestNoise::Repeated
     }

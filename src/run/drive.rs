@@ -12,7 +12,7 @@ use rand::Rng;
 use std::fmt::Write as _;
 
 /// Which actions an open-loop drive takes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum DrivePolicy {
     /// Uniformly random basic actions.
     Random,
@@ -21,7 +21,7 @@ pub enum DrivePolicy {
 }
 
 /// What a drive does when an action ends in wall contact.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum OnContact {
     /// Keep going from where the robot stopped (it may stay pinned: turns include a forward move).
     Continue,
@@ -29,6 +29,33 @@ pub enum OnContact {
     Stop,
     /// Start a new episode from the next start pose, as a learning episode would.
     Restart,
+}
+
+impl DrivePolicy {
+    /// Both policies.
+    pub const ALL: [DrivePolicy; 2] = [DrivePolicy::Random, DrivePolicy::Forward];
+
+    /// Lower-case name.
+    pub fn name(self) -> &'static str {
+        match self {
+            DrivePolicy::Random => "random",
+            DrivePolicy::Forward => "forward",
+        }
+    }
+}
+
+impl OnContact {
+    /// Every choice.
+    pub const ALL: [OnContact; 3] = [OnContact::Continue, OnContact::Stop, OnContact::Restart];
+
+    /// Lower-case name.
+    pub fn name(self) -> &'static str {
+        match self {
+            OnContact::Continue => "continue",
+            OnContact::Stop => "stop",
+            OnContact::Restart => "restart",
+        }
+    }
 }
 
 /// One row of a drive: the state after an action (row 0: the start).

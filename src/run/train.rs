@@ -143,7 +143,7 @@ pub fn train_recorded(
             return Err(Error::config(
                 "resume",
                 format!(
-                    "{} was trained with another configuration; only --episodes may change",
+                    "{} was trained with another configuration; only `episodes` may change",
                     dir.display()
                 ),
             ));

@@ -229,7 +229,13 @@ impl DynamicsProfile {
             .try_into()
             .map_err(|e: toml::de::Error| bad(e.to_string()))?;
         self.name = format!("{name}+{}", key.trim());
-        self.validate("--set")
+        // The value is out of its field's range: an error on the field set.
+        self.validate("-").map_err(|e| match e {
+            Error::Invalid {
+                location, message, ..
+            } => Error::config(location, message),
+            e => e,
+        })
     }
 
     /// Reads a profile from a TOML file.

@@ -214,7 +214,7 @@ pub fn cast_each(
 }
 
 /// Which backend to build.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum BackendKind {
     /// rapier2d: the robot as a rigid body among static wall colliders.
@@ -226,6 +226,13 @@ pub enum BackendKind {
 }
 
 impl BackendKind {
+    /// Every backend.
+    pub const ALL: [BackendKind; 3] = [
+        BackendKind::Planar,
+        BackendKind::Reference,
+        BackendKind::Full,
+    ];
+
     /// Lower-case name.
     pub fn name(self) -> &'static str {
         match self {

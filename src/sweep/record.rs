@@ -30,8 +30,8 @@ pub fn load<T: DeserializeOwned>(out: &Path) -> Result<T> {
         return Err(Error::config(
             "out",
             format!(
-                "{} holds no sweep ({SWEEP_FILE} is missing); give the directory a sweep command \
-                 (reproduce, transfer, train --seeds) wrote into",
+                "{} holds no sweep ({SWEEP_FILE} is missing); give the directory a sweep \
+                 (a reproduction, a transfer study, the seeds of a training run) wrote into",
                 out.display()
             ),
         ));

@@ -37,14 +37,14 @@ impl Shard {
     /// A shard, checked.
     pub fn new(index: usize, count: usize) -> Result<Self> {
         if count == 0 || count > MAX_SHARDS {
-            return Err(Error::usage(
-                "--shard",
+            return Err(Error::config(
+                "shard",
                 format!("{count} shards; expected 1 to {MAX_SHARDS}"),
             ));
         }
         if index >= count {
-            return Err(Error::usage(
-                "--shard",
+            return Err(Error::config(
+                "shard",
                 format!(
                     "index {index} of {count} shards; expected 0 to {}",
                     count - 1
@@ -56,7 +56,7 @@ impl Shard {
 
     /// Parses `K/N`.
     pub fn parse(s: &str) -> Result<Self> {
-        let bad = || Error::usage("--shard", format!("{s:?}; expected K/N with 0 <= K < N"));
+        let bad = || Error::config("shard", format!("{s:?}; expected K/N with 0 <= K < N"));
         let (k, n) = s.split_once('/').ok_or_else(bad)?;
         let k = k.trim().parse().map_err(|_| bad())?;
         let n = n.trim().parse().map_err(|_| bad())?;
@@ -78,13 +78,13 @@ impl Shard {
         self.count > 1
     }
 
-    /// The shard of this process: `--shard K/N` if given; otherwise, inside a batch system's task,
-    /// from its environment (`env` looks a variable up):
-    /// - a Kubernetes Indexed Job's `JOB_COMPLETION_INDEX`, with `--shards N`;
+    /// The shard of this process: `shard` (`K/N`) if given; otherwise, inside a batch system's
+    /// task, from its environment (`env` looks a variable up):
+    /// - a Kubernetes Indexed Job's `JOB_COMPLETION_INDEX`, with `shards` (`N`);
     /// - a Slurm array task's `SLURM_ARRAY_TASK_ID`, counted from `SLURM_ARRAY_TASK_MIN` in steps
-    ///   of `SLURM_ARRAY_TASK_STEP`, of `SLURM_ARRAY_TASK_COUNT` tasks (or `--shards N`).
+    ///   of `SLURM_ARRAY_TASK_STEP`, of `SLURM_ARRAY_TASK_COUNT` tasks (or `shards`).
     ///
-    /// Outside both, with neither flag, the whole sweep.
+    /// Outside both, with neither given, the whole sweep. Errors name `shard` or `shards`.
     pub fn resolve(
         shard: Option<&str>,
         shards: Option<usize>,
@@ -92,9 +92,9 @@ impl Shard {
     ) -> Result<Self> {
         if let Some(s) = shard {
             if shards.is_some() {
-                return Err(Error::usage(
-                    "--shards",
-                    "give --shard K/N or --shards N, not both",
+                return Err(Error::config(
+                    "shards",
+                    "give `shard` K/N or `shards` N, not both",
                 ));
             }
             return Self::parse(s);
@@ -103,8 +103,8 @@ impl Shard {
             match env(name) {
                 None => Ok(None),
                 Some(v) => v.trim().parse().map(Some).map_err(|_| {
-                    Error::usage(
-                        "--shards",
+                    Error::config(
+                        "shards",
                         format!("the environment's {name} is {v:?}; expected a whole number"),
                     )
                 }),
@@ -112,11 +112,11 @@ impl Shard {
         };
         if let Some(index) = number("JOB_COMPLETION_INDEX")? {
             let count = shards.ok_or_else(|| {
-                Error::usage(
-                    "--shards",
+                Error::config(
+                    "shards",
                     format!(
                         "missing: this is task {index} of a Kubernetes Indexed Job; give the \
-                         job's completions as --shards N"
+                         job's completions as `shards` N"
                     ),
                 )
             })?;
@@ -129,18 +129,18 @@ impl Shard {
                 (Some(n), _) => n,
                 (None, Some(n)) => n,
                 (None, None) => {
-                    return Err(Error::usage(
-                        "--shards",
+                    return Err(Error::config(
+                        "shards",
                         format!(
                             "missing: this is Slurm array task {id}, and the environment has no \
-                             SLURM_ARRAY_TASK_COUNT; give the array's size as --shards N"
+                             SLURM_ARRAY_TASK_COUNT; give the array's size as `shards` N"
                         ),
                     ));
                 }
             };
             let offset = id.checked_sub(min).filter(|o| o % step == 0).ok_or_else(|| {
-                Error::usage(
-                    "--shards",
+                Error::config(
+                    "shards",
                     format!(
                         "Slurm array task {id} is not in the array from {min} in steps of {step}"
                     ),
@@ -149,10 +149,10 @@ impl Shard {
             return Self::new(offset / step, count).map_err(|e| in_env(e, "SLURM_ARRAY_TASK_ID"));
         }
         match shards {
-            Some(_) => Err(Error::usage(
-                "--shards",
+            Some(_) => Err(Error::config(
+                "shards",
                 "outside a Slurm array task or a Kubernetes Indexed Job (no SLURM_ARRAY_TASK_ID \
-                 or JOB_COMPLETION_INDEX); give --shard K/N",
+                 or JOB_COMPLETION_INDEX); give `shard` K/N",
             )),
             None => Ok(Self::WHOLE),
         }
@@ -166,8 +166,8 @@ impl Shard {
 
 fn in_env(e: Error, var: &str) -> Error {
     match e {
-        Error::Usage { message, .. } => Error::usage(
-            "--shards",
+        Error::Config { message, .. } => Error::config(
+            "shards",
             format!("{message} (from the environment's {var})"),
         ),
         e => e,
@@ -239,7 +239,7 @@ mod tests {
         assert_eq!(Shard::parse("0/1").unwrap(), Shard::WHOLE);
         for bad in ["7/7", "1/0", "3", "a/4", "-1/4", ""] {
             let e = Shard::parse(bad).unwrap_err().to_string();
-            assert!(e.starts_with("--shard"), "{bad}: {e}");
+            assert!(e.starts_with("shard: "), "{bad}: {e}");
         }
     }
 

@@ -350,8 +350,7 @@ impl Expander<'_> {
                         at,
                         format!(
                             "<xacro:arg name=\"{name}\"> has no default and no value was given; \
-                             expected a value for `{name}` in the xacro arguments \
-                             (--xacro-arg {name}=VALUE)"
+                             expected a value for `{name}` in the xacro arguments"
                         ),
                     ));
                 }

@@ -27,9 +27,7 @@ use crate::sweep::shard::{Missing, Shard};
 pub use results::Results;
 
 /// The experiments of the paper's Section 5 that a reproduction can run.
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize, clap::ValueEnum,
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Part {
     /// Table 1 and Fig. 5/6: five representations in `office`.
@@ -56,6 +54,18 @@ impl Part {
         Part::Fig9,
         Part::Ablation,
     ];
+
+    /// Lower-case name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Part::Table1 => "table1",
+            Part::Baselines => "baselines",
+            Part::Table2 => "table2",
+            Part::Fig8 => "fig8",
+            Part::Fig9 => "fig9",
+            Part::Ablation => "ablation",
+        }
+    }
 }
 
 /// Episode counts and evaluation sizes. [`Scale::paper`] is the paper's where it gives them
@@ -185,7 +195,7 @@ fn claim_dir(out: &Path, config: &ReproduceConfig) -> Result<()> {
     };
     crate::sweep::record::claim(out, DIR_SETTINGS, &want, |have| {
         format!(
-            "{} holds a reproduction with other settings (quick {}, backend {}); use another --out",
+            "{} holds a reproduction with other settings (quick {}, backend {}); use another `out`",
             out.display(),
             have.quick,
             have.backend.name()
@@ -219,6 +229,7 @@ pub fn reproduce(
     threads: Option<usize>,
     shard: Shard,
     progress: &(dyn Fn(Work) + Sync),
+    command: Option<&str>,
 ) -> Result<Outcome> {
     config.validate()?;
     let threads = match threads {
@@ -242,13 +253,18 @@ pub fn reproduce(
             cells: plan.trainings.len() + plan.evals.len(),
         });
     }
-    write_results(config, &plan, out, &missing, shard.count, started)
+    write_results(config, &plan, out, &missing, shard.count, started, command)
         .map(|r| Outcome::Complete(Box::new(r)))
 }
 
 /// Writes the results of a reproduction whose cells are all in `out` (by any number of shards),
 /// or fails listing the missing ones with the shards of `shards` that own them.
-pub fn merge(config: &ReproduceConfig, out: &Path, shards: usize) -> Result<Results> {
+pub fn merge(
+    config: &ReproduceConfig,
+    out: &Path,
+    shards: usize,
+    command: Option<&str>,
+) -> Result<Results> {
     config.validate()?;
     let plan = config.plan()?;
     if !out.join(DIR_SETTINGS).exists() {
@@ -260,7 +276,7 @@ pub fn merge(config: &ReproduceConfig, out: &Path, shards: usize) -> Result<Resu
     claim_dir(out, config)?;
     let started = std::time::Instant::now();
     let missing = cells::missing(&plan, out)?;
-    write_results(config, &plan, out, &missing, shards, started)
+    write_results(config, &plan, out, &missing, shards, started, command)
 }
 
 fn write_results(
@@ -270,6 +286,7 @@ fn write_results(
     missing: &[Missing],
     shards: usize,
     started: std::time::Instant,
+    command: Option<&str>,
 ) -> Result<Results> {
     if !missing.is_empty() {
         let cells = plan.trainings.len() + plan.evals.len();
@@ -280,7 +297,13 @@ fn write_results(
     }
     let results = results::collect(config, plan, out)?;
     results::save(&results, out)?;
-    report::write(&results, plan, out, started.elapsed().as_secs_f64())?;
+    report::write(
+        &results,
+        plan,
+        out,
+        started.elapsed().as_secs_f64(),
+        command,
+    )?;
     Ok(results)
 }
 

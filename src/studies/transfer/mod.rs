@@ -295,7 +295,7 @@ pub(crate) const DIR_SETTINGS: &str = "transfer.json";
 pub(crate) fn claim_dir(out: &Path, config: &TransferConfig) -> Result<()> {
     crate::sweep::record::claim(out, DIR_SETTINGS, config, |_| {
         format!(
-            "{} holds a transfer study with other settings; use another --out",
+            "{} holds a transfer study with other settings; use another `out`",
             out.display()
         )
     })

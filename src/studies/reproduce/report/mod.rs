@@ -61,8 +61,14 @@ pub(super) fn images(out: &Path, plan: &Plan, prefix: &str) -> String {
 }
 
 /// Writes `out/REPORT.md` (and the learning-curve figures it shows); `seconds` is this
-/// invocation's run time.
-pub fn write(r: &Results, plan: &Plan, out: &Path, seconds: f64) -> Result<()> {
+/// invocation's run time, `command` how to run the reproduction again (the report's first line).
+pub fn write(
+    r: &Results,
+    plan: &Plan,
+    out: &Path,
+    seconds: f64,
+    command: Option<&str>,
+) -> Result<()> {
     let mut s = String::new();
     let c = &r.settings;
     // Wall-clock seconds each run took, however many invocations it spanned (its summary's).
@@ -81,15 +87,11 @@ pub fn write(r: &Results, plan: &Plan, out: &Path, seconds: f64) -> Result<()> {
     );
     let _ = writeln!(
         s,
-        "`qnav reproduce --out {} --seeds {}{} --backend {} --segments {}`, qnav {}: {} training runs and {} evaluations. Each training run took {:.1} minutes \
+        "{}qnav {}: {} training runs and {} evaluations. Each training run took {:.1} minutes \
          on average on its thread, {:.0} thread-minutes in all (the runs' own wall-clock times, over every \
          invocation); this invocation took {:.1} minutes. Everything is deterministic per seed: \
          the same command gives the same `results.json`.\n",
-        out.display(),
-        c.seeds,
-        if c.quick { " --quick" } else { "" },
-        c.backend.name(),
-        c.segments.name(),
+        command.map_or_else(String::new, |c| format!("`{c}`, ")),
         env!("CARGO_PKG_VERSION"),
         plan.trainings.len(),
         plan.evals.len(),
