@@ -13,7 +13,8 @@ use qnav::env::{EnvConfig, NavEnv};
 use qnav::learn::QLambdaParams;
 use qnav::record::{McapSink, MemoryFile, Recorder, RecordingSetup, RecordingStats, RunKind};
 use qnav::repr::{ReprConfig, ReprKind};
-use qnav::run::drive::{DrivePolicy, OnContact, drive, drive_observed};
+use qnav::run::drive::{self, DrivePolicy, OnContact};
+use qnav::run::stop::StopToken;
 use qnav::sensors::{SensorConfig, Sensors};
 use qnav::sim::{ActionSpec, BackendKind, DynamicsProfile, Simulator};
 use qnav::world::World;
@@ -122,16 +123,24 @@ impl Drive {
 
     fn run(&mut self, record: bool) -> (usize, Option<(RecordingStats, usize)>) {
         let starts = self.world.starts.clone();
-        let (p, c) = (DrivePolicy::Random, OnContact::Restart);
+        let drive = drive::Drive {
+            policy: DrivePolicy::Random,
+            starts: &starts,
+            on_contact: OnContact::Restart,
+            steps: DRIVE_STEPS,
+            seed: 1,
+        };
         if !record {
-            drive(&mut self.sim, &self.sensors, p, &starts, c, DRIVE_STEPS, 1).expect("drive");
+            drive.run(&mut self.sim, &self.sensors).expect("drive");
             return (DRIVE_STEPS, None);
         }
         let setup =
             RecordingSetup::for_drive(&self.world, &self.sim, &self.sensors).expect("setup");
         let (mut rec, file) = memory_recorder(setup);
         let s = &self.sensors;
-        drive_observed(&mut self.sim, s, p, &starts, c, DRIVE_STEPS, 1, &mut rec).expect("drive");
+        drive
+            .run_observed(&mut self.sim, s, &mut rec, &StopToken::new())
+            .expect("drive");
         let stats = rec.finish().expect("recording");
         (DRIVE_STEPS, Some((stats, file.len())))
     }

@@ -24,8 +24,7 @@ fn main() -> qnav::Result<()> {
         resume: true,
         ..SeedsOptions::default()
     };
-    let summaries = train_seeds(&runs, &options, &|_, _| {})?;
-    for (run, s) in runs.iter().zip(&summaries) {
+    for (run, s) in train_seeds(&runs, &options)? {
         let policy = PolicyFile::load(&run.dir.join("policy.qnav"))?;
         let mut eval = EvalConfig::for_run(&s.config)?;
         let with = evaluate(&policy, &eval)?.test;

@@ -7,8 +7,8 @@
 //! cargo run --release --example transfer_sweep -- runs/transfer-example
 //! ```
 
-use qnav::studies::transfer::{Outcome, Sweep, TransferConfig, transfer};
-use qnav::sweep::shard::Shard;
+use qnav::studies::transfer::{Sweep, TransferConfig, transfer};
+use qnav::sweep::SweepOptions;
 use qnav::{BackendKind, ReprKind, SeedsOptions, TrainConfig, seed_runs, train_seeds};
 use std::path::PathBuf;
 
@@ -27,7 +27,7 @@ fn main() -> qnav::Result<()> {
             resume: true,
             ..SeedsOptions::default()
         };
-        train_seeds(&runs, &options, &|_, _| {})?;
+        train_seeds(&runs, &options)?;
         policies.extend(runs.iter().map(|r| r.dir.join("best-policy.qnav")));
     }
     let study = TransferConfig {
@@ -42,16 +42,12 @@ fn main() -> qnav::Result<()> {
         max_basic_actions: None,
         train: None,
     };
-    // One process runs every cell (a batch task would pass its `Shard`).
-    let summary = match transfer(&study, &out.join("study"), 2, Shard::WHOLE, &|_, _| {})? {
-        Outcome::Complete(summary) => summary,
-        Outcome::Waiting { .. } => {
-            return Err(qnav::Error::config(
-                "transfer",
-                "cells of other shards are missing",
-            ));
-        }
+    // One process runs every cell (a batch task would pass its `Shard` in the options).
+    let options = SweepOptions {
+        threads: Some(2),
+        ..SweepOptions::default()
     };
+    let summary = transfer(&study, &out.join("study"), &options)?.complete()?;
     for g in &summary.groups {
         println!(
             "{} at translation_noise_frac {}: {} reach the goal",

@@ -5,7 +5,9 @@
 use crate::common;
 
 use common::{fails, ok};
-use qnav::{Error, ReprKind, SeedsOptions, TrainConfig, seed_runs, train_seeds};
+use qnav::{
+    Error, ReprKind, SeedsOptions, TrainConfig, TrainOptions, seed_runs, train, train_seeds,
+};
 
 fn tiny_config(dir: &std::path::Path) -> TrainConfig {
     let world = dir.join("tiny.toml").display().to_string();
@@ -22,9 +24,10 @@ fn train_seeds_gives_the_runs_of_the_command_line_and_guards_them() {
     let d = dir.path();
     let base = tiny_config(d);
     let runs = seed_runs(&base, &[3, 4], &d.join("lib"));
-    let summaries = train_seeds(&runs, &SeedsOptions::default(), &|_, _| {}).unwrap();
-    assert_eq!(summaries.len(), 2);
-    assert_eq!(summaries[1].config.seed, 4);
+    let trained = train_seeds(&runs, &SeedsOptions::default()).unwrap();
+    assert_eq!(trained.len(), 2);
+    assert_eq!(trained[1].1.config.seed, 4);
+    assert_eq!(trained[1].0.dir, d.join("lib/seed-4"));
     ok(
         d,
         &[
@@ -52,7 +55,7 @@ fn train_seeds_gives_the_runs_of_the_command_line_and_guards_them() {
     }
     // A second start over finished runs is refused before anything is touched.
     let before = std::fs::read(d.join("lib/seed-3/policy.qnav")).unwrap();
-    let again = train_seeds(&runs, &SeedsOptions::default(), &|_, _| {});
+    let again = train_seeds(&runs, &SeedsOptions::default());
     assert!(
         matches!(&again, Err(Error::Config { field, .. }) if field == "out"),
         "{again:?}"
@@ -74,11 +77,37 @@ fn train_seeds_gives_the_runs_of_the_command_line_and_guards_them() {
         .collect();
     let resumed = SeedsOptions {
         resume: true,
-        parallelism: Some(1),
-        recorder: None,
+        threads: Some(1),
+        ..SeedsOptions::default()
     };
-    let s = train_seeds(&longer, &resumed, &|_, _| {}).unwrap();
-    assert!(s.iter().all(|s| s.episodes == 150));
+    let s = train_seeds(&longer, &resumed).unwrap();
+    assert!(s.iter().all(|(_, s)| s.episodes == 150));
+}
+
+#[test]
+fn a_stop_token_stops_its_own_run_and_no_later_one() {
+    let dir = common::tiny_dir();
+    let d = dir.path();
+    let config = tiny_config(d);
+    let stop = qnav::StopToken::new();
+    stop.request();
+    let stopped = TrainOptions {
+        stop: stop.clone(),
+        ..TrainOptions::default()
+    };
+    let s = train(&config, &d.join("a"), &stopped).unwrap();
+    assert!(s.interrupted && s.episodes == 1, "{s:?}");
+    // Another run with its own token is not stopped by the first one's.
+    let s = train(&config, &d.join("b"), &TrainOptions::default()).unwrap();
+    assert!(!s.interrupted && s.episodes == 100, "{s:?}");
+    // And the stopped run, resumed, ends as the one never stopped.
+    let resumed = TrainOptions {
+        resume: true,
+        ..TrainOptions::default()
+    };
+    train(&config, &d.join("a"), &resumed).unwrap();
+    let curve = |run: &str| std::fs::read_to_string(d.join(run).join("curve.csv")).unwrap();
+    assert_eq!(curve("a"), curve("b"));
 }
 
 #[test]

@@ -14,7 +14,8 @@ use qnav::record::{
     RunKind, Topic,
 };
 use qnav::repr::{ReprConfig, ReprKind};
-use qnav::run::drive::{DrivePolicy, OnContact, drive, drive_observed};
+use qnav::run::drive::{Drive, DrivePolicy, OnContact};
+use qnav::run::stop::StopToken;
 use qnav::sensors::{SensorConfig, Sensors};
 use qnav::sim::{ActionSpec, BackendKind, DynamicsProfile, Simulator};
 use std::collections::BTreeMap;
@@ -375,32 +376,22 @@ fn an_observed_drive_is_the_same_drive_and_records_every_action() {
     };
     let starts = world.starts.clone();
     let mut plain_sim = sim();
-    let plain = drive(
-        &mut plain_sim,
-        &sensors,
-        DrivePolicy::Random,
-        &starts,
-        OnContact::Restart,
-        300,
-        4,
-    )
-    .unwrap();
+    let drive = Drive {
+        policy: DrivePolicy::Random,
+        starts: &starts,
+        on_contact: OnContact::Restart,
+        steps: 300,
+        seed: 4,
+    };
+    let plain = drive.run(&mut plain_sim, &sensors).unwrap();
     let mut s = sim();
     let file = MemoryFile::new();
     let mut r = Recorder::new(RecordingSetup::for_drive(&world, &s, &sensors).unwrap());
     r.add_sink(Box::new(McapSink::new(file.clone(), "memory").unwrap()))
         .unwrap();
-    let observed = drive_observed(
-        &mut s,
-        &sensors,
-        DrivePolicy::Random,
-        &starts,
-        OnContact::Restart,
-        300,
-        4,
-        &mut r,
-    )
-    .unwrap();
+    let observed = drive
+        .run_observed(&mut s, &sensors, &mut r, &StopToken::new())
+        .unwrap();
     let stats = r.finish().unwrap();
     assert_eq!(
         plain, observed,
@@ -465,17 +456,16 @@ fn the_full_backend_adds_its_spinning_wheels_to_the_transforms() {
     r.add_sink(Box::new(McapSink::new(file.clone(), "memory").unwrap()))
         .unwrap();
     let starts = [world.starts[0]];
-    drive_observed(
-        &mut sim,
-        &sensors,
-        DrivePolicy::Forward,
-        &starts,
-        OnContact::Stop,
-        4,
-        1,
-        &mut r,
-    )
-    .unwrap();
+    let drive = Drive {
+        policy: DrivePolicy::Forward,
+        starts: &starts,
+        on_contact: OnContact::Stop,
+        steps: 4,
+        seed: 1,
+    };
+    drive
+        .run_observed(&mut sim, &sensors, &mut r, &StopToken::new())
+        .unwrap();
     r.finish().unwrap();
     let (messages, _) = read(&file.bytes());
     use prost::Message;

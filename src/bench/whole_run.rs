@@ -9,7 +9,7 @@ use super::BenchSettings;
 use crate::error::Result;
 use crate::repr::ReprKind;
 use crate::run::config::TrainConfig;
-use crate::run::train::train;
+use crate::run::train::{TrainOptions, train};
 use crate::sim::BackendKind;
 use serde::Serialize;
 use std::path::PathBuf;
@@ -75,7 +75,7 @@ impl Drop for Scratch {
 pub fn whole_run(settings: &BenchSettings, kind: BackendKind) -> Result<WholeRun> {
     let c = config(settings, kind, settings.whole_run_episodes)?;
     let dir = Scratch::new(kind.name());
-    let s = train(&c, &dir.0, false, &|_| {})?;
+    let s = train(&c, &dir.0, &TrainOptions::default())?;
     Ok(WholeRun {
         backend: kind.name().to_owned(),
         episodes: s.episodes,

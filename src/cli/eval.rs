@@ -107,7 +107,7 @@ pub struct EvalArgs {
 pub fn run(a: EvalArgs) -> Result<()> {
     let (policy, _, config) = a.run.load()?;
     let world = config.world.clone();
-    let mut evaluation = Evaluation::new(&policy, &config)?;
+    let evaluation = Evaluation::new(&policy, &config)?;
     let mut recorder = a.record.recorder(|| {
         Ok(RecordingSetup::for_env(
             evaluation.env(),
@@ -115,16 +115,14 @@ pub fn run(a: EvalArgs) -> Result<()> {
         ))
     })?;
     let mut null = NullObserver;
-    super::stop_on_signal();
-    let r = evaluation.run(
-        &config,
-        match recorder.as_mut() {
-            Some(r) => r,
-            None => &mut null,
-        },
-    );
+    let stop = super::stop_on_signal();
+    let mut evaluation = evaluation.stop_on(&stop);
+    let r = evaluation.run(match recorder.as_mut() {
+        Some(r) => r,
+        None => &mut null,
+    });
     let r = super::sim::finish_recording(recorder, &a.record, r)?;
-    if crate::run::stop::requested() {
+    if stop.requested() {
         return Err(crate::Error::Interrupted {
             message: format!(
                 "{} of {} runs done; no figure or JSON written",

@@ -1,8 +1,10 @@
 //! `qnav merge`: the results of a sweep whose cells several processes ran.
 
 use crate::error::Result;
-use crate::studies::reproduce::{Outcome, merge};
+use crate::studies::reproduce::Reproduction;
+use crate::studies::seeds::{SeedsOptions, SeedsStudy};
 use crate::studies::{StudyConfig, recorded};
+use crate::sweep::{self, Outcome};
 use clap::Args;
 use std::path::PathBuf;
 
@@ -26,20 +28,23 @@ pub fn run(a: MergeArgs) -> Result<()> {
     match record.study {
         StudyConfig::Reproduce(config) => {
             let command = super::reproduce::report_command(&config, &a.dir);
-            let results = merge(&config, &a.dir, shards, Some(&command))?;
-            super::reproduce::report_outcome(&Outcome::Complete(Box::new(results)), &a.dir)
+            let study = Reproduction::new(&config)?.with_command(command);
+            let results = sweep::merge(&study, &a.dir, shards)?;
+            super::reproduce::report_outcome(&Outcome::Complete(results), &a.dir)
         }
         StudyConfig::Transfer(config) => {
-            let summary = crate::studies::transfer::merge(&config, &a.dir, shards)?;
-            super::transfer::report_outcome(
-                &crate::studies::transfer::Outcome::Complete(Box::new(summary)),
-                &config,
-                &a.dir,
-            )
+            let summary = sweep::merge(config.as_ref(), &a.dir, shards)?;
+            super::transfer::report_outcome(&Outcome::Complete(summary), &config, &a.dir)
         }
         StudyConfig::Train(seeds) => {
-            let path = crate::studies::seeds::merge(&seeds, &a.dir, shards)?;
-            outln!("all seeds: {}", path.display())
+            let study = SeedsStudy {
+                seeds: *seeds,
+                options: SeedsOptions::default(),
+            };
+            match sweep::merge(&study, &a.dir, shards)? {
+                Some(path) => outln!("all seeds: {}", path.display()),
+                None => Ok(()),
+            }
         }
     }
 }

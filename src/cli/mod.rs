@@ -211,20 +211,26 @@ pub(crate) fn write_line(args: std::fmt::Arguments<'_>) -> Result<()> {
         .map_err(|e| Error::io("stdout", e))
 }
 
-/// Ctrl-C or SIGTERM: runs stop at their next episode boundary (a drive at its next action) and
-/// commit what they did; a second signal stops at once.
-pub(crate) fn stop_on_signal() {
-    let handler = || {
-        if crate::run::stop::requested() {
+/// The token Ctrl-C or SIGTERM sets: runs given it stop at their next episode boundary (a drive
+/// at its next action) and commit what they did; a second signal stops at once. The process has
+/// one handler, so every command of one process shares the token.
+pub(crate) fn stop_on_signal() -> crate::run::stop::StopToken {
+    static SIGNALLED: std::sync::OnceLock<crate::run::stop::StopToken> = std::sync::OnceLock::new();
+    let token = SIGNALLED.get_or_init(crate::run::stop::StopToken::new);
+    let set = token.clone();
+    let handler = move || {
+        if set.requested() {
             std::process::exit(130);
         }
-        crate::run::stop::request();
+        set.request();
         eprintln!(
             "\nqnav: stopping after the current episode (what is done is kept); press Ctrl-C again to stop at once"
         );
     };
-    // Only fails if a handler is set already (a second `run` in one process): that one serves.
+    // Only fails if a handler is set already (a second `run` in one process): that one serves,
+    // and it sets the same token.
     let _ = ctrlc::set_handler(handler);
+    token.clone()
 }
 
 /// The shard count a `--merge` names shards of: `--shards`, else the sweep's recorded one.

@@ -3,8 +3,9 @@
 use crate::cli::cluster::{BatchJob, Engine};
 use crate::error::{Error, Result};
 use crate::sim::BackendKind;
-use crate::studies::reproduce::{Outcome, Part, ReproduceConfig, Work, merge, reproduce};
+use crate::studies::reproduce::{Part, ReproduceConfig, Reproduction, Results, Work};
 use crate::sweep::shard::Shard;
+use crate::sweep::{self, Outcome, SweepOptions};
 use clap::Args;
 use indicatif::ProgressBar;
 use std::path::PathBuf;
@@ -170,46 +171,32 @@ pub fn run(a: ReproduceArgs) -> Result<()> {
     }
     let outcome = if a.merge {
         let shards = super::merge_shards(a.shards, &a.out);
-        Outcome::Complete(Box::new(
-            merge(
-                &config,
-                &a.out,
-                shards,
-                Some(&report_command(&config, &a.out)),
-            )
-            .map_err(out_flag)?,
-        ))
+        let study = Reproduction::new(&config)?.with_command(report_command(&config, &a.out));
+        Outcome::Complete(sweep::merge(&study, &a.out, shards)?)
     } else {
         let shard = Shard::from_args(a.shard.as_deref(), a.shards)?;
         let pb = super::work_bar(
             a.quiet,
             "reproduce [{bar:40}] {percent:>3}%  {elapsed_precise} (about {eta} left)  {msg}",
         );
-        super::stop_on_signal();
-        let command = report_command(&config, &a.out);
-        let result = reproduce(
-            &config,
-            &a.out,
-            a.threads,
+        let options = SweepOptions {
+            threads: a.threads,
             shard,
-            &|w| on_work(&pb, w),
-            Some(&command),
-        );
+            stop: super::stop_on_signal(),
+            progress: Some(&|w| on_work(&pb, w)),
+        };
+        let result = Reproduction::new(&config).and_then(|study| {
+            let study = study.with_command(report_command(&config, &a.out));
+            sweep::run(&study, &a.out, &options)
+        });
         pb.finish();
-        result.map_err(out_flag)?
+        result?.outcome
     };
     report_outcome(&outcome, &a.out)
 }
 
-fn out_flag(e: Error) -> Error {
-    match e {
-        Error::Config { field, message } if field == "out" => Error::usage("--out", message),
-        e => e,
-    }
-}
-
 /// Tells what a reproduction (or one shard of it, or a merge) left in `out`.
-pub(crate) fn report_outcome(outcome: &Outcome, out: &std::path::Path) -> Result<()> {
+pub(crate) fn report_outcome(outcome: &Outcome<Box<Results>>, out: &std::path::Path) -> Result<()> {
     match outcome {
         Outcome::Complete(results) => {
             let parts: Vec<&str> = results.settings.parts.iter().map(|p| p.name()).collect();
@@ -223,5 +210,10 @@ pub(crate) fn report_outcome(outcome: &Outcome, out: &std::path::Path) -> Result
         Outcome::Waiting { missing, cells } => {
             super::waiting(missing.len(), *cells, &out.join("REPORT.md"), out)
         }
+        Outcome::Stopped => Err(Error::Interrupted {
+            message: "every finished cell is kept and an unfinished training run is committed at \
+                      its last episode; run the same command again to continue"
+                .into(),
+        }),
     }
 }

@@ -5,7 +5,7 @@ use crate::agent::setup::load_actions;
 use crate::env::NullObserver;
 use crate::error::{Error, Result};
 use crate::record::{McapSink, Recorder, RecordingSetup};
-use crate::run::drive::{DrivePolicy, OnContact, drive_observed, drive_starts, summarize, to_csv};
+use crate::run::drive::{Drive, DrivePolicy, OnContact, drive_starts, summarize, to_csv};
 use crate::sensors::{SensorConfig, Sensors};
 use crate::sim::Simulator;
 use clap::Args;
@@ -188,22 +188,21 @@ pub fn run(a: SimArgs) -> Result<()> {
         .record
         .recorder(|| RecordingSetup::for_drive_with(&world, &sim, &sensors, a.segments))?;
     let mut null = NullObserver;
-    super::stop_on_signal();
-    let records = drive_observed(
-        &mut sim,
-        &sensors,
+    let stop = super::stop_on_signal();
+    let drive = Drive {
         policy,
-        &starts,
+        starts: &starts,
         on_contact,
-        a.steps,
-        a.seed,
-        match recorder.as_mut() {
-            Some(r) => r,
-            None => &mut null,
-        },
-    );
+        steps: a.steps,
+        seed: a.seed,
+    };
+    let observer: &mut dyn crate::env::EpisodeObserver = match recorder.as_mut() {
+        Some(r) => r,
+        None => &mut null,
+    };
+    let records = drive.run_observed(&mut sim, &sensors, observer, &stop);
     let records = finish_recording(recorder, &a.record, records)?;
-    if crate::run::stop::requested() {
+    if stop.requested() {
         return Err(crate::Error::Interrupted {
             message: format!(
                 "stopped after {} of {} actions; no CSV or SVG written",

@@ -12,11 +12,11 @@ use crate::run::policy_file::PolicyFile;
 use crate::run::record_every::RecordEvery;
 use crate::run::train::{EpisodeRecorder, Progress};
 use crate::sensors::SensorConfig;
-use crate::studies::StudyConfig;
 use crate::studies::seeds::{
-    self, SeedRun, SeedsOptions, TrainSeeds, guard_fresh, seed_runs, train_seeds,
+    SeedRun, SeedsOptions, SeedsStudy, TrainSeeds, guard_fresh, seed_runs, train_seeds,
 };
 use crate::sweep::shard::Shard;
+use crate::sweep::{self, Outcome, SweepOptions};
 use crate::tiles::Displacement;
 use clap::Args;
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
@@ -362,27 +362,37 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
         .iter()
         .map(|r| bar(&multi, &run_name(&r.config), r.config.episodes, a.quiet))
         .collect();
+    let progress = |i: usize, p: Progress| on_progress(&bars[i], p);
+    let stop = super::stop_on_signal();
     let options = SeedsOptions {
         resume,
-        parallelism: a.threads,
+        threads: a.threads,
         recorder: recording.as_ref().map(|r| r as &dyn EpisodeRecorder),
+        progress: Some(&progress),
+        stop: stop.clone(),
     };
-    if let Some(s) = &sweep {
-        crate::studies::record(
-            &a.out,
-            &StudyConfig::Train(Box::new(s.clone())),
-            shard.count,
-        )?;
-    }
-    super::stop_on_signal();
-    let summaries = train_seeds(&runs, &options, &|i, p| on_progress(&bars[i], p));
+    let trained = match sweep {
+        Some(seeds) => {
+            let study = SeedsStudy { seeds, options };
+            let sweep_options = SweepOptions {
+                threads: a.threads,
+                shard,
+                stop: stop.clone(),
+                progress: None,
+            };
+            sweep::run(&study, &a.out, &sweep_options).map(|s| (s.ran, Some(s.outcome)))
+        }
+        None => train_seeds(&runs, &options).map(|t| {
+            let ran = t.into_iter().map(|(r, s)| (r.clone(), s)).collect();
+            (ran, None)
+        }),
+    };
     bars.iter().for_each(ProgressBar::finish);
-    let summaries = summaries?;
-    let interrupted = summaries.iter().any(|s| s.interrupted);
+    let (trained, outcome) = trained?;
     let mut dirs = Vec::new();
-    for (s, run) in summaries.iter().zip(&runs) {
+    for (run, s) in &trained {
         let dir = &run.dir;
-        let figures = draw_run(s, dir)?;
+        let figures = draw_run(s, dir, &stop)?;
         outln!(
             "{}: {} episodes in {:.1} s ({:.0} episodes/s, {:.0} basic actions/s); final test {}/{}; collisions: {} training, {} test; {} states, {} state-action pairs this session -> {}",
             s.name,
@@ -408,7 +418,7 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
         )?;
         dirs.push(dir.clone());
     }
-    if interrupted {
+    if trained.iter().any(|(_, s)| s.interrupted) || outcome == Some(Outcome::Stopped) {
         return Err(Error::Interrupted {
             message: format!(
                 "every run committed its last episode; continue with the same command and --resume \
@@ -417,25 +427,12 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
             ),
         });
     }
-    if let Some(s) = &sweep {
-        let missing = seeds::missing(s, &a.out)?;
-        if missing.is_empty() {
-            let all: Vec<PathBuf> = seed_runs(&s.base, &s.seeds, &a.out)
-                .into_iter()
-                .map(|r| r.dir)
-                .collect();
-            if all.len() > 1 {
-                let path = seeds::draw_all_seeds(&s.base, &all, &a.out)?;
-                outln!("all seeds: {}", display(&path))?;
-            }
-        } else {
-            super::waiting(
-                missing.len(),
-                s.seeds.len(),
-                &a.out.join("curves.svg"),
-                &a.out,
-            )?;
+    match outcome {
+        Some(Outcome::Complete(Some(curves))) => outln!("all seeds: {}", display(&curves))?,
+        Some(Outcome::Waiting { missing, cells }) => {
+            super::waiting(missing.len(), cells, &a.out.join("curves.svg"), &a.out)?;
         }
+        _ => {}
     }
     Ok(dirs)
 }

@@ -3,9 +3,11 @@
 use crate::error::Result;
 use crate::sim::BackendKind;
 use crate::sim::randomize::Randomize;
+use crate::studies::transfer::table::Summary;
 use crate::studies::transfer::train_grid::TrainGrid;
-use crate::studies::transfer::{Outcome, Sweep, TransferConfig, merge, transfer};
+use crate::studies::transfer::{Sweep, TransferConfig, merge, transfer};
 use crate::sweep::shard::Shard;
+use crate::sweep::{Outcome, SweepOptions};
 use clap::Args;
 use std::path::PathBuf;
 
@@ -93,11 +95,9 @@ pub struct TransferArgs {
 
 /// Runs `qnav transfer`.
 pub fn run(a: TransferArgs) -> Result<()> {
-    let threads = match a.threads {
-        Some(0) => return Err(crate::Error::usage("--threads", "0; expected at least 1")),
-        Some(n) => n,
-        None => std::thread::available_parallelism().map_or(1, std::num::NonZero::get),
-    };
+    if a.threads == Some(0) {
+        return Err(crate::Error::usage("--threads", "0; expected at least 1"));
+    }
     if a.max_actions == Some(0) {
         return Err(crate::Error::usage(
             "--max-actions",
@@ -143,18 +143,23 @@ pub fn run(a: TransferArgs) -> Result<()> {
     };
     let outcome = if a.merge {
         let shards = super::merge_shards(a.shards, &a.out);
-        Outcome::Complete(Box::new(merge(&config, &a.out, shards)?))
+        Outcome::Complete(merge(&config, &a.out, shards)?)
     } else {
         let shard = Shard::from_args(a.shard.as_deref(), a.shards)?;
         let pb = super::work_bar(
             a.quiet,
             "transfer [{bar:40}] {pos}/{len} cells  {elapsed_precise} (about {eta} left)",
         );
-        super::stop_on_signal();
-        let result = transfer(&config, &a.out, threads, shard, &|done, total| {
-            pb.set_length(total as u64);
-            pb.set_position(done as u64);
-        });
+        let options = SweepOptions {
+            threads: a.threads,
+            shard,
+            stop: super::stop_on_signal(),
+            progress: Some(&|w| {
+                pb.set_length(w.evals as u64);
+                pb.set_position(w.evaluated as u64);
+            }),
+        };
+        let result = transfer(&config, &a.out, &options);
         pb.finish();
         result?
     };
@@ -163,7 +168,7 @@ pub fn run(a: TransferArgs) -> Result<()> {
 
 /// Tells what a study (or one shard of it, or a merge) left in `out`.
 pub(crate) fn report_outcome(
-    outcome: &Outcome,
+    outcome: &Outcome<Box<Summary>>,
     config: &TransferConfig,
     out: &std::path::Path,
 ) -> Result<()> {
@@ -171,6 +176,12 @@ pub(crate) fn report_outcome(
         Outcome::Complete(s) => s,
         Outcome::Waiting { missing, cells } => {
             return super::waiting(missing.len(), *cells, &out.join("transfer.csv"), out);
+        }
+        Outcome::Stopped => {
+            return Err(crate::Error::Interrupted {
+                message: "every finished cell is kept; run the same command again to continue"
+                    .into(),
+            });
         }
     };
     for g in &summary.groups {

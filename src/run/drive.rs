@@ -1,6 +1,7 @@
 //! Open-loop drives: a fixed or random policy over basic actions, recorded per action. This is
 //! `qnav sim`: the way to look at a backend, a robot and a world before learning anything.
 
+use super::stop::StopToken;
 use crate::env::{EpisodeObserver, NullObserver, Outcome, Snapshot};
 use crate::error::{Error, Result};
 use crate::geom::Pose2;
@@ -77,155 +78,160 @@ pub struct DriveRecord {
     pub landmarks: Vec<Option<LandmarkId>>,
 }
 
-/// Drives `steps` basic actions from `starts[0]`; after a contact, `on_contact` decides (a restart
-/// takes the next pose of `starts`, cycling). All randomness comes from `seed`: the policy, action
-/// noise and sensor noise each from their own stream.
-pub fn drive(
-    sim: &mut Simulator,
-    sensors: &Sensors,
-    policy: DrivePolicy,
-    starts: &[Pose2],
-    on_contact: OnContact,
-    steps: usize,
-    seed: u64,
-) -> Result<Vec<DriveRecord>> {
-    drive_observed(
-        sim,
-        sensors,
-        policy,
-        starts,
-        on_contact,
-        steps,
-        seed,
-        &mut NullObserver,
-    )
+/// An open-loop drive: `steps` basic actions from `starts[0]`; after a contact, `on_contact`
+/// decides (a restart takes the next pose of `starts`, cycling). All randomness comes from `seed`:
+/// the policy, action noise and sensor noise each from their own stream.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Drive<'a> {
+    /// Which actions.
+    pub policy: DrivePolicy,
+    /// Where episodes start.
+    pub starts: &'a [Pose2],
+    /// What a contact does.
+    pub on_contact: OnContact,
+    /// Basic actions in all.
+    pub steps: usize,
+    /// The drive's seed.
+    pub seed: u64,
+}
+
+impl Drive<'_> {
+    /// Runs the drive.
+    pub fn run(&self, sim: &mut Simulator, sensors: &Sensors) -> Result<Vec<DriveRecord>> {
+        self.run_observed(sim, sensors, &mut NullObserver, &StopToken::new())
+    }
 }
 
 /// Salt of the seed of the lidar noise that only an observed drive draws: a drive casts landmark
 /// rays alone, and the observer's lidar scans must not shift the drive's own sensor stream.
 const OBSERVER_LIDAR_SALT: u64 = 0x6c69_6461_7273_6565;
 
-/// [`drive`], shown to `observer`: every start is an episode, every action a basic action that
-/// ends its episode on a contact that stops or restarts the drive, or when the drive is over.
-/// The observer also sees a lidar scan after every action, with noise from its own stream, so the
-/// drive's records are the same with or without one.
-#[allow(clippy::too_many_arguments)] // drive's arguments and the observer; a struct would only rename them
-pub fn drive_observed(
-    sim: &mut Simulator,
-    sensors: &Sensors,
-    policy: DrivePolicy,
-    starts: &[Pose2],
-    on_contact: OnContact,
-    steps: usize,
-    seed: u64,
-    observer: &mut dyn EpisodeObserver,
-) -> Result<Vec<DriveRecord>> {
-    if starts.is_empty() {
-        return Err(Error::config("drive.starts", "no start pose to drive from"));
-    }
-    let mut rng_policy = stream(seed, Stream::Policy);
-    let mut rng_dyn = stream(seed, Stream::Dynamics);
-    let mut rng_sense = stream(seed, Stream::Sensors);
-    let mut rng_lidar = stream(seed ^ OBSERVER_LIDAR_SALT, Stream::Sensors);
-    let mut out = Vec::with_capacity(steps + 1);
-    let mut time_s = 0.0;
-    let mut episode = 0;
-    // Only an observed drive scans the lidar, from its own stream.
-    let begin = |sim: &mut Simulator,
-                 rng: &mut crate::rng::Rng,
-                 out: &mut Vec<DriveRecord>,
-                 observer: &mut dyn EpisodeObserver,
-                 rng_lidar: &mut crate::rng::Rng,
-                 episode: usize,
-                 step: usize,
-                 time_s: f64| {
-        sim.reset(starts[episode % starts.len()]);
-        let pose = sim.pose();
-        let (landmarks, distances) = sensors.landmark_scan(sim.backend(), &pose, rng);
-        if observer.active() {
-            let obs = observation(sensors, sim, rng_lidar, &landmarks, distances, false);
-            observer.begin_episode(episode as u64, snapshot(sim, &obs));
+impl Drive<'_> {
+    /// [`Drive::run`], shown to `observer`, until `stop` is set (the drive so far is the result,
+    /// and a recording of it stays whole): every start is an episode, every action a basic action
+    /// that ends its episode on a contact that stops or restarts the drive, or when the drive is
+    /// over. The observer also sees a lidar scan after every action, with noise from its own
+    /// stream, so the drive's records are the same with or without one.
+    pub fn run_observed(
+        &self,
+        sim: &mut Simulator,
+        sensors: &Sensors,
+        observer: &mut dyn EpisodeObserver,
+        stop: &StopToken,
+    ) -> Result<Vec<DriveRecord>> {
+        let Drive {
+            policy,
+            starts,
+            on_contact,
+            steps,
+            seed,
+        } = *self;
+        if starts.is_empty() {
+            return Err(Error::config("drive.starts", "no start pose to drive from"));
         }
-        out.push(DriveRecord {
-            step,
-            episode,
-            time_s,
-            action: None,
-            pose,
-            contact: false,
-            landmarks,
-        });
-    };
-    begin(
-        sim,
-        &mut rng_sense,
-        &mut out,
-        observer,
-        &mut rng_lidar,
-        episode,
-        0,
-        time_s,
-    );
-    for step in 1..=steps {
-        // Asked to stop (Ctrl-C): the drive so far is the result, and a recording stays whole.
-        if super::stop::requested() {
-            break;
-        }
-        let action = match policy {
-            DrivePolicy::Forward => BasicAction::Forward,
-            DrivePolicy::Random => BasicAction::ALL[rng_policy.random_range(0..3)],
-        };
-        let outcome = sim.act(action, &mut rng_dyn);
-        time_s += outcome.duration_s;
-        let (landmarks, distances) =
-            sensors.landmark_scan(sim.backend(), &outcome.pose, &mut rng_sense);
-        let restart = outcome.contact && on_contact == OnContact::Restart && step < steps;
-        if observer.active() {
-            let stops = outcome.contact && on_contact != OnContact::Continue;
-            let ended = if stops || (outcome.contact && step == steps) {
-                Some(Outcome::Collision)
-            } else if step == steps {
-                Some(Outcome::Truncated)
-            } else {
-                None
-            };
-            let obs = observation(
-                sensors,
-                sim,
-                &mut rng_lidar,
-                &landmarks,
-                distances,
-                outcome.contact,
-            );
-            observer.basic_action(action, &outcome, ended, snapshot(sim, &obs));
-        }
-        out.push(DriveRecord {
-            step,
-            episode,
-            time_s,
-            action: Some(action),
-            pose: outcome.pose,
-            contact: outcome.contact,
-            landmarks,
-        });
-        if outcome.contact && on_contact == OnContact::Stop {
-            break;
-        }
-        if restart {
-            episode += 1;
-            begin(
-                sim,
-                &mut rng_sense,
-                &mut out,
-                observer,
-                &mut rng_lidar,
-                episode,
+        let mut rng_policy = stream(seed, Stream::Policy);
+        let mut rng_dyn = stream(seed, Stream::Dynamics);
+        let mut rng_sense = stream(seed, Stream::Sensors);
+        let mut rng_lidar = stream(seed ^ OBSERVER_LIDAR_SALT, Stream::Sensors);
+        let mut out = Vec::with_capacity(steps + 1);
+        let mut time_s = 0.0;
+        let mut episode = 0;
+        // Only an observed drive scans the lidar, from its own stream.
+        let begin = |sim: &mut Simulator,
+                     rng: &mut crate::rng::Rng,
+                     out: &mut Vec<DriveRecord>,
+                     observer: &mut dyn EpisodeObserver,
+                     rng_lidar: &mut crate::rng::Rng,
+                     episode: usize,
+                     step: usize,
+                     time_s: f64| {
+            sim.reset(starts[episode % starts.len()]);
+            let pose = sim.pose();
+            let (landmarks, distances) = sensors.landmark_scan(sim.backend(), &pose, rng);
+            if observer.active() {
+                let obs = observation(sensors, sim, rng_lidar, &landmarks, distances, false);
+                observer.begin_episode(episode as u64, snapshot(sim, &obs));
+            }
+            out.push(DriveRecord {
                 step,
+                episode,
                 time_s,
-            );
+                action: None,
+                pose,
+                contact: false,
+                landmarks,
+            });
+        };
+        begin(
+            sim,
+            &mut rng_sense,
+            &mut out,
+            observer,
+            &mut rng_lidar,
+            episode,
+            0,
+            time_s,
+        );
+        for step in 1..=steps {
+            if stop.requested() {
+                break;
+            }
+            let action = match policy {
+                DrivePolicy::Forward => BasicAction::Forward,
+                DrivePolicy::Random => BasicAction::ALL[rng_policy.random_range(0..3)],
+            };
+            let outcome = sim.act(action, &mut rng_dyn);
+            time_s += outcome.duration_s;
+            let (landmarks, distances) =
+                sensors.landmark_scan(sim.backend(), &outcome.pose, &mut rng_sense);
+            let restart = outcome.contact && on_contact == OnContact::Restart && step < steps;
+            if observer.active() {
+                let stops = outcome.contact && on_contact != OnContact::Continue;
+                let ended = if stops || (outcome.contact && step == steps) {
+                    Some(Outcome::Collision)
+                } else if step == steps {
+                    Some(Outcome::Truncated)
+                } else {
+                    None
+                };
+                let obs = observation(
+                    sensors,
+                    sim,
+                    &mut rng_lidar,
+                    &landmarks,
+                    distances,
+                    outcome.contact,
+                );
+                observer.basic_action(action, &outcome, ended, snapshot(sim, &obs));
+            }
+            out.push(DriveRecord {
+                step,
+                episode,
+                time_s,
+                action: Some(action),
+                pose: outcome.pose,
+                contact: outcome.contact,
+                landmarks,
+            });
+            if outcome.contact && on_contact == OnContact::Stop {
+                break;
+            }
+            if restart {
+                episode += 1;
+                begin(
+                    sim,
+                    &mut rng_sense,
+                    &mut out,
+                    observer,
+                    &mut rng_lidar,
+                    episode,
+                    step,
+                    time_s,
+                );
+            }
         }
+        Ok(out)
     }
-    Ok(out)
 }
 
 /// What an observer of a drive sees: the drive's landmark readings and a lidar scan of its own.

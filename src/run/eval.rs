@@ -2,6 +2,7 @@
 //! the one it was trained in, with landmarks off, without a goal, on another backend.
 
 use super::policy_file::PolicyFile;
+use super::stop::StopToken;
 use crate::agent::episode::{Agent, TestResult, summarize_runs, test_episode};
 use crate::agent::setup::build_env;
 use crate::env::{EpisodeObserver, NavEnv, NullObserver};
@@ -65,6 +66,8 @@ pub struct EvalResult {
 pub struct Evaluation {
     env: NavEnv,
     agent: Agent,
+    config: EvalConfig,
+    stop: StopToken,
 }
 
 impl Evaluation {
@@ -98,7 +101,19 @@ impl Evaluation {
             ));
         }
         let agent = Agent::from_parts(policy.value.clone(), QLambda::new(policy.params.clone()));
-        Ok(Self { env, agent })
+        Ok(Self {
+            env,
+            agent,
+            config: config.clone(),
+            stop: StopToken::new(),
+        })
+    }
+
+    /// The evaluation, stopping before its next run once `stop` is set: the runs so far are the
+    /// result (fewer than the world's starts), and a recording of them stays whole.
+    pub fn stop_on(mut self, stop: &StopToken) -> Self {
+        self.stop = stop.clone();
+        self
     }
 
     /// The environment (what a recording of the runs needs to know).
@@ -108,22 +123,17 @@ impl Evaluation {
 
     /// Runs the policy greedily from every start of the world, one run after another, each
     /// shown to `observer` as run `i` for start `i`.
-    pub fn run(
-        &mut self,
-        config: &EvalConfig,
-        observer: &mut dyn EpisodeObserver,
-    ) -> Result<EvalResult> {
+    pub fn run(&mut self, observer: &mut dyn EpisodeObserver) -> Result<EvalResult> {
         let mut runs = Vec::new();
         let mut trajectories = Vec::new();
-        for (i, start) in config.world.starts.iter().enumerate() {
-            // Asked to stop (Ctrl-C): the runs so far are the result, and a recording stays whole.
-            if super::stop::requested() {
+        for (i, start) in self.config.world.starts.iter().enumerate() {
+            if self.stop.requested() {
                 break;
             }
             runs.push(test_episode(
                 &mut self.env,
                 &mut self.agent,
-                config.seed,
+                self.config.seed,
                 i as u64,
                 *start,
                 observer,
@@ -139,5 +149,5 @@ impl Evaluation {
 
 /// Runs the policy greedily from every start of the world.
 pub fn evaluate(policy: &PolicyFile, config: &EvalConfig) -> Result<EvalResult> {
-    Evaluation::new(policy, config)?.run(config, &mut NullObserver)
+    Evaluation::new(policy, config)?.run(&mut NullObserver)
 }

@@ -2,17 +2,20 @@
 //! curves of several seeds side by side.
 
 use super::curve::read_curve;
-use super::eval::{EvalConfig, evaluate};
+use super::eval::{EvalConfig, Evaluation};
 use super::policy_file::PolicyFile;
+use super::stop::StopToken;
 use super::summary::Summary;
+use crate::env::NullObserver;
 use crate::error::{Result, write_atomic};
 use crate::plot::curves::{Metric, render_curves};
 use crate::plot::trajectories::render_trajectories;
 use std::path::{Path, PathBuf};
 
 /// Draws a finished run in `dir`: `curve.svg` (its learning curve) and `trajectories.svg` (its
-/// final policy's greedy runs from every start). Returns their paths.
-pub fn draw_run(s: &Summary, dir: &Path) -> Result<Vec<PathBuf>> {
+/// final policy's greedy runs from every start, as many as run before `stop` was set). Returns
+/// their paths.
+pub fn draw_run(s: &Summary, dir: &Path, stop: &StopToken) -> Result<Vec<PathBuf>> {
     let curve = read_curve(dir, Metric::Successes)?;
     let curve_path = dir.join("curve.svg");
     let title = format!("{}: test runs reaching the goal", s.name);
@@ -22,7 +25,9 @@ pub fn draw_run(s: &Summary, dir: &Path) -> Result<Vec<PathBuf>> {
     )?;
     let policy = PolicyFile::load(&dir.join(super::config::POLICY_FILE))?;
     let eval = EvalConfig::for_run(&s.config)?;
-    let r = evaluate(&policy, &eval)?;
+    let r = Evaluation::new(&policy, &eval)?
+        .stop_on(stop)
+        .run(&mut NullObserver)?;
     let world = eval.world;
     let runs: Vec<_> = r
         .trajectories

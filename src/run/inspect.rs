@@ -160,7 +160,7 @@ pub fn inspect(policy: &PolicyFile, config: &EvalConfig) -> Result<Inspection> {
         collisions_after_unseen: 0,
         tilings: Vec::new(),
     };
-    let r = evaluation.run(config, &mut inspector)?;
+    let r = evaluation.run(&mut inspector)?;
     let n = inspector.decisions.max(1) as f64;
     Ok(Inspection {
         decisions: inspector.decisions,

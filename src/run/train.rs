@@ -20,6 +20,7 @@ use super::config::{
 };
 use super::curve::{self, CurveRow};
 use super::policy_file::{BestTest, PolicyFile, TrainCounters};
+use super::stop::StopToken;
 use super::summary::{Summary, make_summary};
 use crate::agent::episode::{Agent, test_all, train_episode};
 use crate::agent::setup::build_env;
@@ -60,24 +61,29 @@ pub trait EpisodeRecorder: Sync {
 /// color-distance's reaches 46 MB, and a run killed outright trains again what followed, identically.
 pub const COMMIT_EVERY_S: f64 = 10.0;
 
-/// Trains into `dir`. With `resume`, continues the run in `dir` from its last test.
-pub fn train(
-    config: &TrainConfig,
-    dir: &Path,
-    resume: bool,
-    progress: &(dyn Fn(Progress) + Sync),
-) -> Result<Summary> {
-    train_recorded(config, dir, resume, progress, None)
+/// How a training run is run (its configuration says what it is).
+#[derive(Clone, Default)]
+pub struct TrainOptions<'a> {
+    /// Continue the run in the directory from its last test; without, a directory that holds a
+    /// run is refused.
+    pub resume: bool,
+    /// Told after every episode.
+    pub progress: Option<&'a (dyn Fn(Progress) + Sync)>,
+    /// Chooses training episodes to show to observers (recordings).
+    pub recorder: Option<&'a dyn EpisodeRecorder>,
+    /// Set, the run stops after its current episode with everything committed, and its summary
+    /// says `interrupted`.
+    pub stop: StopToken,
 }
 
-/// [`train`], with the training episodes that `recorder` chooses shown to its observers.
-pub fn train_recorded(
-    config: &TrainConfig,
-    dir: &Path,
-    resume: bool,
-    progress: &(dyn Fn(Progress) + Sync),
-    recorder: Option<&dyn EpisodeRecorder>,
-) -> Result<Summary> {
+/// Trains into `dir` as `options` say.
+pub fn train(config: &TrainConfig, dir: &Path, options: &TrainOptions<'_>) -> Result<Summary> {
+    let TrainOptions {
+        resume,
+        progress,
+        recorder,
+        ref stop,
+    } = *options;
     config.params.validate()?;
     config.spec.validate()?;
     if config.episodes == 0 {
@@ -293,7 +299,7 @@ pub fn train_recorded(
                 .is_some_and(|k| counters.episodes.is_multiple_of(k));
             let commit = counters.episodes == config.episodes
                 || checkpoint
-                || super::stop::requested()
+                || stop.requested()
                 || last_commit.elapsed().as_secs_f64() >= COMMIT_EVERY_S;
             if improved || checkpoint || commit {
                 let file = PolicyFile::of_run(config, &counters, &agent.value);
@@ -322,12 +328,14 @@ pub fn train_recorded(
             summary = Some(s);
             last_test = Some((test.successes, test.runs));
         }
-        progress(Progress {
-            episode: counters.episodes,
-            episodes: config.episodes,
-            last_test,
-        });
-        if counters.episodes < config.episodes && super::stop::requested() {
+        if let Some(progress) = progress {
+            progress(Progress {
+                episode: counters.episodes,
+                episodes: config.episodes,
+                last_test,
+            });
+        }
+        if counters.episodes < config.episodes && stop.requested() {
             // Stopped where the policy was not committed yet: committed here.
             if committed != counters.episodes {
                 counters.wall_time_s = wall_before + session_start.elapsed().as_secs_f64();

@@ -3,14 +3,16 @@
 //! other processes may train it too. An evaluation cell is one record of greedy runs from every
 //! start: outcomes, path lengths and the share of the world explored.
 
+use crate::env::NullObserver;
 use crate::env::Outcome;
 use crate::error::{Error, Result, write_atomic};
 use crate::geom::{P2, Pose2};
 use crate::run::config::{CONFIG_FILE, POLICY_FILE, SUMMARY_FILE, TrainConfig};
-use crate::run::eval::{EvalConfig, EvalResult, evaluate};
+use crate::run::eval::{EvalConfig, EvalResult, Evaluation};
 use crate::run::policy_file::PolicyFile;
+use crate::run::stop::StopToken;
 use crate::run::summary::Summary;
-use crate::run::train::train;
+use crate::run::train::{Progress, TrainOptions, train};
 use crate::world::free_space::FreeSpace;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -51,12 +53,19 @@ pub fn episodes_committed(dir: &Path) -> u64 {
 pub fn train_shared(
     config: &TrainConfig,
     dir: &Path,
-    progress: &(dyn Fn(crate::run::train::Progress) + Sync),
+    progress: Option<&(dyn Fn(Progress) + Sync)>,
+    stop: &StopToken,
 ) -> Result<Option<Summary>> {
     if let Some(s) = finished(dir, config)? {
         return Ok(Some(s));
     }
-    match train(config, dir, dir.join(POLICY_FILE).exists(), progress) {
+    let options = TrainOptions {
+        resume: dir.join(POLICY_FILE).exists(),
+        progress,
+        recorder: None,
+        stop: stop.clone(),
+    };
+    match train(config, dir, &options) {
         Ok(s) => Ok(Some(s)),
         Err(Error::Busy { .. }) => Ok(None),
         // Finished by another process between the look and the lock.
@@ -126,13 +135,16 @@ fn dense(path: &[Pose2]) -> Vec<P2> {
 }
 
 /// Runs `policy` greedily under `config` from every start and measures the runs as `key`, with
-/// the runs' trajectories; `None` if a stop request cut it short.
+/// the runs' trajectories; `None` if `stop` cut it short.
 pub fn measure(
     key: &str,
     policy: &PolicyFile,
     config: &EvalConfig,
+    stop: &StopToken,
 ) -> Result<Option<(EvalRecord, EvalResult)>> {
-    let result = evaluate(policy, config)?;
+    let result = Evaluation::new(policy, config)?
+        .stop_on(stop)
+        .run(&mut NullObserver)?;
     if result.trajectories.len() < config.world.starts.len() {
         return Ok(None);
     }

@@ -3,14 +3,16 @@
 //! not waste the others.
 
 use crate::error::{Error, Result};
-use crate::run::stop;
+use crate::run::stop::StopToken;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-/// Runs `work(i)` for every index in `order` on `threads` threads; returns the failures by index.
+/// Runs `work(i)` for every index in `order` on `threads` threads, taking no new index once
+/// `stop` is set; returns the failures by index.
 pub fn pool(
     order: &[usize],
     threads: usize,
+    stop: &StopToken,
     work: &(dyn Fn(usize) -> Result<()> + Sync),
 ) -> Vec<(usize, Error)> {
     let next = AtomicUsize::new(0);
@@ -18,7 +20,7 @@ pub fn pool(
     std::thread::scope(|scope| {
         for _ in 0..threads.min(order.len()).max(1) {
             scope.spawn(|| {
-                while !stop::requested() {
+                while !stop.requested() {
                     let Some(&i) = order.get(next.fetch_add(1, Ordering::Relaxed)) else {
                         break;
                     };

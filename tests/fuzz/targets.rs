@@ -176,7 +176,7 @@ pub(super) fn policy_seeds() -> &'static [Vec<u8>] {
                     ..qnav::TrainConfig::paper(&world, kind).unwrap()
                 };
                 let out = dir.path().join(kind.name());
-                qnav::run::train::train(&config, &out, false, &|_| {}).unwrap();
+                qnav::train(&config, &out, &qnav::TrainOptions::default()).unwrap();
                 let policy = std::fs::read(out.join("policy.qnav")).unwrap();
                 eprintln!(
                     "fuzz policy: seed {} of {} bytes",

@@ -11,11 +11,11 @@
 use super::evals;
 use super::plan::{Plan, Training};
 use crate::error::{Error, Result};
-use crate::run::stop;
-use crate::sweep::Work;
+use crate::run::train::Progress;
 use crate::sweep::cells::{episodes_committed, finished, train_shared};
 use crate::sweep::pool::pool;
-use crate::sweep::shard::{Missing, Shard};
+use crate::sweep::shard::Missing;
+use crate::sweep::{SweepOptions, Work};
 use std::path::Path;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -72,14 +72,10 @@ pub fn missing(plan: &Plan, out: &Path) -> Result<Vec<Missing>> {
     Ok(missing)
 }
 
-/// Runs every cell of `plan` that `shard` owns and is not finished.
-pub fn run_all(
-    plan: &Plan,
-    out: &Path,
-    threads: usize,
-    shard: Shard,
-    progress: &(dyn Fn(Work) + Sync),
-) -> Result<()> {
+/// Runs every cell of `plan` that `options.shard` owns and is not finished, on `threads` threads,
+/// taking no new cell once `options.stop` is set.
+pub fn run_all(plan: &Plan, out: &Path, options: &SweepOptions<'_>, threads: usize) -> Result<()> {
+    let (shard, stop) = (options.shard, &options.stop);
     let runs = out.join("runs");
     let mut done = 0;
     let mut trained = 0;
@@ -138,7 +134,7 @@ pub fn run_all(
             .lock()
             .unwrap_or_else(std::sync::PoisonError::into_inner);
         f(&mut w);
-        progress(*w);
+        options.report(*w);
     };
     report(&|_| {});
 
@@ -150,12 +146,12 @@ pub fn run_all(
         let dir = t.dir(out);
         // Episodes counted as done: those committed when the plan was read, then each reported.
         let seen = AtomicU64::new(committed[i]);
-        let Some(s) = train_shared(&t.config, &dir, &|p| {
+        let progress = |p: Progress| {
             let before = seen.swap(p.episode, Ordering::Relaxed);
             let step = p.episode.saturating_sub(before);
             report(&|w| w.done += step);
-        })?
-        else {
+        };
+        let Some(s) = train_shared(&t.config, &dir, Some(&progress), stop)? else {
             busy.lock()
                 .unwrap_or_else(std::sync::PoisonError::into_inner)
                 .push(t.key.as_str());
@@ -174,9 +170,9 @@ pub fn run_all(
         }
         Ok(())
     };
-    let mut failures = pool(&pending, threads, &train_one);
-    if stop::requested() {
-        return Err(interrupted());
+    let mut failures = pool(&pending, threads, stop, &train_one);
+    if stop.requested() {
+        return Ok(());
     }
     // Evaluations of runs that failed to train are left for the error to explain.
     let failed: Vec<&str> = failures
@@ -198,7 +194,7 @@ pub fn run_all(
                 format!("{} has no training run", cell.key),
             )
         })?;
-        if evals::run(out, &runs, cell, t)?.is_some() {
+        if evals::run(out, &runs, cell, t, stop)?.is_some() {
             report(&|w| {
                 w.done += EVAL_UNITS;
                 w.evaluated += 1;
@@ -206,21 +202,13 @@ pub fn run_all(
         }
         Ok(())
     };
-    let eval_failures = pool(&pending_evals, threads, &eval_one);
-    if stop::requested() {
-        return Err(interrupted());
+    let eval_failures = pool(&pending_evals, threads, stop, &eval_one);
+    if stop.requested() {
+        return Ok(());
     }
     failures.extend(eval_failures);
     match failures.into_iter().next() {
         Some((_, e)) => Err(e),
         None => Ok(()),
-    }
-}
-
-fn interrupted() -> Error {
-    Error::Interrupted {
-        message: "every finished cell is kept and an unfinished training run is committed at its \
-                  last episode; run the same command again to continue"
-            .into(),
     }
 }

@@ -6,6 +6,7 @@ use crate::env::Outcome;
 use crate::error::Result;
 use crate::run::eval::EvalConfig;
 use crate::run::policy_file::PolicyFile;
+use crate::run::stop::StopToken;
 use crate::sweep::cells::{EvalRecord, load_record, measure, save};
 use std::path::{Path, PathBuf};
 
@@ -32,6 +33,7 @@ pub fn run(
     runs_dir: &Path,
     cell: &EvalCell,
     training: &Training,
+    stop: &StopToken,
 ) -> Result<Option<EvalRecord>> {
     let policy_path = runs_dir.join(&training.key).join(cell.which.file());
     let policy = PolicyFile::load(&policy_path)?;
@@ -41,7 +43,7 @@ pub fn run(
     config.goal = cell.goal;
     config.max_basic_actions = cell.max_basic_actions;
     config.seed = cell.noise_seed;
-    let Some((record, result)) = measure(&cell.key, &policy, &config)? else {
+    let Some((record, result)) = measure(&cell.key, &policy, &config, stop)? else {
         return Ok(None);
     };
     if cell.draw {

@@ -23,7 +23,8 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 pub use crate::sweep::Work;
-use crate::sweep::shard::{Missing, Shard};
+use crate::sweep::shard::Missing;
+use crate::sweep::{self, Outcome, Study, SweepOptions};
 pub use results::Results;
 
 /// The experiments of the paper's Section 5 that a reproduction can run.
@@ -203,108 +204,101 @@ fn claim_dir(out: &Path, config: &ReproduceConfig) -> Result<()> {
     })
 }
 
-/// What a (possibly sharded) reproduction left in its directory.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Outcome {
-    /// Every cell is finished and the results, report and figures are written.
-    Complete(Box<Results>),
-    /// This shard's cells are finished; these cells of other shards are not yet, so nothing is
-    /// merged. [`merge`] (`qnav merge DIR`) writes the results once they are.
-    Waiting {
-        /// The cells not finished, in the plan's order.
-        missing: Vec<Missing>,
-        /// Cells in all (training runs and evaluations).
-        cells: usize,
-    },
+/// A reproduction as a sweep: its settings, every cell of its plan, and how REPORT.md names the
+/// command that runs it again.
+pub struct Reproduction {
+    config: ReproduceConfig,
+    plan: plan::Plan,
+    command: Option<String>,
+    started: std::time::Instant,
 }
 
-/// Runs every missing cell of `config` that `shard` owns into `out` with `threads` at once
-/// (`None`: one per core). Finished cells are skipped and interrupted ones resumed, so the same
-/// command continues a reproduction. When every cell of the plan is finished (always, unsharded)
-/// it writes `results.json`, `REPORT.md` and the figures, from the cells on disk alone: the
-/// results do not depend on how many shards ran them.
+impl Reproduction {
+    /// The reproduction of `config`, planned.
+    pub fn new(config: &ReproduceConfig) -> Result<Self> {
+        config.validate()?;
+        Ok(Self {
+            plan: config.plan()?,
+            config: config.clone(),
+            command: None,
+            started: std::time::Instant::now(),
+        })
+    }
+
+    /// With `command` as the way to run it again, the report's first words.
+    pub fn with_command(mut self, command: impl Into<String>) -> Self {
+        self.command = Some(command.into());
+        self
+    }
+}
+
+impl Study for Reproduction {
+    type Ran = ();
+    type Results = Box<Results>;
+    const CELLS_FIELD: &'static str = "reproduce.cells";
+
+    fn validate(&self) -> Result<()> {
+        self.config.validate()
+    }
+
+    fn claim(&self, out: &Path, shards: usize) -> Result<()> {
+        claim_dir(out, &self.config)?;
+        super::record(
+            out,
+            &super::StudyConfig::Reproduce(self.config.clone()),
+            shards,
+        )
+    }
+
+    fn claimed(&self, out: &Path) -> Result<()> {
+        if !out.join(DIR_SETTINGS).exists() {
+            return Err(Error::config(
+                "out",
+                format!("{} holds no reproduction ({DIR_SETTINGS})", out.display()),
+            ));
+        }
+        claim_dir(out, &self.config)
+    }
+
+    fn run_owned(&self, out: &Path, options: &SweepOptions<'_>, threads: usize) -> Result<()> {
+        cells::run_all(&self.plan, out, options, threads)
+    }
+
+    fn missing(&self, out: &Path) -> Result<(Vec<Missing>, usize)> {
+        let cells = self.plan.trainings.len() + self.plan.evals.len();
+        Ok((cells::missing(&self.plan, out)?, cells))
+    }
+
+    fn write_results(&self, out: &Path) -> Result<Box<Results>> {
+        let results = results::collect(&self.config, &self.plan, out)?;
+        results::save(&results, out)?;
+        report::write(
+            &results,
+            &self.plan,
+            out,
+            self.started.elapsed().as_secs_f64(),
+            self.command.as_deref(),
+        )?;
+        Ok(Box::new(results))
+    }
+}
+
+/// Runs the cells of `config` that `options.shard` owns into `out`; finished cells are skipped
+/// and interrupted ones resumed, so the same call continues a reproduction. When every cell of
+/// the plan is finished (always, unsharded) it writes `results.json`, `REPORT.md` and the
+/// figures, from the cells on disk alone: the results do not depend on how many shards ran them.
 pub fn reproduce(
     config: &ReproduceConfig,
     out: &Path,
-    threads: Option<usize>,
-    shard: Shard,
-    progress: &(dyn Fn(Work) + Sync),
-    command: Option<&str>,
-) -> Result<Outcome> {
-    config.validate()?;
-    let threads = match threads {
-        Some(0) => return Err(Error::config("parallelism", "0; expected at least 1")),
-        Some(n) => n,
-        None => std::thread::available_parallelism().map_or(1, std::num::NonZero::get),
-    };
-    let plan = config.plan()?;
-    claim_dir(out, config)?;
-    super::record(
-        out,
-        &super::StudyConfig::Reproduce(config.clone()),
-        shard.count,
-    )?;
-    let started = std::time::Instant::now();
-    cells::run_all(&plan, out, threads, shard, progress)?;
-    let missing = cells::missing(&plan, out)?;
-    if !missing.is_empty() && shard.is_partial() {
-        return Ok(Outcome::Waiting {
-            missing,
-            cells: plan.trainings.len() + plan.evals.len(),
-        });
-    }
-    write_results(config, &plan, out, &missing, shard.count, started, command)
-        .map(|r| Outcome::Complete(Box::new(r)))
+    options: &SweepOptions<'_>,
+) -> Result<Outcome<Box<Results>>> {
+    Ok(sweep::run(&Reproduction::new(config)?, out, options)?.outcome)
 }
 
 /// Writes the results of a reproduction whose cells are all in `out` (by any number of shards),
 /// or fails listing the missing ones with the shards of `shards` that own them.
-pub fn merge(
-    config: &ReproduceConfig,
-    out: &Path,
-    shards: usize,
-    command: Option<&str>,
-) -> Result<Results> {
-    config.validate()?;
-    let plan = config.plan()?;
-    if !out.join(DIR_SETTINGS).exists() {
-        return Err(Error::config(
-            "out",
-            format!("{} holds no reproduction ({DIR_SETTINGS})", out.display()),
-        ));
-    }
-    claim_dir(out, config)?;
-    let started = std::time::Instant::now();
-    let missing = cells::missing(&plan, out)?;
-    write_results(config, &plan, out, &missing, shards, started, command)
-}
-
-fn write_results(
-    config: &ReproduceConfig,
-    plan: &plan::Plan,
-    out: &Path,
-    missing: &[Missing],
-    shards: usize,
-    started: std::time::Instant,
-    command: Option<&str>,
-) -> Result<Results> {
-    if !missing.is_empty() {
-        let cells = plan.trainings.len() + plan.evals.len();
-        return Err(Error::config(
-            "reproduce.cells",
-            crate::sweep::shard::missing_message(missing, cells, shards),
-        ));
-    }
-    let results = results::collect(config, plan, out)?;
-    results::save(&results, out)?;
-    report::write(
-        &results,
-        plan,
-        out,
-        started.elapsed().as_secs_f64(),
-        command,
-    )?;
-    Ok(results)
+pub fn merge(config: &ReproduceConfig, out: &Path, shards: usize) -> Result<Box<Results>> {
+    sweep::merge(&Reproduction::new(config)?, out, shards)
 }
 
 const DIR_SETTINGS: &str = "reproduce.json";

@@ -9,7 +9,7 @@ mod run;
 pub mod table;
 pub mod train_grid;
 
-pub use run::{Outcome, Progress, merge, transfer};
+pub use run::{merge, transfer};
 
 use crate::error::{Error, Result};
 use crate::run::eval::EvalConfig;

@@ -5,6 +5,7 @@
 use crate::error::Result;
 use crate::repr::ReprKind;
 use crate::run::config::{BEST_POLICY, TrainConfig};
+use crate::run::stop::StopToken;
 use crate::sim::randomize::Randomize;
 use crate::sim::{BackendKind, DynamicsProfile};
 use crate::sweep::cells::{finished, train_shared};
@@ -75,7 +76,14 @@ impl TrainGrid {
 
     /// Trains the runs that are not finished and that `shard` owns (run `i` of [`TrainGrid::runs`]
     /// is unit `i` of the study's order), on `threads` threads; returns every run's best policy.
-    pub fn train_all(&self, out: &Path, threads: usize, shard: Shard) -> Result<Vec<PathBuf>> {
+    /// Stops taking runs once `stop` is set.
+    pub fn train_all(
+        &self,
+        out: &Path,
+        threads: usize,
+        shard: Shard,
+        stop: &StopToken,
+    ) -> Result<Vec<PathBuf>> {
         let runs = self.runs(out)?;
         let mut pending = Vec::new();
         for (i, (c, dir)) in runs.iter().enumerate() {
@@ -85,17 +93,10 @@ impl TrainGrid {
         }
         let work = |i: usize| -> Result<()> {
             let (c, dir) = &runs[i];
-            train_shared(c, dir, &|_| {}).map(|_| ())
+            train_shared(c, dir, None, stop).map(|_| ())
         };
-        if let Some((_, e)) = pool(&pending, threads, &work).into_iter().next() {
+        if let Some((_, e)) = pool(&pending, threads, stop, &work).into_iter().next() {
             return Err(e);
-        }
-        if crate::run::stop::requested() {
-            return Err(crate::Error::Interrupted {
-                message:
-                    "every finished training run is kept; run the same command again to continue"
-                        .into(),
-            });
         }
         Ok(runs
             .into_iter()
