@@ -7,6 +7,10 @@ use crate::geom::Pose2;
 use crate::learn::{QLambda, QLambdaParams, ValueFunction};
 use crate::repr::ReprKind;
 use crate::rng::{Stream, stream};
+use crate::robot::DiffDrive;
+use crate::world::World;
+use crate::world::free_space::FreeSpace;
+use rand::Rng;
 use serde::Serialize;
 
 /// A learning agent.
@@ -54,6 +58,23 @@ impl Agent {
     fn visit(&mut self, f: &crate::learn::Features, a: usize) {
         let coords = f.0.iter().map(|x| i64::from(*x)).chain([a as i64]);
         self.visited.push(crate::tiles::hash_coord_iter(coords));
+    }
+}
+
+/// The free poses random starts are drawn from: 5 cm of clearance beyond the robot's radius, on a
+/// 0.1 m grid.
+pub fn random_start_space(world: &World, robot: &DiffDrive) -> FreeSpace {
+    FreeSpace::new(world, robot.radius_m() + 0.05, 0.1)
+}
+
+/// The start of the episode with seed `ep_seed` (see [`crate::env::episode_seed`]), from its own
+/// `Starts` stream: one of the world's starts, or with `free` a free pose (the first start if the
+/// draw finds none).
+pub fn draw_start(world: &World, free: Option<&FreeSpace>, ep_seed: u64) -> Pose2 {
+    let mut rng = stream(ep_seed, Stream::Starts);
+    match free {
+        Some(f) => f.sample(world, &mut rng).unwrap_or(world.starts[0]),
+        None => world.starts[rng.random_range(0..world.starts.len())],
     }
 }
 
@@ -203,8 +224,12 @@ pub struct TestResult {
     pub per_run: Vec<EpisodeResult>,
 }
 
+/// The salt of a run's seed for its greedy tests: test episodes draw from seeds apart from
+/// training's.
+pub const TEST_SEED_SALT: u64 = 0x7e57_7e57;
+
 /// Runs the greedy policy from each start once, as test runs `first_run`, `first_run + 1`, ...
-/// (test episodes use seeds apart from training's).
+/// of the run's seed salted with [`TEST_SEED_SALT`].
 pub fn test_all(
     env: &mut NavEnv,
     agent: &mut Agent,
@@ -217,7 +242,7 @@ pub fn test_all(
         per_run.push(test_episode(
             env,
             agent,
-            seed ^ 0x7e57_7e57,
+            seed ^ TEST_SEED_SALT,
             first_run + i as u64,
             *start,
             &mut NullObserver,

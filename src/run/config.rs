@@ -1,7 +1,7 @@
 //! A training run's configuration, its name and the names of the files in its directory.
 
 use crate::agent::setup::AgentSpec;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::learn::QLambdaParams;
 use crate::robot::urdf::XacroArgs;
 use crate::sim::{BackendKind, DynamicsProfile};
@@ -92,6 +92,34 @@ impl TrainConfig {
     pub const EPISODES: u64 = 3000;
     /// Episodes between greedy tests unless told otherwise.
     pub const TEST_EVERY: u64 = 100;
+
+    /// Checks every part and the protocol's counts; errors name the field (`episodes`,
+    /// `spec.repr.near_depth_d` as `repr.near_depth_d`).
+    pub fn validate(&self) -> Result<()> {
+        self.params.validate()?;
+        self.spec.validate()?;
+        if self.episodes == 0 {
+            return Err(Error::config("episodes", "0; expected at least 1"));
+        }
+        for r in &self.randomize {
+            r.validate(&self.dynamics)?;
+        }
+        if self.test_every == 0 {
+            return Err(Error::config("test_every", "0; expected at least 1"));
+        }
+        if let Some(k) = self.checkpoint_every
+            && (k == 0 || !k.is_multiple_of(self.test_every))
+        {
+            return Err(Error::config(
+                "checkpoint_every",
+                format!(
+                    "{k}; expected a positive multiple of test_every ({})",
+                    self.test_every
+                ),
+            ));
+        }
+        Ok(())
+    }
 
     /// The paper's set-up for `kind` in `world` (a bundled name or a path): the bundled
     /// `diffbot`, the planar backend under the `paper` dynamics, the paper's learning parameters,

@@ -2,6 +2,7 @@
 //! figures, lock) and the runs of one policy (evaluation, inspection, observation, open-loop
 //! drives).
 
+pub mod commit;
 pub mod config;
 pub mod curve;
 pub mod drive;
@@ -12,6 +13,7 @@ pub mod lock;
 pub mod observe;
 pub mod policy_file;
 pub mod record_every;
+pub mod run_dir;
 pub mod stop;
 pub mod summary;
 pub mod train;

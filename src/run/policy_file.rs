@@ -2,7 +2,10 @@
 //! representation, sensors, actions and episode rules it was trained with, the learning
 //! parameters, the training progress, and the value function.
 
+use super::curve::CurveRow;
+use crate::agent::episode::{EpisodeResult, TestResult};
 use crate::agent::setup::AgentSpec;
+use crate::env::Outcome;
 use crate::error::{Error, Result};
 use crate::learn::{QLambdaParams, ValueFunction};
 use serde::{Deserialize, Serialize};
@@ -41,7 +44,61 @@ pub struct TrainCounters {
     /// The curve row of the last test: written into `curve.csv` after this policy, and again on
     /// resume if a run was killed between the two.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub last_test: Option<super::curve::CurveRow>,
+    pub last_test: Option<CurveRow>,
+}
+
+impl TrainCounters {
+    /// Counts a training episode.
+    pub fn add_episode(&mut self, r: &EpisodeResult) {
+        self.episodes += 1;
+        self.train_collisions += u64::from(r.outcome == Outcome::Collision);
+        self.train_successes += u64::from(r.outcome == Outcome::Goal);
+        self.basic_actions += r.basic_actions as u64;
+        self.qualitative_actions += r.qualitative_actions as u64;
+    }
+
+    /// Counts a greedy test after the episodes so far, at `wall_time_s` of the whole run: its
+    /// curve row (kept as `last_test`), and whether it beat the best test (then the best).
+    pub fn add_test(&mut self, test: &TestResult, wall_time_s: f64) -> (CurveRow, bool) {
+        self.test_collisions += test.collisions as u64;
+        if test.successes == test.runs {
+            self.first_full_success.get_or_insert(self.episodes);
+            self.full_success_since.get_or_insert(self.episodes);
+        } else {
+            self.full_success_since = None;
+        }
+        let this = BestTest {
+            episode: self.episodes,
+            successes: test.successes,
+            runs: test.runs,
+            mean_basic_actions: test.mean_basic_actions,
+        };
+        let improved = self.best.is_none_or(|b| this.beats(&b));
+        if improved {
+            self.best = Some(this);
+        }
+        self.wall_time_s = wall_time_s;
+        let row = CurveRow {
+            episode: self.episodes,
+            train_collisions: self.train_collisions,
+            train_successes: self.train_successes,
+            test_successes: test.successes,
+            test_starts: test.runs,
+            test_collisions: test.collisions,
+            test_truncations: test.truncations,
+            mean_qualitative_actions: test.mean_qualitative_actions,
+            mean_basic_actions: test.mean_basic_actions,
+        };
+        self.last_test = Some(row.clone());
+        (row, improved)
+    }
+
+    /// Successes of the last test and its starts, (0, 0) before one.
+    pub fn last_test_successes(&self) -> (usize, usize) {
+        self.last_test
+            .as_ref()
+            .map_or((0, 0), |r| (r.test_successes, r.test_starts))
+    }
 }
 
 /// The best greedy test of a run: the most successes, then the fewest basic actions per run (the

@@ -57,8 +57,7 @@ pub(super) fn make_summary(
     config: &TrainConfig,
     c: &TrainCounters,
     agent: &Agent,
-    successes: usize,
-    starts: usize,
+    (successes, starts): (usize, usize),
     pairs: usize,
 ) -> Summary {
     let wall = c.wall_time_s.max(1e-9);
