@@ -7,9 +7,10 @@
 //! cargo run --release --example transfer_sweep -- runs/transfer-example
 //! ```
 
-use qnav::studies::transfer::{Sweep, TransferConfig, transfer};
-use qnav::sweep::SweepOptions;
-use qnav::{BackendKind, ReprKind, SeedsOptions, TrainConfig, seed_runs, train_seeds};
+use qnav::{
+    ReprKind, SeedsOptions, Sweep, SweepOptions, TrainConfig, TransferConfig, seed_runs,
+    train_seeds, transfer,
+};
 use std::path::PathBuf;
 
 fn main() -> qnav::Result<()> {
@@ -31,16 +32,8 @@ fn main() -> qnav::Result<()> {
         policies.extend(runs.iter().map(|r| r.dir.join("best-policy.qnav")));
     }
     let study = TransferConfig {
-        policies,
-        worlds: vec![],
-        profiles: vec!["paper".into()],
         sweeps: vec![Sweep::parse("translation_noise_frac=0,0.2,0.4")?],
-        backends: vec![BackendKind::Planar],
-        robots: vec![],
-        noise_seeds: 3,
-        landmarks: true,
-        max_basic_actions: None,
-        train: None,
+        ..TransferConfig::new(policies)
     };
     // One process runs every cell (a batch task would pass its `Shard` in the options).
     let options = SweepOptions {

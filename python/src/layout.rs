@@ -5,7 +5,7 @@ use crate::errors::value_error;
 use crate::ndarray::{array, vector};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
-use qnav::env::NavEnv;
+use qnav::NavEnv;
 use qnav::repr::{Encoding, ReprKind, UNKNOWN_CODE};
 
 /// One part of an observation.

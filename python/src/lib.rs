@@ -22,19 +22,17 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<vector::VecCore>()?;
     m.add_function(wrap_pyfunction!(native::rollout, m)?)?;
     m.add_function(wrap_pyfunction!(native::loop_steps, m)?)?;
-    let worlds: Vec<&str> = qnav::bundled::WORLDS.iter().map(|w| w.0).collect();
+    let worlds: Vec<&str> = qnav::WORLDS.iter().map(|w| w.0).collect();
     m.add("BUNDLED_WORLDS", worlds)?;
-    let robots: Vec<&str> = qnav::bundled::ROBOTS.iter().map(|r| r.0).collect();
+    let robots: Vec<&str> = qnav::ROBOTS.iter().map(|r| r.0).collect();
     m.add("BUNDLED_ROBOTS", robots)?;
-    let reprs: Vec<&str> = qnav::repr::ReprKind::ALL.iter().map(|k| k.name()).collect();
+    let reprs: Vec<&str> = qnav::ReprKind::ALL.iter().map(|k| k.name()).collect();
     m.add("REPRESENTATIONS", reprs)?;
-    m.add("DYNAMICS_PROFILES", qnav::sim::DynamicsProfile::names())?;
-    m.add("RLPR_BIT_NAMES", qnav::repr::rlpr::BIT_NAMES.to_vec())?;
+    m.add("DYNAMICS_PROFILES", qnav::DynamicsProfile::names())?;
+    m.add("RLPR_BIT_NAMES", qnav::repr::BIT_NAMES.to_vec())?;
     m.add(
         "ACTIONS",
-        qnav::sim::BasicAction::ALL
-            .map(qnav::sim::BasicAction::name)
-            .to_vec(),
+        qnav::BasicAction::ALL.map(qnav::BasicAction::name).to_vec(),
     )?;
     m.add("VERSION", env!("CARGO_PKG_VERSION"))?;
     Ok(())

@@ -6,7 +6,7 @@ use crate::errors::{runtime, value_error};
 use crate::settings::Settings;
 use crate::slot::{SendEnv, outcome_name};
 use pyo3::prelude::*;
-use qnav::env::episode_seed;
+use qnav::episode_seed;
 use std::time::Instant;
 
 /// One transition of a rollout: (outcome, reward, terminated, truncated, basic actions, pose).
@@ -29,7 +29,7 @@ pub fn rollout(
     env.reset(ep_seed, start).map_err(runtime)?;
     let mut out = Vec::new();
     for a in actions {
-        if a >= qnav::sim::BasicAction::ALL.len() {
+        if a >= qnav::BasicAction::ALL.len() {
             return Err(value_error("actions", format!("{a}; expected 0, 1 or 2")));
         }
         let s = env.step(a);

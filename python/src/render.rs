@@ -4,7 +4,7 @@
 use crate::errors::value_error;
 use crate::settings::Shared;
 use pyo3::prelude::*;
-use qnav::env::NavEnv;
+use qnav::NavEnv;
 use qnav::geom::{P2, Pose2};
 use qnav::world::Goal;
 

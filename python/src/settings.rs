@@ -5,15 +5,10 @@ use crate::errors::{from_qnav, value_error};
 use crate::layout::{Layout, PoseBounds};
 use pyo3::prelude::*;
 use pyo3::types::PyList;
-use qnav::agent::setup::{AgentSpec, build_env};
-use qnav::env::{EnvConfig, NavEnv};
-use qnav::geom::Pose2;
-use qnav::repr::{ReprConfig, ReprKind, SegmentSource};
-use qnav::robot::DiffDrive;
-use qnav::sensors::SensorConfig;
-use qnav::sim::{ActionSpec, BackendKind, DynamicsProfile};
-use qnav::world::World;
-use qnav::world::free_space::FreeSpace;
+use qnav::{
+    AgentSpec, BackendKind, DiffDrive, DynamicsProfile, EnvConfig, FreeSpace, NavEnv, Pose2,
+    ReprKind, SegmentSource, World, build_env,
+};
 use std::sync::Arc;
 
 /// Everything an environment is built from; shared by the environments of a vector.
@@ -53,13 +48,7 @@ impl Shared {
     /// The start of the episode with seed `ep_seed` as `qnav train` draws it, from the episode's
     /// own Starts stream: one of the world's starts, or a free pose with `random_starts`.
     pub fn draw_start(&self, ep_seed: u64) -> Pose2 {
-        use rand::Rng;
-        let mut rng = qnav::rng::stream(ep_seed, qnav::rng::Stream::Starts);
-        let world = &self.world;
-        match &self.free {
-            Some(f) => f.sample(world, &mut rng).unwrap_or(world.starts[0]),
-            None => world.starts[rng.random_range(0..world.starts.len())],
-        }
+        qnav::draw_start(&self.world, self.free.as_ref(), ep_seed)
     }
 
     /// Whether a step must take the lidar scan for the observation although the representation
@@ -132,8 +121,8 @@ impl Settings {
         segments: &str,
         random_starts: bool,
     ) -> PyResult<Self> {
-        let world_v = qnav::bundled::world(world).map_err(|e| from_qnav("world", e))?;
-        let robot_v = qnav::bundled::robot(robot).map_err(|e| from_qnav("robot", e))?;
+        let world_v = qnav::load_world(world).map_err(|e| from_qnav("world", e))?;
+        let robot_v = qnav::load_robot(robot).map_err(|e| from_qnav("robot", e))?;
         let kind = ReprKind::parse(repr).map_err(|e| from_qnav("repr", e))?;
         let backend = choice(
             "backend",
@@ -163,22 +152,20 @@ impl Settings {
         }
         let max_basic_actions = count("max_basic_actions", max_basic_actions, 1)?;
         let max_repeats = count("max_repeats", max_repeats, 1)?;
-        let mut repr_v = ReprConfig::new(kind);
-        // As `qnav train` sets it: GRLPR's colours are the training world's.
-        repr_v.grlpr_colors = qnav::repr::colors_expected(&world_v);
-        repr_v.segments = segments;
-        repr_v.landmarks = landmarks;
-        let spec = AgentSpec {
-            repr: repr_v,
-            sensors: SensorConfig::default(),
-            actions: ActionSpec::default(),
+        // As `qnav train` sets it up (GRLPR's colours among it), then the keywords.
+        let paper = AgentSpec::paper(kind, &world_v);
+        let mut spec = AgentSpec {
             env: EnvConfig {
                 max_basic_actions,
                 // One basic action per step is the qualitative action cut short after one repeat.
                 max_repeats: if qualitative { max_repeats } else { 1 },
                 goal,
             },
+            ..paper
         };
+        spec.repr.segments = segments;
+        spec.repr.landmarks = landmarks;
+        // The colours a landmark reading takes in this world (not GRLPR's N).
         let colors = qnav::repr::colors_expected(&world_v) as u64;
         let landmark_rays = spec.sensors.landmark_angles_deg.len();
         let layout = Layout::parse(obs, kind, colors, landmark_rays)?;
@@ -197,7 +184,7 @@ impl Settings {
                 std::f32::consts::PI,
             ],
         );
-        let free = random_starts.then(|| FreeSpace::new(&world_v, robot_v.radius_m() + 0.05, 0.1));
+        let free = random_starts.then(|| qnav::random_start_space(&world_v, &robot_v));
         let shared = Shared {
             world: world_v,
             robot: robot_v,

@@ -26,7 +26,7 @@ pub fn action_index(action: &Bound<'_, PyAny>) -> PyResult<usize> {
                 .map_or_else(|_| "a non-integer".to_owned(), |r| r.to_string())
         ))
     })?;
-    let n = qnav::sim::BasicAction::ALL.len() as i64;
+    let n = qnav::BasicAction::ALL.len() as i64;
     if !(0..n).contains(&a) {
         return Err(value_error(
             "action",

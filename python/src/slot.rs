@@ -4,8 +4,8 @@
 
 use crate::layout::ObsData;
 use crate::settings::{Shared, StartChoice};
-use qnav::env::{EpisodeObserver, NavEnv, Outcome, episode_seed};
-use qnav::geom::Pose2;
+use qnav::Pose2;
+use qnav::{EpisodeObserver, NavEnv, Outcome, episode_seed};
 use std::sync::Arc;
 
 /// An observer that reads nothing but says it looks, so that `NavEnv` takes the lidar scan on

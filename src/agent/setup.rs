@@ -3,7 +3,7 @@
 use crate::env::{EnvConfig, NavEnv};
 use crate::error::Result;
 use crate::learn::ValueFunction;
-use crate::repr::{Encoder, ReprConfig};
+use crate::repr::{Encoder, ReprConfig, ReprKind};
 use crate::robot::DiffDrive;
 use crate::sensors::{SensorConfig, Sensors};
 use crate::sim::{ActionSpec, BackendKind, DynamicsProfile, Simulator};
@@ -25,6 +25,18 @@ pub struct AgentSpec {
 }
 
 impl AgentSpec {
+    /// The paper's set-up of `kind` as qnav trains it in `world`: the representation of
+    /// [`ReprConfig::for_world`], the default sensors (7 landmark rays, a 72-ray lidar), the
+    /// basic actions and the episode rules.
+    pub fn paper(kind: ReprKind, world: &World) -> Self {
+        Self {
+            repr: ReprConfig::for_world(kind, world),
+            sensors: SensorConfig::default(),
+            actions: ActionSpec::default(),
+            env: EnvConfig::default(),
+        }
+    }
+
     /// Checks every part; errors name the field (`repr.near_depth_d`, `env.max_repeats`).
     pub fn validate(&self) -> Result<()> {
         self.repr.validate()?;
@@ -105,6 +117,23 @@ pub fn build_env(
         world.clone(),
         spec.env.clone(),
     ))
+}
+
+impl NavEnv {
+    /// The environment of `kind` in the world `world` (a bundled name or a file) as the paper
+    /// trains it: [`AgentSpec::paper`], the bundled `diffbot`, the planar backend under the
+    /// `paper` dynamics. (It lives here, beside [`AgentSpec`], a floor above the environment.)
+    pub fn paper(world: &str, kind: ReprKind) -> Result<NavEnv> {
+        let world = crate::bundled::world(world)?;
+        let robot = crate::bundled::robot("diffbot")?;
+        build_env(
+            &AgentSpec::paper(kind, &world),
+            &world,
+            &robot,
+            BackendKind::Planar,
+            &DynamicsProfile::resolve("paper")?,
+        )
+    }
 }
 
 /// The action spec in the TOML file at `path`, or the paper's without one.

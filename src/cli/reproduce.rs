@@ -159,12 +159,17 @@ pub fn run(a: ReproduceArgs) -> Result<()> {
     };
     parts.sort();
     parts.dedup();
+    let base = if a.quick {
+        ReproduceConfig::quick()
+    } else {
+        ReproduceConfig::paper()
+    };
     let config = ReproduceConfig {
-        seeds: a.seeds.unwrap_or(if a.quick { 2 } else { 10 }),
+        seeds: a.seeds.unwrap_or(base.seeds),
         parts,
-        quick: a.quick,
         backend: a.backend,
         segments: a.segments,
+        ..base
     };
     if let Some(engine) = a.emit {
         return emit(&a, &config, engine);

@@ -226,16 +226,15 @@ impl MetricTilingArgs {
 impl TrainArgs {
     /// The validated configuration for one seed.
     pub fn config(&self, seed: u64) -> Result<TrainConfig> {
-        let mut repr = ReprConfig::new(self.repr);
+        let mut repr = ReprConfig::for_world(self.repr, &crate::bundled::world(&self.world)?);
         repr.landmarks = self.landmarks.is_on();
         repr.segments = self.segments;
         repr.grlpr_offsets = self.grlpr_offsets;
         repr.near_depth_d = self.near_depth;
         self.metric.apply(&mut repr);
-        repr.grlpr_colors = match self.grlpr_colors {
-            Some(n) => n,
-            None => crate::repr::colors_expected(&crate::bundled::world(&self.world)?),
-        };
+        if let Some(n) = self.grlpr_colors {
+            repr.grlpr_colors = n;
+        }
         let params = QLambdaParams {
             alpha: self.alpha,
             gamma: self.gamma,

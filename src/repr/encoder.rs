@@ -358,9 +358,8 @@ mod tests {
             .collect();
         for kind in ReprKind::ALL {
             for landmarks in [true, false] {
-                let mut config = ReprConfig::new(kind);
+                let mut config = ReprConfig::for_world(kind, &world);
                 config.landmarks = landmarks;
-                config.grlpr_colors = super::super::colors_expected(&world);
                 let encoder = Encoder::new(config, &robot, &world, &sensors).unwrap();
                 let mut reused = encoder.encode(&observations[0]);
                 let (mut kept, mut changed) = (0, 0);

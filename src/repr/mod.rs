@@ -22,7 +22,7 @@ pub mod segments;
 pub use encoder::Encoder;
 
 pub use metric::{CoordinateTiling, DistanceTiling};
-pub use rlpr::{REGION_NAMES, Regions, RlprBits, RlprCounts, rlpr};
+pub use rlpr::{BIT_NAMES, REGION_NAMES, Regions, RlprBits, RlprCounts, rlpr};
 pub use segments::SegmentSource;
 
 use crate::error::{Error, Result};
@@ -164,6 +164,17 @@ impl ReprConfig {
             coordinates: CoordinateTiling::default(),
             distance: DistanceTiling::default(),
             table_size: 1 << 22,
+        }
+    }
+
+    /// The representation as qnav trains it in `world`: the paper's defaults, and GRLPR's N (its
+    /// colours and tilings) the colours `world` shows ([`colors_expected`]) rather than the 25 of
+    /// [`ReprConfig::new`]. The one place that chooses N from a world: training, the benchmark and
+    /// the Python environments all take it from here.
+    pub fn for_world(kind: ReprKind, world: &World) -> Self {
+        Self {
+            grlpr_colors: colors_expected(world),
+            ..Self::new(kind)
         }
     }
 

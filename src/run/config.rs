@@ -126,20 +126,13 @@ impl TrainConfig {
     /// GRLPR's N from the world, [`Self::EPISODES`] episodes tested every [`Self::TEST_EVERY`],
     /// seed 0.
     pub fn paper(world: &str, kind: crate::repr::ReprKind) -> Result<Self> {
-        let mut repr = crate::repr::ReprConfig::new(kind);
-        repr.grlpr_colors = crate::repr::colors_expected(&crate::bundled::world(world)?);
         Ok(Self {
             world: world.to_owned(),
             robot: "diffbot".to_owned(),
             xacro_args: XacroArgs::new(),
             backend: BackendKind::Planar,
             dynamics: DynamicsProfile::resolve("paper")?,
-            spec: AgentSpec {
-                repr,
-                sensors: crate::sensors::SensorConfig::default(),
-                actions: crate::sim::ActionSpec::default(),
-                env: crate::env::EnvConfig::default(),
-            },
+            spec: AgentSpec::paper(kind, &crate::bundled::world(world)?),
             params: QLambdaParams::default(),
             episodes: Self::EPISODES,
             test_every: Self::TEST_EVERY,

@@ -139,6 +139,28 @@ pub struct ReproduceConfig {
 }
 
 impl ReproduceConfig {
+    /// The default reproduction: every experiment at the paper's episode counts, 10 training
+    /// seeds per representation, the planar backend.
+    pub fn paper() -> Self {
+        Self {
+            seeds: 10,
+            parts: Part::ALL.to_vec(),
+            quick: false,
+            backend: BackendKind::Planar,
+            segments: crate::repr::SegmentSource::default(),
+        }
+    }
+
+    /// [`Self::paper`] at small episode counts ([`Scale::quick`]) with 2 seeds: to try it, and
+    /// for CI.
+    pub fn quick() -> Self {
+        Self {
+            seeds: 2,
+            quick: true,
+            ..Self::paper()
+        }
+    }
+
     /// The scale of its runs.
     pub fn scale(&self) -> Scale {
         if self.quick {

@@ -151,6 +151,24 @@ fn grid(sweeps: &[Sweep]) -> Vec<Vec<f64>> {
 }
 
 impl TransferConfig {
+    /// A study of `policies` as `qnav transfer` runs it without options: each policy in its own
+    /// world and robot under the `paper` test dynamics, planar, 3 noise seeds, landmarks seen,
+    /// each policy's episode cap, nothing swept or trained.
+    pub fn new(policies: Vec<PathBuf>) -> Self {
+        Self {
+            policies,
+            worlds: vec![],
+            profiles: vec!["paper".into()],
+            sweeps: vec![],
+            backends: vec![BackendKind::Planar],
+            robots: vec![],
+            noise_seeds: 3,
+            landmarks: true,
+            max_basic_actions: None,
+            train: None,
+        }
+    }
+
     /// Checks the settings.
     pub fn validate(&self) -> Result<()> {
         let bad = |f: &str, m: &str| Err(Error::config(f, m));
