@@ -21,6 +21,8 @@ pub enum Stream {
     Starts = 4,
     /// Randomised dynamics per training episode.
     Randomize = 5,
+    /// Procedural worlds (`qnav world generate`): their layout, from the world's own seed.
+    Worlds = 6,
 }
 
 /// The RNG of one stream of the run with seed `seed`.

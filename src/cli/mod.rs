@@ -124,6 +124,14 @@ const FLAGS: &[(&str, &str)] = &[
     ("bench.backends", "--backend"),
     ("live.address", "--live"),
     ("repair.output", "-o/--output"),
+    ("import.tolerance_m", "--tolerance"),
+    ("import.min_wall_m", "--min-wall"),
+    ("import.min_obstacle_m", "--min-obstacle"),
+    ("import.goal", "--goal"),
+    ("import.robot_radius_m", "--robot"),
+    ("generate.size_m", "--size"),
+    ("generate.min_width_d", "--min-width"),
+    ("generate.kind", "--kind"),
 ];
 
 /// A library error about a config field, as an error about the flag that set it.

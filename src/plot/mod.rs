@@ -4,10 +4,11 @@
 
 pub mod curves;
 pub mod heatmap;
+pub mod map;
 pub mod png;
 pub mod rlpr_overlay;
 pub mod sensor_overlay;
 pub mod trajectories;
 pub mod world;
 
-pub use world::{Shape, render_svg};
+pub use world::{Shape, render_svg, render_svg_over_map};

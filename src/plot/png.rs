@@ -20,6 +20,29 @@ fn fonts() -> Arc<usvg::fontdb::Database> {
 
 /// Renders an SVG document to PNG bytes at its own size, on white.
 pub fn render(svg: &str) -> Result<Vec<u8>, String> {
+    render_with(svg, |_| {})
+}
+
+/// [`render`] over a raster image drawn first, placed by `transform` (its pixels to the
+/// document's units), with its cells kept sharp.
+pub fn render_over(
+    svg: &str,
+    under: &tiny_skia::Pixmap,
+    transform: tiny_skia::Transform,
+) -> Result<Vec<u8>, String> {
+    render_with(svg, |p| {
+        let paint = tiny_skia::PixmapPaint {
+            quality: tiny_skia::FilterQuality::Nearest,
+            ..Default::default()
+        };
+        p.draw_pixmap(0, 0, under.as_ref(), &paint, transform, None);
+    })
+}
+
+fn render_with(
+    svg: &str,
+    under: impl FnOnce(&mut tiny_skia::PixmapMut),
+) -> Result<Vec<u8>, String> {
     let options = usvg::Options {
         fontdb: fonts(),
         ..Default::default()
@@ -29,6 +52,7 @@ pub fn render(svg: &str) -> Result<Vec<u8>, String> {
     let mut pixmap = tiny_skia::Pixmap::new(size.width().max(1), size.height().max(1))
         .ok_or_else(|| format!("no image of {}x{} pixels", size.width(), size.height()))?;
     pixmap.fill(tiny_skia::Color::WHITE);
+    under(&mut pixmap.as_mut());
     resvg::render(&tree, tiny_skia::Transform::default(), &mut pixmap.as_mut());
     pixmap
         .encode_png()

@@ -1,6 +1,7 @@
 //! Worlds as SVG pictures: walls in their landmark colours with their ids, starts, the goal, and
 //! overlays (robots, rays, trajectories, regions) that the other plot modules compute.
 
+use super::map::Backdrop;
 use crate::geom::P2;
 use crate::world::{Goal, World};
 use std::fmt::Write as _;
@@ -76,15 +77,79 @@ impl Canvas {
     }
 }
 
-/// Renders a world and overlays as a standalone SVG document.
-pub fn render_svg(world: &World, overlays: &[Shape], caption: &str) -> String {
+/// What lies under the world's drawing.
+enum Under<'a> {
+    /// White.
+    Plain,
+    /// A map, embedded as a PNG image, on white.
+    Map(&'a Backdrop),
+    /// Nothing: the PNG renderer draws the map first.
+    Clear,
+}
+
+fn canvas(world: &World) -> Canvas {
     let (min, max) = world.bounds();
     let span = (max.x - min.x).max(max.y - min.y).max(1.0);
-    let c = Canvas {
+    Canvas {
         min,
         max,
         px_per_m: (TARGET_WIDTH_PX / span).clamp(20.0, 200.0),
-    };
+    }
+}
+
+/// Where a map's raster goes on the canvas: its top-left corner, size, and the rotation (degrees,
+/// clockwise on the canvas) about its lower-left corner.
+fn placement(c: &Canvas, map: &Backdrop) -> ([f64; 4], f64, [f64; 2]) {
+    let pivot = [c.x(map.corner.x), c.y(map.corner.y)];
+    let (w, h) = (c.len(map.width_m), c.len(map.height_m));
+    (
+        [pivot[0], pivot[1] - h, w, h],
+        -map.yaw_rad.to_degrees(),
+        pivot,
+    )
+}
+
+/// Renders a world and overlays as a standalone SVG document.
+pub fn render_svg(world: &World, overlays: &[Shape], caption: &str) -> String {
+    render_doc(world, &Under::Plain, overlays, caption)
+}
+
+/// [`render_svg`] over an occupancy-grid map, embedded in the document as a PNG image.
+pub fn render_svg_over_map(
+    world: &World,
+    map: &Backdrop,
+    overlays: &[Shape],
+    caption: &str,
+) -> String {
+    render_doc(world, &Under::Map(map), overlays, caption)
+}
+
+/// The picture of [`render_svg_over_map`] as PNG bytes (the SVG renderer here draws no embedded
+/// images, so the map is drawn first and the world over it).
+pub fn render_png_over_map(
+    world: &World,
+    map: &Backdrop,
+    overlays: &[Shape],
+    caption: &str,
+) -> Result<Vec<u8>, String> {
+    use resvg::tiny_skia::Transform;
+    let svg = render_doc(world, &Under::Clear, overlays, caption);
+    let ([x, y, w, h], deg, [px, py]) = placement(&canvas(world), map);
+    let pixmap = map
+        .pixmap()
+        .ok_or_else(|| format!("no map image of {} x {}", map.width_px, map.height_px))?;
+    let t = Transform::from_scale(
+        (w / map.width_px as f64) as f32,
+        (h / map.height_px as f64) as f32,
+    )
+    .post_translate(x as f32, y as f32)
+    .post_rotate_at(deg as f32, px as f32, py as f32);
+    super::png::render_over(&svg, &pixmap, t)
+}
+
+fn render_doc(world: &World, under: &Under, overlays: &[Shape], caption: &str) -> String {
+    let c = canvas(world);
+    let (min, max) = (c.min, c.max);
     let w_px = c.len(max.x - min.x + 2.0 * MARGIN_M);
     let h_px = c.len(max.y - min.y + 2.0 * MARGIN_M) + 28.0;
     let mut s = String::new();
@@ -92,10 +157,24 @@ pub fn render_svg(world: &World, overlays: &[Shape], caption: &str) -> String {
         s,
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w_px:.0}" height="{h_px:.0}" viewBox="0 0 {w_px:.0} {h_px:.0}" font-family="DejaVu Sans, Arial, sans-serif">"#
     );
-    let _ = writeln!(
-        s,
-        r##"<rect x="0" y="0" width="{w_px:.0}" height="{h_px:.0}" fill="#ffffff"/>"##
-    );
+    if !matches!(under, Under::Clear) {
+        let _ = writeln!(
+            s,
+            r##"<rect x="0" y="0" width="{w_px:.0}" height="{h_px:.0}" fill="#ffffff"/>"##
+        );
+    }
+    if let Under::Map(map) = under {
+        use base64::Engine as _;
+        let ([x, y, w, h], deg, [px, py]) = placement(&c, map);
+        // A map that cannot be encoded is left out rather than failing the whole picture.
+        if let Ok(png) = map.png() {
+            let data = base64::engine::general_purpose::STANDARD.encode(png);
+            let _ = writeln!(
+                s,
+                r#"<image x="{x:.2}" y="{y:.2}" width="{w:.2}" height="{h:.2}" preserveAspectRatio="none" image-rendering="optimizeSpeed" style="image-rendering:pixelated" transform="rotate({deg:.4} {px:.2} {py:.2})" href="data:image/png;base64,{data}"/>"#
+            );
+        }
+    }
 
     // Goal first so that walls and robots are drawn over it.
     let goal_style = r##"fill="#2ca02c" fill-opacity="0.25" stroke="#2ca02c" stroke-width="2""##;

@@ -222,7 +222,11 @@ fn runs(
 /// the pieces at either side of the start are one line, start again at the end of the first
 /// piece, a real split point, so that no line is cut at the start. Then the boundary at the start,
 /// which the refinement of split points has not seen, is refined too.
-fn split_ring(rays: Vec<usize>, pts: Vec<P2>, ex: &Extractor) -> (Vec<usize>, Vec<P2>, Pieces) {
+pub(super) fn split_ring(
+    rays: Vec<usize>,
+    pts: Vec<P2>,
+    ex: &Extractor,
+) -> (Vec<usize>, Vec<P2>, Pieces) {
     let len = pts.len();
     // First cut opposite the start, where the ring is farthest from it.
     let far = (0..len).max_by(|&i, &j| {

@@ -5,6 +5,7 @@
 pub mod extract;
 pub mod line_extraction;
 pub mod lines;
+pub mod polyline;
 mod sensor_set;
 mod split_merge;
 

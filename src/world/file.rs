@@ -22,6 +22,9 @@
 //! x = 1.5
 //! y = 0.6
 //! heading_deg = 0.0
+//!
+//! [map]                      # optional: the occupancy-grid map an imported world came from,
+//! yaml = "maps/room.yaml"    # relative to this file (`qnav world render` draws it underneath)
 //! ```
 //!
 //! Points are exactly `[x_m, y_m]`; every number in metres lies within [`MAX_COORDINATE_M`];
@@ -71,6 +74,13 @@ struct WorldFile {
     walls: Vec<WallFile>,
     #[serde(default)]
     starts: Vec<StartFile>,
+    map: Option<MapFile>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MapFile {
+    yaml: String,
 }
 
 fn default_wall_height() -> f64 {
@@ -112,6 +122,19 @@ struct GoalFile {
 pub fn load(path: &Path) -> Result<World> {
     let text = crate::error::read_to_string(path)?;
     parse(&text, path)
+}
+
+/// The occupancy-grid map a world file records (`[map] yaml`), resolved against the file's
+/// directory; `None` for a world without one. The file is read and validated whole.
+pub fn recorded_map(path: &Path) -> Result<Option<std::path::PathBuf>> {
+    let text = crate::error::read_to_string(path)?;
+    parse(&text, path)?;
+    let file: WorldFile =
+        toml::from_str(&text).map_err(|e| Error::invalid(path, "-", e.to_string()))?;
+    Ok(file.map.map(|m| match path.parent() {
+        Some(dir) if Path::new(&m.yaml).is_relative() => dir.join(&m.yaml),
+        _ => std::path::PathBuf::from(&m.yaml),
+    }))
 }
 
 /// Parses and validates a world from TOML text; `path` is used in messages only.
@@ -258,6 +281,16 @@ fn validate(file: WorldFile, path: &Path) -> Result<World> {
         "a description",
     )?;
 
+    if let Some(m) = &file.map {
+        if m.yaml.trim().is_empty() {
+            return Err(Error::invalid(
+                path,
+                "map.yaml",
+                "empty; expected the path of the map's YAML file",
+            ));
+        }
+        check_text(&m.yaml, false, path, "map.yaml", "a file path")?;
+    }
     if file.walls.is_empty() {
         return Err(Error::invalid(
             path,
@@ -410,4 +443,4 @@ pub use super::checks::check_clearance;
 use super::checks::{
     check_goal_on_map, check_goal_reachable, check_starts_on_map, check_text, is_hex_color,
 };
-pub use super::save::{save, to_toml};
+pub use super::save::{save, save_with_map, to_toml, to_toml_with_map};

@@ -4,8 +4,16 @@
 mod checks;
 pub mod file;
 pub mod free_space;
+pub mod generate;
+pub mod import;
+pub mod map_image;
+pub mod map_yaml;
+pub mod occupancy;
+pub mod place;
 mod save;
+mod trace;
 pub mod transform;
+mod wall_fit;
 
 use crate::geom::{P2, Pose2, Segment2, polygon_contains};
 

@@ -81,7 +81,22 @@ fn toml_string(s: &str) -> String {
 /// Writes a world atomically to `path` in the TOML format. The world is re-parsed first, so a
 /// file is only written if it would load again.
 pub fn save(world: &World, path: &Path) -> Result<()> {
-    let text = to_toml(world);
+    save_with_map(world, None, path)
+}
+
+/// [`save`], recording the occupancy-grid map the world was made from (`[map] yaml`, a path
+/// relative to the world file's directory or absolute).
+pub fn save_with_map(world: &World, map_yaml: Option<&str>, path: &Path) -> Result<()> {
+    let text = to_toml_with_map(world, map_yaml);
     parse(&text, path)?;
     crate::error::write_atomic(path, text.as_bytes())
+}
+
+/// [`to_toml`] with a `[map]` table naming the map's YAML file, if any.
+pub fn to_toml_with_map(world: &World, map_yaml: Option<&str>) -> String {
+    let mut s = to_toml(world);
+    if let Some(yaml) = map_yaml {
+        let _ = writeln!(s, "\n[map]\nyaml = {}", toml_string(yaml));
+    }
+    s
 }
