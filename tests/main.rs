@@ -36,4 +36,6 @@ mod shards;
 mod transfer;
 mod transfer_long;
 mod world_file;
+mod world_generate;
+mod world_import;
 mod world_transform;

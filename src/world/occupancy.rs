@@ -64,7 +64,18 @@ pub struct CellCounts {
 /// Reads a map: its YAML, its image, and the grid they make.
 pub fn load(yaml: &Path) -> Result<(MapMeta, OccupancyGrid)> {
     let meta = map_yaml::load(yaml)?;
-    let image = map_image::load(&meta.image)?;
+    let image = map_image::load(&meta.image).map_err(|e| match e {
+        crate::error::Error::Io { path, source } => crate::error::Error::invalid(
+            yaml,
+            "image",
+            format!(
+                "{} cannot be read ({source}); expected the map's image there (a relative image \
+                 is found beside the YAML file)",
+                path.display()
+            ),
+        ),
+        e => e,
+    })?;
     let grid = OccupancyGrid::from_image(&meta, &image);
     Ok((meta, grid))
 }

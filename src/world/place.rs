@@ -107,9 +107,12 @@ impl Cells {
                 }
             }
         }
+        // A wall that crossed the step between two centres would pass within half a step of one
+        // of them: with both clear by more than that, no wall can cross it.
+        let short = cell_m < 2.0 * clearance_m;
         let open = |a: &P2, b: &P2| {
             let step = Segment2::new(*a, *b);
-            !walls.iter().any(|w| w.segment.intersects(&step))
+            short || !walls.iter().any(|w| w.segment.intersects(&step))
         };
         cells.adj = vec![[NO_CELL; 4]; cells.centers.len()];
         for j in 0..ny {
@@ -305,7 +308,10 @@ pub(super) fn place(
 fn longest_view(walls: &[Wall], p: &P2) -> f64 {
     let mut best = (0.0, f64::NEG_INFINITY);
     for k in 0..HEADINGS {
+        // Whole degrees in (-180, 180], as a world file holds them, so that the heading read back
+        // from the file is this one bit for bit.
         let deg = (k * 360 / HEADINGS) as f64;
+        let deg = if deg > 180.0 { deg - 360.0 } else { deg };
         let h = crate::geom::wrap_angle(deg.to_radians());
         let dir = V2::new(h.cos(), h.sin());
         let view = walls

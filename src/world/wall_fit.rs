@@ -382,7 +382,8 @@ fn errors<'a>(
 
 /// A point rounded to micrometres, so that world files hold 1.25 rather than 1.2500000000000002.
 fn round_um(p: P2) -> P2 {
-    let r = |v: f64| (v * 1e6).round() / 1e6;
+    // Adding 0 turns -0 into 0.
+    let r = |v: f64| (v * 1e6).round() / 1e6 + 0.0;
     P2::new(r(p.x), r(p.y))
 }
 
