@@ -341,6 +341,9 @@ fn cli_imports_checks_and_renders_over_the_map() {
     );
 }
 
+/// A bad map: what is wrong, its YAML, an image to write beside it, and what the error says.
+type BadMap = (&'static str, String, Option<Vec<u8>>, &'static [&'static str]);
+
 /// Bad maps: each error names the file and the field, and nothing is written.
 #[test]
 fn bad_maps_name_the_file_and_field_and_write_nothing() {
@@ -348,7 +351,7 @@ fn bad_maps_name_the_file_and_field_and_write_nothing() {
     let d = dir.path();
     let good_pgm = pgm(&room_pixels());
     std::fs::write(d.join("qnav-room.pgm"), &good_pgm).unwrap();
-    let cases: Vec<(&str, String, Option<Vec<u8>>, &[&str])> = vec![
+    let cases: Vec<BadMap> = vec![
         (
             "missing image",
             ROOM_YAML.replace("qnav-room.pgm", "nope.pgm"),
