@@ -1,6 +1,7 @@
 //! Property tests of the input parsers: whatever a file holds, the world parser, the URDF loader,
-//! the action-spec parser, the dynamics-profile loader (and `--set`) and the policy loader return
-//! `Ok` or `Err`, never panic and never hang.
+//! the action-spec parser, the dynamics-profile loader (and `--set`), the policy loader, and the
+//! occupancy-grid map's YAML parser and image decoder (with the whole import of what decodes)
+//! return `Ok` or `Err`, never panic and never hang.
 //!
 //! The inputs are the repository's own files (and a policy trained here) put through random
 //! mutations: byte flips, inserts, deletes and truncations; structure-aware ones (a number
@@ -229,6 +230,48 @@ fn policy(cases: u32) {
     fuzz("policy", Format::Json, policy_seeds(), cases, &|i| {
         policy_case(dir.path(), i)
     });
+}
+
+fn map_yaml(cases: u32) {
+    fuzz(
+        "map-yaml",
+        Format::Toml,
+        &map_yaml_seeds(),
+        cases,
+        &map_yaml_case,
+    );
+}
+
+fn map_image(cases: u32) {
+    fuzz(
+        "map-image",
+        Format::Toml,
+        &map_image_seeds(),
+        cases,
+        &map_image_case,
+    );
+}
+
+#[test]
+fn map_yaml_parser_never_panics_or_hangs() {
+    map_yaml(SHORT);
+}
+
+#[test]
+fn map_image_decoder_and_import_never_panic_or_hang() {
+    map_image(SHORT);
+}
+
+#[test]
+#[ignore = "long: cargo test --release --test main -- fuzz:: --ignored"]
+fn long_map_yaml_parser() {
+    map_yaml(LONG);
+}
+
+#[test]
+#[ignore = "long: cargo test --release --test main -- fuzz:: --ignored"]
+fn long_map_image_decoder_and_import() {
+    map_image(LONG);
 }
 
 #[test]

@@ -194,3 +194,79 @@ pub(super) fn policy_case(dir: &Path, input: &[u8]) -> bool {
         qnav::experiment::policy_file::PolicyFile::load(p).is_ok()
     })
 }
+
+pub(super) fn map_yaml_seeds() -> Vec<Vec<u8>> {
+    let mut s: Vec<Vec<u8>> = ["qnav-room", "tb3_world", "depot"]
+        .iter()
+        .map(|m| std::fs::read(common::repo_path(&format!("worlds/maps/{m}/{m}.yaml"))).unwrap())
+        .collect();
+    s.push(
+        b"# quoted, commented, every key\nimage: \"a b.png\"  # the image\nmode: 'raw'\n\
+          resolution: 0.1\norigin: [1, -2.5, 0.3]\nnegate: true\noccupied_thresh: 1\n\
+          free_thresh: 0\nextra: [x, y]\n"
+            .to_vec(),
+    );
+    s
+}
+
+pub(super) fn map_yaml_case(input: &[u8]) -> bool {
+    qnav::world::map_yaml::parse(&String::from_utf8_lossy(input), Path::new("fuzz.yaml")).is_ok()
+}
+
+/// A small room (24 x 20 cells) with a block, a speck and a gap to unknown cells, as binary and
+/// ASCII PGM, 16-bit PGM and PNG: small enough that each case also runs the whole import.
+pub(super) fn map_image_seeds() -> Vec<Vec<u8>> {
+    let (w, h) = (24usize, 20usize);
+    let px: Vec<u8> = (0..w * h)
+        .map(|k| {
+            let (x, y) = (k % w, k / w);
+            match (x, y) {
+                (0 | 23, _) | (_, 0 | 19) if !(x == 0 && (8..11).contains(&y)) => 0,
+                (0, _) => 205,
+                (8..13, 6..10) | (18, 14) => 0,
+                _ => 254,
+            }
+        })
+        .collect();
+    let mut p5 = format!("P5\n{w} {h}\n255\n").into_bytes();
+    p5.extend_from_slice(&px);
+    let mut p2 = format!("P2\n# ascii\n{w} {h}\n255\n").into_bytes();
+    for row in px.chunks(w) {
+        let line: Vec<String> = row.iter().map(u8::to_string).collect();
+        p2.extend_from_slice(line.join(" ").as_bytes());
+        p2.push(b'\n');
+    }
+    let mut p16 = format!("P5\n{w} {h}\n65535\n").into_bytes();
+    p16.extend(px.iter().flat_map(|&p| (u16::from(p) * 257).to_be_bytes()));
+    let mut png = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut png, w as u32, h as u32);
+        enc.set_color(png::ColorType::GrayscaleAlpha);
+        enc.set_depth(png::BitDepth::Eight);
+        let mut wr = enc.write_header().unwrap();
+        let ga: Vec<u8> = px
+            .iter()
+            .flat_map(|&p| [p, if p == 205 { 0 } else { 255 }])
+            .collect();
+        wr.write_image_data(&ga).unwrap();
+    }
+    vec![p5, p2, p16, png]
+}
+
+/// Decodes the image, and imports it when it decodes (a few thousand cells at most, so that a
+/// case stays fast): tracing, fitting and placing must not panic either.
+pub(super) fn map_image_case(input: &[u8]) -> bool {
+    use qnav::world::{import, map_image, map_yaml, occupancy};
+    let Ok(image) = map_image::decode(input, Path::new("fuzz.pgm")) else {
+        return false;
+    };
+    if image.width * image.height > 4096 {
+        return true;
+    }
+    let yaml = "image: fuzz.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nnegate: 0\n\
+                occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+    let meta = map_yaml::parse(yaml, Path::new("fuzz.yaml")).unwrap();
+    let grid = occupancy::OccupancyGrid::from_image(&meta, &image);
+    let _ = import::import_grid(&meta, &grid, &import::ImportConfig::default());
+    true
+}
