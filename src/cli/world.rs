@@ -110,6 +110,13 @@ pub struct GenerateArgs {
     /// The narrowest corridor, door or maze cell, in robot sizes d.
     #[arg(long, default_value_t = crate::world::generate::MIN_WIDTH_D)]
     min_width: f64,
+    #[command(flatten)]
+    made: MadeWorldFlags,
+}
+
+/// What `world import` and `world generate` share: landmarks, starts and the robot.
+#[derive(Debug, Args)]
+pub struct MadeWorldFlags {
     /// Landmarks: every wall its own (per-wall) or none.
     #[arg(long, value_enum, default_value_t = LandmarksArg::PerWall)]
     landmarks: LandmarksArg,
@@ -122,6 +129,17 @@ pub struct GenerateArgs {
     /// Values for the robot description's xacro arguments.
     #[command(flatten)]
     xacro: super::XacroArgFlags,
+}
+
+impl MadeWorldFlags {
+    /// The robot, and the number of starts checked.
+    fn robot_and_starts(&self) -> Result<(crate::robot::DiffDrive, usize)> {
+        if self.starts == 0 {
+            return Err(Error::usage("--starts", "0; expected at least one start"));
+        }
+        let robot = crate::bundled::robot_with_args(&self.robot, &self.xacro.args()?)?;
+        Ok((robot, self.starts))
+    }
 }
 
 /// `--kind`.
@@ -143,21 +161,11 @@ pub struct ImportArgs {
     /// Output world file (TOML).
     #[arg(short, long)]
     output: PathBuf,
-    /// Landmarks: every wall its own (per-wall) or none.
-    #[arg(long, value_enum, default_value_t = LandmarksArg::PerWall)]
-    landmarks: LandmarksArg,
     /// The goal as a disc X_M,Y_M,RADIUS_M (default: far from everything, radius 4 robot radii).
     #[arg(long, allow_hyphen_values = true)]
     goal: Option<String>,
-    /// How many starts.
-    #[arg(long, default_value_t = crate::world::place::DEFAULT_STARTS)]
-    starts: usize,
-    /// Robot URDF or bundled name, whose radius the starts keep clear.
-    #[arg(long, default_value = "diffbot")]
-    robot: String,
-    /// Values for the robot description's xacro arguments.
     #[command(flatten)]
-    xacro: super::XacroArgFlags,
+    made: MadeWorldFlags,
     /// Fit tolerance, metres (default 1.5 cells).
     #[arg(long)]
     tolerance: Option<f64>,
@@ -291,10 +299,7 @@ fn generate(a: GenerateArgs) -> Result<()> {
             }
         }
     };
-    if a.starts == 0 {
-        return Err(Error::usage("--starts", "0; expected at least one start"));
-    }
-    let robot = crate::bundled::robot_with_args(&a.robot, &a.xacro.args()?)?;
+    let (robot, starts) = a.made.robot_and_starts()?;
     let config = GenerateConfig {
         kind: match a.kind {
             KindArg::Corridors => Kind::Corridors,
@@ -305,8 +310,8 @@ fn generate(a: GenerateArgs) -> Result<()> {
         min_width_d: a.min_width,
         robot_size_m: robot.size_m(),
         robot_radius_m: robot.radius_m(),
-        landmarks: a.landmarks.into(),
-        starts: a.starts,
+        landmarks: a.made.landmarks.into(),
+        starts,
     };
     let Some(count) = a.count else {
         let world = crate::world::generate::generate(&config, a.seed)?;
@@ -358,7 +363,7 @@ fn parse_goal(option: &str, s: &str) -> Result<Goal> {
 
 fn import(a: ImportArgs) -> Result<()> {
     let started = std::time::Instant::now();
-    let robot = crate::bundled::robot_with_args(&a.robot, &a.xacro.args()?)?;
+    let (robot, starts) = a.made.robot_and_starts()?;
     let config = crate::world::import::ImportConfig {
         tolerance_m: a.tolerance,
         min_wall_m: a.min_wall,
@@ -367,8 +372,8 @@ fn import(a: ImportArgs) -> Result<()> {
             UnknownArg::Close => crate::world::import::UnknownCells::Close,
             UnknownArg::Open => crate::world::import::UnknownCells::Open,
         },
-        landmarks: a.landmarks.into(),
-        starts: a.starts,
+        landmarks: a.made.landmarks.into(),
+        starts,
         goal: a
             .goal
             .as_deref()
@@ -378,9 +383,6 @@ fn import(a: ImportArgs) -> Result<()> {
         robot_radius_m: robot.radius_m(),
         name: a.name,
     };
-    if config.starts == 0 {
-        return Err(Error::usage("--starts", "0; expected at least one start"));
-    }
     let (world, report) = crate::world::import::import(&a.map, &config)?;
     let map_ref = relative_path(&a.map, &a.output);
     crate::world::file::save_with_map(&world, Some(&map_ref), &a.output)?;

@@ -237,20 +237,7 @@ fn maze(size: (u32, u32), min_cm: u32, rng: &mut crate::rng::Rng) -> Result<Layo
     let mut stack = vec![0usize];
     seen[0] = true;
     while let Some(&k) = stack.last() {
-        let (i, j) = (k % nx, k / nx);
-        let mut next: Vec<usize> = Vec::with_capacity(4);
-        if i > 0 {
-            next.push(k - 1);
-        }
-        if i + 1 < nx {
-            next.push(k + 1);
-        }
-        if j > 0 {
-            next.push(k - nx);
-        }
-        if j + 1 < ny {
-            next.push(k + nx);
-        }
+        let mut next = neighbours(k, nx, ny);
         next.retain(|&n| !seen[n]);
         match next.as_slice() {
             [] => {
