@@ -35,7 +35,7 @@ fn check(w: &World, min_width_m: f64) {
     );
     // Facing walls: axis-parallel pairs that overlap, closer than the minimum width, must have
     // no free space between them.
-    let open = FreeSpace::new(&one, 0.02, 0.1);
+    let open = FreeSpace::new(&one, 0.02, 0.2);
     for a in &w.walls {
         for b in &w.walls {
             let (sa, sb) = (a.segment, b.segment);

@@ -342,7 +342,12 @@ fn cli_imports_checks_and_renders_over_the_map() {
 }
 
 /// A bad map: what is wrong, its YAML, an image to write beside it, and what the error says.
-type BadMap = (&'static str, String, Option<Vec<u8>>, &'static [&'static str]);
+type BadMap = (
+    &'static str,
+    String,
+    Option<Vec<u8>>,
+    &'static [&'static str],
+);
 
 /// Bad maps: each error names the file and the field, and nothing is written.
 #[test]
