@@ -418,6 +418,66 @@ fn a_namespace_argument_prefixes_every_link_and_joint() {
 }
 
 #[test]
+fn xml_specials_in_an_argument_value_stay_what_they_are() {
+    // A value given on the command line is text, not XML: `&` is an ampersand, not an entity.
+    let args = XacroArgs::new().with("namespace", "a&b<\"c'_");
+    let d = load_with_args(&fixture(BURGER), &args).unwrap();
+    assert_eq!(d.base_link, "a&b<\"c'_base_link");
+    assert_eq!(d.left_wheel_joint, "a&b<\"c'_wheel_left_joint");
+}
+
+/// The diffbot with `levels` xacro properties, each the one before it twice (`p0` is "ab"), and
+/// a link named by the last: xacro's billion laughs, 2^(levels + 1) bytes.
+fn property_bomb(levels: usize) -> String {
+    let text = std::fs::read_to_string(crate::common::repo_path("robots/diffbot.urdf")).unwrap();
+    let mut head = String::from(
+        "<robot name=\"diffbot\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n\
+         <xacro:property name=\"p0\" value=\"ab\"/>\n",
+    );
+    for i in 0..levels {
+        head.push_str(&format!(
+            "<xacro:property name=\"p{}\" value=\"${{p{i}}}${{p{i}}}\"/>\n",
+            i + 1
+        ));
+    }
+    text.replace("<robot name=\"diffbot\">", &head).replace(
+        "<link name=\"base_footprint\"/>",
+        &format!("<link name=\"base_footprint\"/><link name=\"${{p{levels}}}\"/>"),
+    )
+}
+
+#[test]
+fn a_xacro_property_bomb_is_refused_before_it_takes_the_memory() {
+    let path = Path::new("bomb.urdf");
+    // 2^61 bytes asked for; refused at the level that would pass 16 MiB, naming its line.
+    let bomb = property_bomb(60);
+    let line = 1 + bomb
+        .lines()
+        .position(|l| l.contains("name=\"p23\""))
+        .unwrap();
+    match parse_with_args(&bomb, path, &XacroArgs::new()) {
+        Err(Error::Invalid {
+            location, message, ..
+        }) => {
+            assert_eq!(location, format!("line {line}"), "{message}");
+            contains_all(
+                &message,
+                &["`${p22}`", "past 16 MiB", "the most qnav expands"],
+            );
+        }
+        other => panic!("expected Error::Invalid, got {other:?}"),
+    }
+    assert_eq!(qnav::robot::urdf::MAX_EXPANSION_BYTES, 16 << 20);
+    // A smaller one expands, and the error about its 131,072-character link name shows the
+    // name cut, with its length, instead of the whole expansion.
+    let e = parse_with_args(&property_bomb(16), path, &XacroArgs::new())
+        .unwrap_err()
+        .to_string();
+    assert!(e.len() < 1000, "{} bytes: {e}", e.len());
+    contains_all(&e, &["[131078 characters]", "separate trees"]);
+}
+
+#[test]
 fn an_argument_the_file_does_not_declare_is_an_error_naming_it() {
     let args: XacroArgs = [("nmspace", "tb3_")].into_iter().collect();
     match load_with_args(&fixture(BURGER), &args) {

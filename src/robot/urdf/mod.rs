@@ -39,7 +39,7 @@ use crate::error::{Error, Result};
 use nalgebra::{Point3, Vector3};
 use std::path::Path;
 use tree::Model;
-pub use xacro::XacroArgs;
+pub use xacro::{MAX_EXPANSION_BYTES, XacroArgs};
 
 /// Reads a URDF file and extracts the differential drive from it, every `<xacro:arg>` taking its
 /// default.

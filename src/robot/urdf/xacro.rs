@@ -19,6 +19,7 @@ use crate::error::{Error, Result};
 use quick_xml::events::{BytesStart, Event};
 use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
+use std::cell::Cell;
 use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
 
@@ -114,6 +115,7 @@ pub(super) fn expand<'t>(text: &'t str, path: &Path, args: &XacroArgs) -> Result
         declared: BTreeMap::new(),
         properties: HashMap::new(),
         edits: Vec::new(),
+        produced: Cell::new(0),
     };
     if x.run()? {
         check_args(path, args, &x.declared)?;
@@ -166,7 +168,15 @@ struct Expander<'a> {
     properties: HashMap<String, String>,
     /// (start, end, replacement) byte ranges of `text`, in order and apart.
     edits: Vec<(usize, usize, String)>,
+    /// Bytes of every substitution so far (properties and edits), held to
+    /// [`MAX_EXPANSION_BYTES`].
+    produced: Cell<usize>,
 }
+
+/// The most text the expansion produces (properties and substituted text together): 16 MiB.
+/// Published descriptions expand to some kB (TurtleBot3: under 20 kB), the largest to a few MB;
+/// a property that doubles another, 60 deep, would ask for 2^61 bytes (xacro's billion laughs).
+pub const MAX_EXPANSION_BYTES: usize = 16 << 20;
 
 /// Where `part`, a slice of `whole`, starts in it.
 fn offset_of(whole: &str, part: &[u8]) -> Option<usize> {
@@ -180,10 +190,13 @@ fn newlines_of(s: &str) -> String {
     s.chars().filter(|&c| c == '\n').collect()
 }
 
-/// A substituted value as raw XML that neither ends the attribute it lands in nor adds a line.
+/// A given value (plain text) as raw XML that neither ends the attribute it lands in nor adds a
+/// line, and whose `&` stays an ampersand.
 fn escaped(value: &str) -> String {
     value
+        .replace('&', "&amp;")
         .replace(['\n', '\r'], " ")
+        .replace('>', "&gt;")
         .replace('"', "&quot;")
         .replace('\'', "&apos;")
         .replace('<', "&lt;")
@@ -408,6 +421,7 @@ impl Expander<'_> {
                 let value = self
                     .evaluate(expr)
                     .map_err(|m| self.err(pos + start, format!("`${{{expr}}}`: {m}")))?;
+                self.budget(&out, &value, pos + start, || format!("`${{{expr}}}`"))?;
                 out.push_str(&value);
                 i = start + 2 + close + 1;
             } else if let Some(body) = rest.strip_prefix("$(") {
@@ -427,6 +441,7 @@ impl Expander<'_> {
                                 ),
                             ));
                         };
+                        self.budget(&out, value, pos + start, || format!("`$(arg {name})`"))?;
                         out.push_str(value);
                         i = start + 2 + close + 1;
                     }
@@ -441,12 +456,38 @@ impl Expander<'_> {
             }
         }
         out.push_str(&raw[i..]);
+        self.produced.set(self.produced.get() + out.len());
         Ok(out)
+    }
+
+    /// Fails if appending `value` to `out` would take the expansion past
+    /// [`MAX_EXPANSION_BYTES`]; checked before the memory is taken.
+    fn budget(
+        &self,
+        out: &str,
+        value: &str,
+        pos: usize,
+        what: impl FnOnce() -> String,
+    ) -> Result<()> {
+        let total = self.produced.get() + out.len() + value.len();
+        if total > MAX_EXPANSION_BYTES {
+            return Err(self.err(
+                pos,
+                format!(
+                    "{}: the expansion would grow past {} MiB (to {total} bytes), the most \
+                     qnav expands; expected properties that expand to less (a property that \
+                     repeats others, level upon level, doubles in size with each)",
+                    what(),
+                    MAX_EXPANSION_BYTES >> 20
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// A `${...}`'s value: a property's text as it is (`${namespace}` may be any string), or
     /// else the arithmetic's number.
-    fn evaluate(&self, expr: &str) -> std::result::Result<String, String> {
+    fn evaluate(&self, expr: &str) -> std::result::Result<Cow<'_, str>, String> {
         let name = expr.trim();
         let is_name = name
             .chars()
@@ -454,10 +495,10 @@ impl Expander<'_> {
             .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
             && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
         if is_name && let Some(v) = self.properties.get(name) {
-            return Ok(v.clone());
+            return Ok(Cow::Borrowed(v));
         }
         let lookup = |n: &str| self.properties.get(n).map(String::as_str);
-        xacro_expr::eval(expr, &lookup).map(xacro_expr::format)
+        xacro_expr::eval(expr, &lookup).map(|v| Cow::Owned(xacro_expr::format(v)))
     }
 }
 
