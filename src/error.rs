@@ -3,6 +3,9 @@
 
 use std::path::PathBuf;
 
+mod atomic;
+pub use atomic::{AtomicFile, names_stdout, temp_path_beside, write_atomic, write_atomic_with};
+
 /// Everything that can go wrong in qnav, as a value the binary turns into a message and an exit code.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
@@ -71,24 +74,24 @@ impl Error {
     ) -> Self {
         Error::Invalid {
             path: path.into(),
-            location: location.into(),
-            message: message.into(),
+            location: shorten_words(location.into()),
+            message: shorten_words(message.into()),
         }
     }
 
     /// Builds an [`Error::Config`].
     pub fn config(field: impl Into<String>, message: impl Into<String>) -> Self {
         Error::Config {
-            field: field.into(),
-            message: message.into(),
+            field: shorten_words(field.into()),
+            message: shorten_words(message.into()),
         }
     }
 
     /// Builds an [`Error::Usage`].
     pub fn usage(option: impl Into<String>, message: impl Into<String>) -> Self {
         Error::Usage {
-            option: option.into(),
-            message: message.into(),
+            option: shorten_words(option.into()),
+            message: shorten_words(message.into()),
         }
     }
 
@@ -115,35 +118,86 @@ impl Error {
     }
 }
 
+/// The longest word (a run without whitespace) an error message shows whole: longer than any
+/// path or name a user types. A longer one is a value from the input (a 65,536-character link
+/// name a xacro property made) that would bury the message; it is shown cut, with its length.
+const LONGEST_WORD: usize = 256;
+
+/// `s` with every word longer than [`LONGEST_WORD`] characters cut to its beginning and end
+/// around its length.
+fn shorten_words(s: String) -> String {
+    let long = |w: &str| w.chars().count() > LONGEST_WORD;
+    if !s.split_whitespace().any(long) {
+        return s;
+    }
+    let mut out = String::with_capacity(s.len().min(4 * LONGEST_WORD));
+    let mut rest = s.as_str();
+    while !rest.is_empty() {
+        let space = rest
+            .find(|c: char| !c.is_whitespace())
+            .unwrap_or(rest.len());
+        out.push_str(&rest[..space]);
+        rest = &rest[space..];
+        let end = rest.find(char::is_whitespace).unwrap_or(rest.len());
+        let word = &rest[..end];
+        if long(word) {
+            let n = word.chars().count();
+            let head: String = word.chars().take(LONGEST_WORD / 2).collect();
+            let tail: String = word.chars().skip(n - LONGEST_WORD / 4).collect();
+            out.push_str(&format!("{head}…[{n} characters]…{tail}"));
+        } else {
+            out.push_str(word);
+        }
+        rest = &rest[end..];
+    }
+    out
+}
+
 /// The library's result type.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
-/// Reads a whole file as UTF-8, with the path in the error.
+/// The most [`read_to_string`] reads: 1 GiB. The largest text inputs are policy files (a few MB
+/// for a tile-coded policy of the paper's sizes); the bound is there for what never ends, like
+/// `/dev/zero` or a pipe that keeps writing, which would otherwise take the machine's memory.
+pub const MAX_TEXT_INPUT_BYTES: u64 = 1 << 30;
+
+/// Reads a whole file as UTF-8, with the path in the error; at most [`MAX_TEXT_INPUT_BYTES`].
 pub fn read_to_string(path: &std::path::Path) -> Result<String> {
-    std::fs::read_to_string(path).map_err(|e| Error::io(path, e))
+    use std::io::Read;
+    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    let mut text = String::new();
+    file.take(MAX_TEXT_INPUT_BYTES + 1)
+        .read_to_string(&mut text)
+        .map_err(|e| Error::io(path, e))?;
+    if text.len() as u64 > MAX_TEXT_INPUT_BYTES {
+        return Err(Error::invalid(
+            path,
+            "-",
+            format!(
+                "longer than {} MiB, the most qnav reads of a text file; expected a world, \
+                 robot, profile or policy file",
+                MAX_TEXT_INPUT_BYTES >> 20
+            ),
+        ));
+    }
+    Ok(text)
 }
 
-/// Writes a file atomically: the content goes to a temporary file beside it, which is then renamed
-/// over the target, so a reader never sees a partial file and an interrupted run leaves none.
-/// Only regular files are replaced so: a symbolic link is followed to its target (the link stays),
-/// and anything else that exists (`/dev/null`, a pipe, a terminal) is written in place.
-pub fn write_atomic(path: &std::path::Path, content: &[u8]) -> Result<()> {
-    let target = resolve_links(path)?;
-    match std::fs::metadata(&target) {
-        Ok(m) if !m.is_file() => {
-            use std::io::Write;
-            let write = || -> std::io::Result<()> {
-                let mut f = std::fs::OpenOptions::new().write(true).open(&target)?;
-                f.write_all(content)?;
-                f.flush()
-            };
-            write().map_err(|e| Error::io(path, e))
-        }
-        _ => replace_regular(&target, content).map_err(|e| match e {
-            Error::Io { source, .. } => Error::io(path, source),
-            e => e,
-        }),
-    }
+/// Writes a line to stderr like `eprintln!`, but a stderr that cannot be written (full, a closed
+/// pipe) loses the line instead of panicking: notes and warnings are for the user's eyes, and
+/// losing one must not turn a finished run into a failed one.
+macro_rules! note {
+    ($($arg:tt)*) => {
+        $crate::error::write_note(format_args!($($arg)*))
+    };
+}
+pub(crate) use note;
+
+/// Writes one line to stderr, ignoring a failure (see `note!`).
+pub fn write_note(args: std::fmt::Arguments<'_>) {
+    use std::io::Write;
+    let mut err = std::io::stderr().lock();
+    let _ = err.write_fmt(args).and_then(|()| err.write_all(b"\n"));
 }
 
 /// `v` as pretty JSON with a final newline, the text of every JSON file qnav writes for `path`.
@@ -157,70 +211,4 @@ pub fn json_text<T: serde::Serialize + ?Sized>(path: &std::path::Path, v: &T) ->
 /// Writes `v` to `path` as [`json_text`], atomically ([`write_atomic`]).
 pub fn write_json<T: serde::Serialize + ?Sized>(path: &std::path::Path, v: &T) -> Result<()> {
     write_atomic(path, json_text(path, v)?.as_bytes())
-}
-
-/// Follows symbolic links from `path` to the file they name (which may not exist yet).
-fn resolve_links(path: &std::path::Path) -> Result<PathBuf> {
-    let mut p = path.to_path_buf();
-    // The kernel's own limit on links in a path (Linux: 40).
-    for _ in 0..40 {
-        match std::fs::symlink_metadata(&p) {
-            Ok(m) if m.file_type().is_symlink() => {
-                let next = std::fs::read_link(&p).map_err(|e| Error::io(&p, e))?;
-                p = match p.parent() {
-                    Some(dir) if next.is_relative() => dir.join(next),
-                    _ => next,
-                };
-            }
-            _ => return Ok(p),
-        }
-    }
-    Err(Error::invalid(
-        path,
-        "-",
-        "too many levels of symbolic links",
-    ))
-}
-
-/// The temporary file an atomic write of `path` goes through: hidden, beside it (so that the
-/// rename stays on one file system), named for the writing process and unique to this write (`.NAME.tmpPID-NONCE-N`).
-pub fn temp_path_beside(path: &std::path::Path) -> Result<PathBuf> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let file_name = path
-        .file_name()
-        .ok_or_else(|| Error::invalid(path, "-", "expected a file path, not a directory"))?;
-    // The pid alone is not unique where processes of several hosts share a directory (every
-    // Kubernetes pod's first process is pid 1): a per-process nonce and a counter make it so.
-    static NONCE: std::sync::OnceLock<u64> = std::sync::OnceLock::new();
-    static COUNT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
-    let nonce = NONCE.get_or_init(|| {
-        let t = std::time::SystemTime::now()
-            .duration_since(std::time::UNIX_EPOCH)
-            .map_or(0, |d| d.as_nanos() as u64);
-        t ^ u64::from(std::process::id()).rotate_left(32)
-    });
-    let n = COUNT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    Ok(dir.join(format!(
-        ".{}.tmp{}-{nonce:x}-{n}",
-        file_name.to_string_lossy(),
-        std::process::id()
-    )))
-}
-
-fn replace_regular(path: &std::path::Path, content: &[u8]) -> Result<()> {
-    use std::io::Write;
-    let tmp = temp_path_beside(path)?;
-    let write = || -> std::io::Result<()> {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(content)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    };
-    write().map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        Error::io(path, e)
-    })
 }

@@ -513,6 +513,75 @@ fn repair_recovers_the_complete_chunks_of_a_file_cut_anywhere() {
 }
 
 #[test]
+fn repair_skips_a_damaged_chunk_and_keeps_every_chunk_around_it() {
+    let dir = common::tiny_dir();
+    let d = dir.path();
+    let bytes = record_drive(d, "a.mcap");
+    let (original, _) = read(&d.join("a.mcap"));
+    let chunks = chunks(&bytes);
+    assert!(chunks.len() >= 3, "{} chunks", chunks.len());
+    // One flipped byte in the middle of the second chunk, and in the middle of the first (the
+    // one that declares the channels, which the summary section declares again).
+    for (k, name) in [(1usize, "second"), (0, "first")] {
+        let (start, end, n) = chunks[k];
+        let mut damaged = bytes.clone();
+        damaged[((start + end) / 2) as usize] ^= 0xFF;
+        std::fs::write(d.join("bad.mcap"), &damaged).unwrap();
+        let out = repair(d, "bad.mcap", "fixed.mcap");
+        let kept = original.len() - n;
+        assert!(
+            out.contains("bad.mcap: damaged: 1 stretch could not be read and was skipped"),
+            "{name}: {out}"
+        );
+        assert!(out.contains(&format!("kept: {kept} messages")), "{name}: {out}");
+        assert!(
+            out.contains(&format!("skipped: bytes {start} to ")) && out.contains("CRC"),
+            "{name}: {out}"
+        );
+        assert!(out.contains("dropped: no torn tail"), "{name}: {out}");
+        let (fixed, complete) = read(&d.join("fixed.mcap"));
+        assert!(complete);
+        let before = messages_before(&chunks, start);
+        assert!(fixed[..before] == original[..before], "{name}: the chunks before");
+        assert!(
+            fixed[before..] == original[before + n..],
+            "{name}: every chunk after the damaged one"
+        );
+    }
+    // Cut short as well, after the damage: no summary to declare the channels again, so the
+    // messages of later chunks on channels declared in the damaged first chunk are counted.
+    let (start, end, _) = chunks[0];
+    let mut damaged = bytes[..chunks[2].1 as usize - 10].to_vec();
+    damaged[((start + end) / 2) as usize] ^= 0xFF;
+    std::fs::write(d.join("bad.mcap"), &damaged).unwrap();
+    let out = repair(d, "bad.mcap", "fixed.mcap");
+    assert!(out.contains("cut short: no footer"), "{out}");
+    assert!(
+        out.contains("on channels declared only in damaged stretches"),
+        "{out}"
+    );
+    assert!(out.contains("dropped: the torn tail"), "{out}");
+}
+
+#[test]
+fn repair_reads_only_regular_files() {
+    let dir = common::tiny_dir();
+    let d = dir.path();
+    // `/dev/zero` would be read until memory runs out, a FIFO would block forever.
+    let err = fails(d, &["record", "repair", "/dev/zero", "-o", "out.mcap"], 1);
+    assert!(err.contains("is a character device, not a regular file"), "{err}");
+    let made = std::process::Command::new("mkfifo")
+        .arg(d.join("fifo"))
+        .status()
+        .is_ok_and(|s| s.success());
+    if made {
+        let err = fails(d, &["record", "repair", "fifo", "-o", "out.mcap"], 1);
+        assert!(err.contains("is a FIFO"), "{err}");
+    }
+    assert!(!d.join("out.mcap").exists());
+}
+
+#[test]
 fn repairing_a_complete_file_keeps_every_message_and_the_bytes() {
     let dir = common::tiny_dir();
     let d = dir.path();

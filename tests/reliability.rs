@@ -54,6 +54,81 @@ fn a_full_disk_on_stdout_is_an_error_not_a_panic() {
 }
 
 #[test]
+#[cfg(target_os = "linux")]
+fn a_stderr_that_cannot_be_written_loses_the_message_not_the_exit_code() {
+    let dir = common::tiny_dir();
+    let d = dir.path();
+    let full = || std::fs::OpenOptions::new().write(true).open("/dev/full");
+    let Ok(stderr) = full() else {
+        return; // no /dev/full in this sandbox
+    };
+    // An error keeps its own code (2, a usage error) when its message cannot be written.
+    let out = qnav_cmd(d, &["world", "check", "nonexistent"])
+        .stderr(stderr)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    // A success stays a success when its "wrote" note cannot be written, and the file is there.
+    let out = qnav_cmd(d, &["sim", "--steps", "3", "--csv", "x.csv"])
+        .stderr(full().unwrap())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    assert!(d.join("x.csv").is_file());
+    // The same with stderr a pipe whose reader went away.
+    let mut child = qnav_cmd(d, &["sim", "--steps", "3", "--csv", "y.csv"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stderr.take());
+    assert_eq!(child.wait().unwrap().code(), Some(0));
+    assert!(d.join("y.csv").is_file());
+    // Help that cannot be written is a failure, not a success.
+    let out = qnav_cmd(d, &["--help"])
+        .stdout(full().unwrap())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("No space left"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+#[cfg(unix)]
+fn an_output_on_stdout_streams_through_a_pipe_and_appends_to_a_log() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let header = "step,episode,time_s,action";
+    // A pipe: written straight through, not renamed over `pipe:[N]`.
+    let out = qnav_cmd(d, &["sim", "--steps", "3", "--csv", "/dev/stdout"])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(stdout.contains(header), "{stdout}");
+    // `>> log`: the CSV and the summary line are appended; the log's earlier lines stay.
+    let log = d.join("log");
+    std::fs::write(&log, "old line\n").unwrap();
+    let append = std::fs::OpenOptions::new().append(true).open(&log).unwrap();
+    let out = qnav_cmd(d, &["sim", "--steps", "3", "--csv", "/dev/stdout"])
+        .stdout(append)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&log).unwrap();
+    assert!(text.starts_with("old line\n"), "{text}");
+    assert!(text.contains(header) && text.contains("actions in 1 episodes"), "{text}");
+    assert!(
+        std::fs::symlink_metadata(&log).unwrap().file_type().is_file(),
+        "the log is the same file"
+    );
+}
+
+#[test]
 fn a_run_of_no_episodes_is_refused_before_anything_is_written() {
     let dir = common::tiny_dir();
     let err = fails(
@@ -223,6 +298,37 @@ fn outputs_through_a_link_or_to_a_device_keep_what_they_are() {
     );
     // A device is written in place, never replaced by a regular file.
     ok(d, &["sim", "--steps", "5", "--csv", "/dev/null"]);
+    // So is a repaired recording: through a link, to a device, into a FIFO.
+    ok(d, &["sim", "--steps", "5", "--mcap", "a.mcap"]);
+    let recording = std::fs::read(d.join("a.mcap")).unwrap();
+    std::fs::write(d.join("t.mcap"), "keep").unwrap();
+    std::os::unix::fs::symlink("t.mcap", d.join("l.mcap")).unwrap();
+    ok(d, &["record", "repair", "a.mcap", "-o", "l.mcap"]);
+    assert!(
+        std::fs::symlink_metadata(d.join("l.mcap"))
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    assert!(std::fs::read(d.join("t.mcap")).unwrap() == recording);
+    ok(d, &["record", "repair", "a.mcap", "-o", "/dev/null"]);
+    let made = Command::new("mkfifo")
+        .arg(d.join("fifo"))
+        .status()
+        .is_ok_and(|s| s.success());
+    if made {
+        let fifo = d.join("fifo");
+        let reader = std::thread::spawn(move || std::fs::read(fifo).unwrap());
+        ok(d, &["record", "repair", "a.mcap", "-o", "fifo"]);
+        assert!(reader.join().unwrap() == recording, "streamed whole");
+        use std::os::unix::fs::FileTypeExt;
+        assert!(
+            std::fs::metadata(d.join("fifo"))
+                .unwrap()
+                .file_type()
+                .is_fifo()
+        );
+    }
     use std::os::unix::fs::FileTypeExt;
     assert!(
         std::fs::metadata("/dev/null")

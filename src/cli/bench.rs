@@ -114,7 +114,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
     };
     settings.validate()?;
     if !bench::system::optimized_build() {
-        eprintln!(
+        crate::error::note!(
             "warning: this is a debug build; its figures mean little (use cargo run --release)"
         );
     }

@@ -178,7 +178,7 @@ pub(crate) fn stop_on_signal() {
             std::process::exit(130);
         }
         crate::experiment::stop::request();
-        eprintln!(
+        crate::error::note!(
             "\nqnav: stopping after the current episode (what is done is kept); press Ctrl-C again to stop at once"
         );
     };
@@ -257,7 +257,7 @@ pub(crate) fn work_bar(quiet: bool, template: &str) -> indicatif::ProgressBar {
 /// Writes an output file atomically and says so on stderr.
 pub(crate) fn write_output(path: &std::path::Path, content: &[u8]) -> Result<()> {
     crate::error::write_atomic(path, content)?;
-    eprintln!("wrote {}", path.display());
+    crate::error::note!("wrote {}", path.display());
     Ok(())
 }
 

@@ -150,7 +150,7 @@ pub(crate) fn finish_recording<T>(
     };
     let stats = recorder.finish()?;
     if let Some(path) = &args.mcap {
-        eprintln!(
+        crate::error::note!(
             "wrote {}: {} episodes, {} basic actions, {} messages",
             path.display(),
             stats.episodes,

@@ -346,7 +346,7 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
             if policy.exists() {
                 let done = PolicyFile::load(&policy)?.counters.episodes;
                 if done >= r.config.episodes {
-                    eprintln!(
+                    crate::error::note!(
                         "note: {} is already complete: {done} episodes trained, {} asked for; nothing to do",
                         r.dir.display(),
                         r.config.episodes

@@ -203,7 +203,7 @@ fn transform(a: TransformArgs) -> Result<()> {
     let mut out: World = t.apply(&w)?;
     out.name = a.name.unwrap_or_else(|| format!("{}-transformed", w.name));
     crate::world::file::save(&out, &a.output)?;
-    eprintln!("wrote {}", a.output.display());
+    crate::error::note!("wrote {}", a.output.display());
     Ok(())
 }
 

@@ -297,7 +297,7 @@ pub fn train_recorded(
         )
     } else {
         if resume {
-            eprintln!("note: {} has no policy yet; starting afresh", dir.display());
+            crate::error::note!("note: {} has no policy yet; starting afresh", dir.display());
         }
         let enc = env.encoder();
         let agent = Agent::new(

@@ -83,7 +83,7 @@ impl LiveSink {
             .start_blocking()
             .map_err(|e| bad(format!("cannot serve there: {e}")))?;
         let url = format!("ws://{host}:{}", server.port());
-        eprintln!("live: serving {url}");
+        crate::error::note!("live: serving {url}");
         Ok(Self {
             context,
             server: Some(server),
@@ -96,7 +96,7 @@ impl LiveSink {
     }
 
     fn wait_for_viewer(&self) {
-        eprintln!(
+        crate::error::note!(
             "live: waiting for a viewer (Foxglove: Open connection > Foxglove WebSocket > {})",
             self.url
         );
@@ -109,7 +109,7 @@ impl LiveSink {
         {
             std::thread::sleep(POLL);
         }
-        eprintln!(
+        crate::error::note!(
             "live: a viewer subscribed to {} of {} topics; running",
             self.viewers.subscriptions(),
             self.channels.len()
@@ -174,7 +174,7 @@ impl Sink for LiveSink {
     fn finish(mut self: Box<Self>) -> Result<()> {
         if let Some(server) = self.server.take() {
             if server.client_count() > 0 {
-                eprintln!(
+                crate::error::note!(
                     "live: run finished; serving its last state until the viewer disconnects (Ctrl-C to quit)"
                 );
             }

@@ -9,12 +9,15 @@
 //! seed (set `QNAV_FUZZ_SEED` to explore others), so a run is reproducible, and shrinks a failing
 //! case to a small one before reporting the input.
 //!
+//! `record repair` is fuzzed apart (repair.rs): damage at every byte of a recording.
+//!
 //! The default run tries a few hundred cases per parser; the long one is
 //! `cargo test --release --test main -- fuzz:: --ignored`.
 
 use crate::common;
 
 mod mutate;
+mod repair;
 mod targets;
 
 use mutate::*;

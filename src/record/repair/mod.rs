@@ -1,23 +1,39 @@
-//! Repairs an MCAP file cut short (a run killed with SIGKILL, a full disk, a copy that stopped):
-//! such a file has no summary and no footer, so indexed readers see nothing in it. [`repair`]
-//! reads it front to back, record by record, keeps every complete record of the data section
-//! (schemas, channels, the messages of every complete chunk, attachments, metadata) and writes
-//! them, in order and with their ids, into a new file with qnav's writer settings, which gains a
-//! summary, indexes and a footer. What follows the last complete record, the torn tail, is
-//! dropped and counted.
+//! Repairs an MCAP file that was cut short (a run killed with SIGKILL, a full disk, a copy that
+//! stopped) or damaged (a flipped bit, a bad sector): such a file has no summary or footer, or
+//! records that cannot be read, so indexed readers see nothing in it and streaming readers stop
+//! at the damage. [`repair`] reads it front to back, record by record, keeps every intact record
+//! of the data section (schemas, channels, the messages of every intact chunk, attachments,
+//! metadata) and writes them, in order and with their ids, into a new file with qnav's writer
+//! settings, which gains a summary, indexes and a footer.
+//!
+//! A damaged stretch (a chunk whose CRC does not match, a record whose length or fields are
+//! wrong) is skipped up to the next intact chunk, and reported with its byte range and what was
+//! found there; the chunks after it are kept. What follows the last intact record, the torn
+//! tail, is dropped and counted. Channels whose declaration was in a damaged chunk are taken
+//! from the summary section, if the file has an intact one; messages on channels declared
+//! nowhere intact are dropped and counted.
 //!
 //! The top level of an MCAP file is a sequence of `opcode (1 byte), length (8 bytes), body`
-//! records after the magic; this module walks that framing itself so that it knows the byte
-//! offset of every record, and leaves the parsing of each record and the decompression and CRC
-//! check of each chunk to the mcap crate ([`mcap::parse_record`], [`mcap::read::ChunkReader`]).
-//! A chunk is kept whole or not at all. Each chunk of the input closes a chunk of the output, so
-//! a complete qnav recording repairs to the same bytes.
+//! records after the magic; this module walks that framing itself (input.rs), checks every
+//! record's field lengths before the mcap crate parses it (layout.rs), and decompresses and
+//! checks chunks itself (chunk.rs), so that no damaged length makes anything allocate more than
+//! the file holds or the stated bounds. A chunk is kept whole or not at all. Each chunk of the
+//! input closes a chunk of the output, so a complete qnav recording repairs to the same bytes.
+
+mod chunk;
+mod input;
+mod layout;
+mod summary;
+
+pub use chunk::MAX_CHUNK_BYTES;
+pub use input::MAX_RECORD_BYTES;
 
 use super::mcap_file::write_options;
 use crate::error::{Error, Result};
+use input::{Framed, Input, Raw};
 use mcap::records::{Record, op};
 use std::collections::BTreeSet;
-use std::io::{self, BufWriter, Write};
+use std::io::{self, Seek, Write};
 use std::path::Path;
 
 /// What [`repair`] kept and dropped.
@@ -25,13 +41,13 @@ use std::path::Path;
 pub struct RepairReport {
     /// Size of the input, bytes.
     pub input_bytes: u64,
-    /// Messages kept (all of the input's complete records).
+    /// Messages kept (all of the input's intact records).
     pub messages: u64,
     /// Channels kept.
     pub channels: usize,
     /// Schemas kept.
     pub schemas: usize,
-    /// Complete chunks read.
+    /// Intact chunks read.
     pub chunks: usize,
     /// Attachments kept.
     pub attachments: usize,
@@ -39,24 +55,47 @@ pub struct RepairReport {
     pub metadata: usize,
     /// The earliest and the latest log time of the kept messages, nanoseconds.
     pub log_time_ns: Option<(u64, u64)>,
-    /// Whether the input's data section was complete (it has the data end record): only its
-    /// summary or footer, if anything, was cut.
+    /// Whether the input's data section ends with its data end record: nothing was cut from it
+    /// (its summary or footer may be).
     pub data_complete: bool,
-    /// Whether the input was already complete: it ended with a footer and the end magic.
+    /// Whether the input ended with a footer and the end magic.
     pub complete: bool,
-    /// Bytes of the input up to the end of its last complete record.
+    /// Bytes of the input before its torn tail (all of it if there is none).
     pub kept_bytes: u64,
-    /// Bytes after it: the torn tail, dropped (0 for a complete input).
+    /// Bytes of the torn tail, dropped (0 if there is none).
     pub dropped_bytes: u64,
-    /// What the torn tail begins with, like "a chunk that was never finished"; `None` if nothing
-    /// was dropped.
+    /// What the torn tail begins with, like "a chunk that was never finished"; `None` if there
+    /// is none.
     pub dropped: Option<String>,
+    /// The damaged stretches that were skipped, in file order; the intact records after each
+    /// were kept.
+    pub damaged: Vec<Damage>,
+    /// Channels declared from the summary section, because their own declaration was in a
+    /// damaged stretch.
+    pub channels_from_summary: usize,
+    /// Messages dropped from intact chunks because their channel was declared nowhere intact.
+    pub undeclared_messages: u64,
+    /// Records of intact chunks the output could not take (a channel on a schema declared
+    /// nowhere intact, two different schemas with one id), each with where it is and why.
+    pub refused: Vec<String>,
 }
 
-/// Reads the MCAP file `input`, complete or cut short, and writes every complete message of it
-/// (with its schemas and channels, attachments and metadata) into a complete MCAP file at
-/// `output`, atomically: the file is written beside `output` and renamed over it, so a failure
-/// leaves nothing. `output` must not be `input`.
+/// A stretch of the input that could not be read and was skipped.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Damage {
+    /// Where it begins: the first record that could not be read.
+    pub start: u64,
+    /// Where the next intact record begins.
+    pub end: u64,
+    /// What was found at `start`, like "a chunk whose content does not match its CRC".
+    pub what: String,
+}
+
+/// Reads the MCAP file `input`, complete, cut short or damaged, and writes every intact message
+/// of it (with its schemas and channels, attachments and metadata) into a complete MCAP file at
+/// `output`, through [`crate::error::write_atomic_with`]: a regular file is written beside and
+/// renamed over `output`, so a failure leaves nothing, and a link, a device or a pipe keeps what
+/// it is. `output` must not be `input`; `input` must be a regular file.
 pub fn repair(input: &Path, output: &Path) -> Result<RepairReport> {
     if same_file(input, output) {
         return Err(Error::config(
@@ -67,42 +106,61 @@ pub fn repair(input: &Path, output: &Path) -> Result<RepairReport> {
             ),
         ));
     }
-    if output.is_dir() {
-        return Err(Error::io(
-            output,
-            io::Error::new(
-                io::ErrorKind::IsADirectory,
-                "is a directory; expected the path of an .mcap file to create",
-            ),
-        ));
-    }
-    let bytes = std::fs::read(input).map_err(|e| Error::io(input, e))?;
-    check_magic(input, &bytes)?;
-
-    let tmp = crate::error::temp_path_beside(output)?;
-    let file = std::fs::File::create(&tmp).map_err(|e| {
-        let why = match output.parent() {
-            Some(d) if !d.as_os_str().is_empty() && !d.is_dir() => {
-                format!("directory {} does not exist", d.display())
+    let mut src = Input::open(input)?;
+    let declarations = summary::declarations(&mut src)?;
+    let first = src.record(mcap::MAGIC.len() as u64)?;
+    let profile = match &first {
+        Framed::Record(raw) if raw.opcode == op::HEADER => {
+            match (
+                layout::check(op::HEADER, &raw.body),
+                mcap::parse_record(op::HEADER, &raw.body),
+            ) {
+                (Ok(()), Ok(Record::Header(h))) => h.profile,
+                _ => String::new(),
             }
-            _ => e.to_string(),
-        };
-        Error::io(
+        }
+        _ => String::new(),
+    };
+    crate::error::write_atomic_with(output, |out| {
+        let copy = Copy {
+            input,
             output,
-            io::Error::new(e.kind(), format!("cannot create the repaired file: {why}")),
-        )
-    })?;
-    let written =
-        write_repaired(input, &bytes, BufWriter::new(file), output).and_then(|(report, file)| {
-            file.sync_all()
-                .and_then(|()| std::fs::rename(&tmp, output))
-                .map_err(|e| Error::io(output, e))?;
-            Ok(report)
-        });
-    if written.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    written
+            declarations,
+            schemas: BTreeSet::new(),
+            channels: BTreeSet::new(),
+            report: RepairReport {
+                input_bytes: src.len(),
+                messages: 0,
+                channels: 0,
+                schemas: 0,
+                chunks: 0,
+                attachments: 0,
+                metadata: 0,
+                log_time_ns: None,
+                data_complete: false,
+                complete: false,
+                kept_bytes: src.len(),
+                dropped_bytes: 0,
+                dropped: None,
+                damaged: Vec::new(),
+                channels_from_summary: 0,
+                undeclared_messages: 0,
+                refused: Vec::new(),
+            },
+        };
+        let options = write_options().profile(profile);
+        if out.seekable() {
+            let writer = options.create(out).map_err(|e| write_error(output, e))?;
+            copy.run(&mut src, writer)
+        } else {
+            // A pipe: the writer keeps each chunk in memory until it is complete.
+            let writer = options
+                .disable_seeking(true)
+                .create(mcap::write::NoSeek::new(out))
+                .map_err(|e| write_error(output, e))?;
+            copy.run(&mut src, writer)
+        }
+    })
 }
 
 /// Whether `a` and `b` name the same file (through links, `./` and the like too).
@@ -127,46 +185,6 @@ fn same_file(a: &Path, b: &Path) -> bool {
     matches!((canon(a), canon(b)), (Some(x), Some(y)) if x == y)
 }
 
-/// Fails unless `bytes` begin with the MCAP magic.
-fn check_magic(input: &Path, bytes: &[u8]) -> Result<()> {
-    let magic = mcap::MAGIC;
-    if bytes.is_empty() {
-        return Err(Error::invalid(
-            input,
-            "-",
-            "the file is empty; expected an MCAP recording",
-        ));
-    }
-    if bytes.len() < magic.len() && magic.starts_with(bytes) {
-        return Err(Error::invalid(
-            input,
-            "-",
-            format!(
-                "only {} bytes, cut inside the MCAP magic; there is nothing to recover",
-                bytes.len()
-            ),
-        ));
-    }
-    if !bytes.starts_with(magic) {
-        return Err(Error::invalid(
-            input,
-            "-",
-            "not an MCAP file: it does not begin with the MCAP magic bytes (89 4D 43 41 50 30 0D 0A)",
-        ));
-    }
-    Ok(())
-}
-
-/// What the walk through the input found at its end.
-enum End {
-    /// A footer followed by the end magic.
-    Complete,
-    /// The file stops at a record boundary.
-    Clean,
-    /// A record that is cut short or cannot be read begins here; the string says what it is.
-    Torn(String),
-}
-
 /// An mcap error while writing the repaired file, as an error on it.
 fn write_error(output: &Path, e: mcap::McapError) -> Error {
     let source = match e {
@@ -180,193 +198,6 @@ fn write_error(output: &Path, e: mcap::McapError) -> Error {
         other => io::Error::other(format!("writing the repaired file failed: {other}")),
     };
     Error::io(output, source)
-}
-
-/// Copies the complete records of `bytes` (a file that begins with the magic) into an MCAP
-/// writer on `w`, finishes it and hands back the file for syncing.
-fn write_repaired(
-    input: &Path,
-    bytes: &[u8],
-    w: BufWriter<std::fs::File>,
-    output: &Path,
-) -> Result<(RepairReport, std::fs::File)> {
-    let records = walk(bytes);
-    let profile = match records.first() {
-        Some((_, Item::Record(Record::Header(h)))) => h.profile.clone(),
-        _ => String::new(),
-    };
-    let mut writer = write_options()
-        .profile(profile)
-        .create(w)
-        .map_err(|e| write_error(output, e))?;
-    let mut copy = Copy {
-        input,
-        output,
-        schemas: BTreeSet::new(),
-        channels: BTreeSet::new(),
-        report: RepairReport {
-            input_bytes: bytes.len() as u64,
-            messages: 0,
-            channels: 0,
-            schemas: 0,
-            chunks: 0,
-            attachments: 0,
-            metadata: 0,
-            log_time_ns: None,
-            data_complete: false,
-            complete: false,
-            kept_bytes: mcap::MAGIC.len() as u64,
-            dropped_bytes: 0,
-            dropped: None,
-        },
-    };
-    let mut end = End::Clean;
-    let mut data_ended = false;
-    for (at, item) in records {
-        let record = match item {
-            Item::Record(r) => r,
-            Item::End(e) => {
-                end = e;
-                break;
-            }
-        };
-        let offset = at.start;
-        match record {
-            Record::DataEnd(_) => data_ended = true,
-            Record::Footer(_) => {}
-            // The summary section repeats what the data section holds; the writer makes its own.
-            _ if data_ended => {}
-            Record::Chunk { header, data } => {
-                // Decompress (checking the CRC) before writing anything, so that a chunk goes
-                // in whole or not at all.
-                let inner: mcap::McapResult<Vec<Record<'_>>> =
-                    mcap::read::ChunkReader::new(header, &data[..]).and_then(Iterator::collect);
-                match inner {
-                    Ok(inner) => {
-                        for r in inner {
-                            copy.record(&mut writer, offset, r, true)?;
-                        }
-                        writer.flush().map_err(|e| write_error(output, e))?;
-                        copy.report.chunks += 1;
-                    }
-                    Err(mcap::McapError::UnsupportedCompression(c)) => {
-                        return Err(Error::invalid(
-                            input,
-                            format!("byte {offset}"),
-                            format!(
-                                "a chunk compressed with {c:?}; qnav reads zstd and \
-                                 uncompressed chunks only"
-                            ),
-                        ));
-                    }
-                    Err(e) => {
-                        end = End::Torn(format!("a chunk that cannot be read ({e})"));
-                        copy.report.kept_bytes = offset;
-                        break;
-                    }
-                }
-            }
-            other => copy.record(&mut writer, offset, other, false)?,
-        }
-        copy.report.kept_bytes = at.end;
-    }
-    let mut report = copy.report;
-    report.data_complete = data_ended;
-    match end {
-        End::Complete => {
-            report.complete = true;
-            report.kept_bytes = report.input_bytes;
-        }
-        End::Clean => {}
-        End::Torn(what) => report.dropped = Some(what),
-    }
-    report.dropped_bytes = report.input_bytes - report.kept_bytes;
-    writer.finish().map_err(|e| write_error(output, e))?;
-    let file = writer
-        .into_inner()
-        .into_inner()
-        .map_err(|e| Error::io(output, e.into_error()))?;
-    Ok((report, file))
-}
-
-/// The byte range of a top-level record in the input.
-#[derive(Debug, Clone, Copy)]
-struct Span {
-    start: u64,
-    end: u64,
-}
-
-/// A top-level record, or what ends the walk.
-enum Item<'a> {
-    Record(Record<'a>),
-    End(End),
-}
-
-/// The top-level records of `bytes` (which begin with the magic), each with its byte range, up
-/// to the first one that is cut short or unreadable, the footer and end magic, or the end.
-fn walk(bytes: &[u8]) -> Vec<(Span, Item<'_>)> {
-    let mut out = Vec::new();
-    let mut pos = mcap::MAGIC.len();
-    let span = |start: usize, end: usize| Span {
-        start: start as u64,
-        end: end as u64,
-    };
-    loop {
-        let rest = &bytes[pos..];
-        let torn = |what: String| (span(pos, bytes.len()), Item::End(End::Torn(what)));
-        let Some((&opcode, len)) = rest.split_first() else {
-            out.push((span(pos, pos), Item::End(End::Clean)));
-            return out;
-        };
-        let name = record_name(opcode);
-        let Some(len) = len.get(..8).and_then(|l| <[u8; 8]>::try_from(l).ok()) else {
-            out.push(torn(format!("{name} cut inside its length")));
-            return out;
-        };
-        let len = u64::from_le_bytes(len);
-        let available = (rest.len() - 9) as u64;
-        if len > available {
-            let what = if opcode == op::CHUNK && len == u64::MAX {
-                "a chunk that was never finished (its header still has the writer's placeholder)"
-                    .to_owned()
-            } else {
-                format!("{name} of {len} bytes cut after {available}")
-            };
-            out.push(torn(what));
-            return out;
-        }
-        // `len <= available < usize::MAX` here.
-        let end = pos + 9 + len as usize;
-        let body = &bytes[pos + 9..end];
-        match mcap::parse_record(opcode, body) {
-            Ok(r) => {
-                let footer = matches!(r, Record::Footer(_));
-                out.push((span(pos, end), Item::Record(r)));
-                if footer {
-                    let item = if bytes[end..] == *mcap::MAGIC {
-                        (span(end, bytes.len()), Item::End(End::Complete))
-                    } else if mcap::MAGIC.starts_with(&bytes[end..]) {
-                        (
-                            span(end, bytes.len()),
-                            Item::End(End::Torn("the end magic, cut short".into())),
-                        )
-                    } else {
-                        (
-                            span(end, bytes.len()),
-                            Item::End(End::Torn("bytes after the footer".into())),
-                        )
-                    };
-                    out.push(item);
-                    return out;
-                }
-                pos = end;
-            }
-            Err(e) => {
-                out.push(torn(format!("{name} that cannot be read ({e})")));
-                return out;
-            }
-        }
-    }
 }
 
 /// A record's kind, for messages.
@@ -391,20 +222,233 @@ fn record_name(opcode: u8) -> String {
     }
 }
 
-/// Copies records into the writer, counting them.
+/// Copies the intact records of the input into the writer, counting them.
 struct Copy<'p> {
     input: &'p Path,
     output: &'p Path,
+    /// The summary section's schemas and channels, for those declared in damaged stretches.
+    declarations: summary::Declarations,
     /// Ids of the schemas and channels written so far.
     schemas: BTreeSet<u16>,
     channels: BTreeSet<u16>,
     report: RepairReport,
 }
 
+/// How the walk through the input ended.
+enum End {
+    /// A footer followed by the end magic, at the end of the file.
+    Complete,
+    /// The file stops at a record boundary.
+    Clean,
+    /// The torn tail: from this byte on nothing was kept, for this reason.
+    Torn(u64, String),
+}
+
+/// A top-level record of the data section, checked.
+enum Checked {
+    /// A chunk whose content (here, uncompressed) checks out against its sizes and CRC.
+    Chunk(Vec<u8>),
+    /// The data end record: the summary section follows.
+    DataEnd,
+    /// The footer.
+    Footer,
+    /// Any other record whose fields parse. Unlike the three above, such a record does not
+    /// vouch for its own length: it is taken once the record after it begins where it ends.
+    Other,
+}
+
 impl Copy<'_> {
+    /// Walks the input from its header to its end, copying what is intact, and finishes the
+    /// output.
+    fn run<W: Write + Seek>(
+        mut self,
+        src: &mut Input,
+        mut writer: mcap::Writer<W>,
+    ) -> Result<RepairReport> {
+        let mut pos = mcap::MAGIC.len() as u64;
+        let mut data_ended = false;
+        // The last record of the kind that waits for the next one to confirm its length.
+        let mut pending: Option<Raw> = None;
+        let end = loop {
+            let bad = match src.record(pos)? {
+                Framed::End => {
+                    self.flush(&mut writer, pending.take())?;
+                    break End::Clean;
+                }
+                Framed::Bad(what) => what,
+                // The summary section repeats what the data section holds; the writer makes
+                // its own. Only its footer matters.
+                Framed::Record(raw) if data_ended && raw.opcode != op::FOOTER => {
+                    pos = raw.end;
+                    continue;
+                }
+                Framed::Record(raw) => match self.check(&raw)? {
+                    Err(what) => what,
+                    Ok(checked) => {
+                        self.flush(&mut writer, pending.take())?;
+                        match checked {
+                            Checked::Other => {
+                                pos = raw.end;
+                                pending = Some(raw);
+                                continue;
+                            }
+                            Checked::Chunk(content) => {
+                                self.chunk(&mut writer, raw.start, &content)?;
+                                pos = raw.end;
+                                continue;
+                            }
+                            Checked::DataEnd => {
+                                data_ended = true;
+                                pos = raw.end;
+                                continue;
+                            }
+                            Checked::Footer => match self.footer(src, raw.end)? {
+                                Ok(end) => break end,
+                                Err(what) => what,
+                            },
+                        }
+                    }
+                },
+            };
+            // Nothing after the data end is lost: the summary is rebuilt.
+            if data_ended {
+                break End::Torn(pos, format!("the summary section: {bad}"));
+            }
+            // A record whose length was damaged ends in the wrong place: the search starts
+            // inside the record before the bad one, if that one is still waiting.
+            let from = pending.as_ref().map_or(pos + 1, |p| p.start + 1);
+            match src.next_intact(from)? {
+                Some(next) if pending.as_ref().is_some_and(|p| next < p.end) => {
+                    if let Some(p) = pending.take() {
+                        self.report.damaged.push(Damage {
+                            start: p.start,
+                            end: next,
+                            what: format!(
+                                "{} whose length runs past the start of an intact chunk",
+                                record_name(p.opcode)
+                            ),
+                        });
+                    }
+                    pos = next;
+                }
+                Some(next) => {
+                    self.flush(&mut writer, pending.take())?;
+                    self.report.damaged.push(Damage {
+                        start: pos,
+                        end: next,
+                        what: bad,
+                    });
+                    pos = next;
+                }
+                None => {
+                    self.flush(&mut writer, pending.take())?;
+                    break End::Torn(pos, bad);
+                }
+            }
+        };
+        let mut report = self.report;
+        report.data_complete = data_ended;
+        match end {
+            End::Complete => report.complete = true,
+            End::Clean => {}
+            End::Torn(at, what) => {
+                report.kept_bytes = at;
+                report.dropped_bytes = report.input_bytes - at;
+                report.dropped = Some(what);
+            }
+        }
+        writer.finish().map_err(|e| write_error(self.output, e))?;
+        drop(writer);
+        Ok(report)
+    }
+
+    /// Checks one top-level record of the data section: its fields, and a chunk's content.
+    /// The error says what is wrong; a chunk qnav cannot decompress fails the repair.
+    fn check(&self, raw: &Raw) -> Result<Result<Checked, String>> {
+        let name = record_name(raw.opcode);
+        if let Err(e) = layout::check(raw.opcode, &raw.body) {
+            return Ok(Err(format!("{name} whose fields do not fit it: {e}")));
+        }
+        let record = match mcap::parse_record(raw.opcode, &raw.body) {
+            Ok(r) => r,
+            Err(e) => return Ok(Err(format!("{name} that cannot be read ({e})"))),
+        };
+        Ok(Ok(match record {
+            Record::DataEnd(_) => Checked::DataEnd,
+            Record::Footer(_) => Checked::Footer,
+            Record::Chunk { header, data } => {
+                let content = match chunk::content(&header, &data) {
+                    Ok(c) => c.into_owned(),
+                    Err(chunk::Refused::Unsupported(m)) => {
+                        return Err(Error::invalid(self.input, format!("byte {}", raw.start), m));
+                    }
+                    Err(chunk::Refused::Damaged(m)) => return Ok(Err(m)),
+                };
+                if let Err(m) = chunk::records(&content) {
+                    return Ok(Err(m));
+                }
+                Checked::Chunk(content)
+            }
+            _ => Checked::Other,
+        }))
+    }
+
+    /// Writes a checked chunk's records (its uncompressed `content`) as one chunk of the
+    /// output; `offset` is where it begins in the input.
+    fn chunk<W: Write + Seek>(
+        &mut self,
+        writer: &mut mcap::Writer<W>,
+        offset: u64,
+        content: &[u8],
+    ) -> Result<()> {
+        for r in chunk::records(content).unwrap_or_default() {
+            self.record(writer, offset, r, true)?;
+        }
+        writer.flush().map_err(|e| write_error(self.output, e))?;
+        self.report.chunks += 1;
+        Ok(())
+    }
+
+    /// Writes a record that waited for the next one, now confirmed.
+    fn flush<W: Write + Seek>(
+        &mut self,
+        writer: &mut mcap::Writer<W>,
+        pending: Option<Raw>,
+    ) -> Result<()> {
+        let Some(raw) = pending else {
+            return Ok(());
+        };
+        match mcap::parse_record(raw.opcode, &raw.body) {
+            Ok(r) => self.record(writer, raw.start, r, false),
+            // Checked before it was held back.
+            Err(_) => Ok(()),
+        }
+    }
+
+    /// What a footer that ends at `end` means: the end of an intact file if the end magic
+    /// follows it; damage if anything else does (a byte that only looks like a footer).
+    fn footer(&self, src: &mut Input, end: u64) -> Result<Result<End, String>> {
+        let magic = mcap::MAGIC;
+        let after = src.len() - end;
+        let mut tail = vec![0u8; after.min(magic.len() as u64) as usize];
+        src.read_at(end, &mut tail)?;
+        Ok(if tail == *magic && after == magic.len() as u64 {
+            Ok(End::Complete)
+        } else if tail == *magic {
+            Ok(End::Torn(
+                end + magic.len() as u64,
+                "bytes after the end magic".into(),
+            ))
+        } else if after < magic.len() as u64 && magic.starts_with(&tail) {
+            Ok(End::Torn(end, "the end magic, cut short".into()))
+        } else {
+            Err("a footer that the end magic does not follow".into())
+        })
+    }
+
     /// Writes one record of the data section; `offset` is where it (or its chunk) begins in the
     /// input, for messages about it.
-    fn record<W: Write + io::Seek>(
+    fn record<W: Write + Seek>(
         &mut self,
         writer: &mut mcap::Writer<W>,
         offset: u64,
@@ -412,44 +456,35 @@ impl Copy<'_> {
         in_chunk: bool,
     ) -> Result<()> {
         let out = self.output;
-        let bad = |e: mcap::McapError| {
-            Error::invalid(
-                self.input,
-                format!("byte {offset}"),
-                format!("{e}; the input is inconsistent, not just cut short"),
-            )
-        };
         match record {
             Record::Schema { header, data } => {
-                if header.id == 0 {
-                    return Err(bad(mcap::McapError::InvalidSchemaId));
+                self.schema(
+                    writer,
+                    offset,
+                    header.id,
+                    &header.name,
+                    &header.encoding,
+                    &data,
+                )?;
+            }
+            Record::Channel(c) => self.channel(writer, offset, &c)?,
+            Record::Message { header, data } => {
+                if !self.channels.contains(&header.channel_id) {
+                    let declared = self.declarations.channels.get(&header.channel_id).cloned();
+                    if let Some(c) = declared {
+                        self.channel(writer, offset, &c)?;
+                        if self.channels.contains(&c.id) {
+                            self.report.channels_from_summary += 1;
+                        }
+                    }
+                }
+                if !self.channels.contains(&header.channel_id) {
+                    self.report.undeclared_messages += 1;
+                    return Ok(());
                 }
                 writer
-                    .add_schema_with_id(header.id, &header.name, &header.encoding, &data)
-                    .map_err(bad)?;
-                self.schemas.insert(header.id);
-                self.report.schemas = self.schemas.len();
-            }
-            Record::Channel(c) => {
-                writer
-                    .add_channel_with_id(
-                        c.id,
-                        c.schema_id,
-                        &c.topic,
-                        &c.message_encoding,
-                        &c.metadata,
-                    )
-                    .map_err(bad)?;
-                self.channels.insert(c.id);
-                self.report.channels = self.channels.len();
-            }
-            Record::Message { header, data } => {
-                writer
                     .write_to_known_channel(&header, &data)
-                    .map_err(|e| match e {
-                        mcap::McapError::Io(_) => write_error(out, e),
-                        e => bad(e),
-                    })?;
+                    .map_err(|e| write_error(out, e))?;
                 self.report.messages += 1;
                 let t = header.log_time;
                 self.report.log_time_ns = Some(match self.report.log_time_ns {
@@ -486,6 +521,64 @@ impl Copy<'_> {
             // Indexes, statistics and summary offsets are rebuilt; a second header or a reserved
             // opcode carries nothing to keep.
             _ => {}
+        }
+        Ok(())
+    }
+
+    /// Declares a schema in the output; one the output cannot take is refused and reported.
+    fn schema<W: Write + Seek>(
+        &mut self,
+        writer: &mut mcap::Writer<W>,
+        offset: u64,
+        id: u16,
+        name: &str,
+        encoding: &str,
+        data: &[u8],
+    ) -> Result<()> {
+        match writer.add_schema_with_id(id, name, encoding, data) {
+            Ok(_) => {
+                self.schemas.insert(id);
+                self.report.schemas = self.schemas.len();
+            }
+            Err(e @ mcap::McapError::Io(_)) => return Err(write_error(self.output, e)),
+            Err(e) => self.report.refused.push(format!(
+                "schema {id} {name:?} in the record at byte {offset}: {e}"
+            )),
+        }
+        Ok(())
+    }
+
+    /// Declares a channel in the output, and its schema from the summary section if no intact
+    /// record declared it; one the output cannot take is refused and reported.
+    fn channel<W: Write + Seek>(
+        &mut self,
+        writer: &mut mcap::Writer<W>,
+        offset: u64,
+        c: &mcap::records::Channel,
+    ) -> Result<()> {
+        let undeclared = c.schema_id != 0 && !self.schemas.contains(&c.schema_id);
+        if undeclared
+            && let Some((name, encoding, data)) =
+                self.declarations.schemas.get(&c.schema_id).cloned()
+        {
+            self.schema(writer, offset, c.schema_id, &name, &encoding, &data)?;
+        }
+        match writer.add_channel_with_id(
+            c.id,
+            c.schema_id,
+            &c.topic,
+            &c.message_encoding,
+            &c.metadata,
+        ) {
+            Ok(_) => {
+                self.channels.insert(c.id);
+                self.report.channels = self.channels.len();
+            }
+            Err(e @ mcap::McapError::Io(_)) => return Err(write_error(self.output, e)),
+            Err(e) => self.report.refused.push(format!(
+                "channel {} {:?} in the record at byte {offset}: {e}",
+                c.id, c.topic
+            )),
         }
         Ok(())
     }
