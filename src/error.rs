@@ -118,14 +118,32 @@ impl Error {
     }
 }
 
+/// `v` as a user would write it in a message: plainly when it is of everyday size (`0.25`,
+/// `-1`, `3600`), else in scientific notation (`1e308`, `2.5e-9`), never as the 309 digits
+/// that `{}` writes for 1e308.
+pub fn num(v: f64) -> String {
+    let a = v.abs();
+    if a == 0.0 || !a.is_finite() || (1e-4..1e9).contains(&a) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// The most digits a number in an error message is written with: more is an input of absurd
+/// size written out in full (`{}` of 1e308), which [`tidy`] writes as [`num`] does.
+const LONGEST_NUMBER: usize = 20;
+
 /// The longest word (a run without whitespace) an error message shows whole: longer than any
 /// path or name a user types. A longer one is a value from the input (a 65,536-character link
 /// name a xacro property made) that would bury the message; it is shown cut, with its length.
 const LONGEST_WORD: usize = 256;
 
-/// `s` with every word longer than [`LONGEST_WORD`] characters cut to its beginning and end
-/// around its length.
+/// `s` with every number of more than [`LONGEST_NUMBER`] digits written as [`num`] writes it,
+/// and every word longer than [`LONGEST_WORD`] characters cut to its beginning and end around
+/// its length: whatever an input held, a message stays readable.
 fn shorten_words(s: String) -> String {
+    let s = compact_numbers(s);
     let long = |w: &str| w.chars().count() > LONGEST_WORD;
     if !s.split_whitespace().any(long) {
         return s;
@@ -150,6 +168,53 @@ fn shorten_words(s: String) -> String {
         }
         rest = &rest[end..];
     }
+    out
+}
+
+/// `s` with each run of more than [`LONGEST_NUMBER`] digits (with its sign, point and
+/// fraction) written as [`num`] writes it.
+fn compact_numbers(s: String) -> String {
+    let digits = |w: &[u8]| w.iter().filter(|b| b.is_ascii_digit()).count();
+    let bytes = s.as_bytes();
+    let mut runs = Vec::new();
+    let mut i = 0;
+    while i < bytes.len() {
+        if !bytes[i].is_ascii_digit() {
+            i += 1;
+            continue;
+        }
+        let start = if i > 0 && bytes[i - 1] == b'-' {
+            i - 1
+        } else {
+            i
+        };
+        let mut end = i;
+        while end < bytes.len() && (bytes[end].is_ascii_digit() || bytes[end] == b'.') {
+            end += 1;
+        }
+        // A trailing point is punctuation (the end of a sentence), not the number's.
+        while end > i && bytes[end - 1] == b'.' {
+            end -= 1;
+        }
+        if digits(&bytes[start..end]) > LONGEST_NUMBER {
+            runs.push((start, end));
+        }
+        i = end.max(i + 1);
+    }
+    if runs.is_empty() {
+        return s;
+    }
+    let mut out = String::with_capacity(s.len());
+    let mut last = 0;
+    for (start, end) in runs {
+        out.push_str(&s[last..start]);
+        match s[start..end].parse::<f64>() {
+            Ok(v) => out.push_str(&num(v)),
+            Err(_) => out.push_str(&s[start..end]),
+        }
+        last = end;
+    }
+    out.push_str(&s[last..]);
     out
 }
 

@@ -6,11 +6,10 @@
 //! a success stays a success. Help or version text that cannot be written to stdout is a
 //! failure (1), except for a reader that went away (`qnav --help | head -1`).
 
-use clap::Parser;
 use std::io::Write;
 
 fn main() {
-    let args = match qnav::cli::Cli::try_parse() {
+    let args = match qnav::cli::Cli::try_parse_args() {
         Ok(args) => args,
         Err(e) => std::process::exit(parse_error(&e)),
     };

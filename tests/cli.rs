@@ -447,3 +447,42 @@ fn observe_and_render_refuse_poses_in_walls_or_off_the_map_as_sim_does() {
     .unwrap();
     assert!(e.to_string().starts_with("observe.pose: "), "{e}");
 }
+
+#[test]
+fn absurd_numbers_are_refused_in_a_few_characters_and_negative_values_are_values() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // 1e308 and 1e300 used to be written out as their 309 and 301 digits.
+    for (args, flag, shown) in [
+        (&["observe", "--pose", "1e308,0.6,0"][..], "--pose", "1e308"),
+        (
+            &["sim", "--steps", "1", "--pose", "1e308,1,1"],
+            "--pose",
+            "1e308",
+        ),
+        (&["bench", "--dt", "1e300"], "--dt", "1e300"),
+        // 1e308 m in robot sizes was inf, and the error named landmark_range_d.
+        (&["bench", "--range", "1e308"], "--range", "1e308"),
+        // A heading of 1e308 degrees was taken, wrapped to noise.
+        (&["observe", "--pose", "1.5,0.6,1e308"], "--pose", "1e308"),
+        // `--dt -1` was "unexpected argument '-1'".
+        (&["bench", "--dt", "-1"], "--dt", "-1"),
+        (
+            &["train", "--alpha", "-0.5", "--out", "r"],
+            "--alpha",
+            "-0.5",
+        ),
+    ] {
+        let err = fails(d, args, 2);
+        assert!(
+            err.starts_with(&format!("qnav: error: {flag}")),
+            "{args:?}: {err}"
+        );
+        assert!(err.contains(shown), "{args:?}: {err}");
+        assert!(err.len() < 300, "{args:?}: {err}");
+        assert!(
+            !err.contains("inf") && !err.contains("unexpected argument"),
+            "{err}"
+        );
+    }
+}

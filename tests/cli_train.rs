@@ -3,7 +3,7 @@
 
 use crate::common;
 
-use common::{ok, qnav};
+use common::{fails, ok, qnav};
 
 use std::path::Path;
 
@@ -276,6 +276,17 @@ fn bad_training_input_is_refused_clearly() {
     let out = qnav(d, &["eval", "--policy", "p.qnav"]);
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("p.qnav: format"));
+    // A version written as a string is that string, not "missing".
+    for (version, shown) in [("\"1\"", "\"1\", a string"), ("2", "2;"), ("null", "null;")] {
+        let text = format!("{{\"format\": \"qnav-policy\", \"version\": {version}}}");
+        std::fs::write(d.join("v.qnav"), text).unwrap();
+        let out = qnav(d, &["eval", "--policy", "v.qnav"]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains(&format!("v.qnav: version: {shown}")) && err.contains("reads version"),
+            "{version}: {err}"
+        );
+    }
 }
 
 #[test]
@@ -310,6 +321,121 @@ fn an_action_spec_file_sets_the_basic_actions() {
         ],
     );
     assert!(String::from_utf8_lossy(&out.stderr).contains("turn_degrees"));
+}
+
+#[test]
+fn action_specs_that_no_backend_can_run_are_refused_naming_the_field() {
+    use qnav::sim::ActionSpec;
+    let spec = |toml: &str| -> ActionSpec { toml::from_str(toml).unwrap() };
+    let refused = |toml: &str, field: &str, parts: &[&str]| match spec(toml).validate("a.toml") {
+        Err(qnav::Error::Invalid {
+            location, message, ..
+        }) => {
+            assert_eq!(location, field, "{toml}: {message}");
+            for p in parts {
+                assert!(message.contains(p), "{toml}: `{p}` missing from: {message}");
+            }
+        }
+        other => panic!("{toml}: expected Error::Invalid, got {other:?}"),
+    };
+    // Magnitudes that gave NaN poses or drove 8,000 km through the walls.
+    refused(
+        "forward_d = 1e308",
+        "forward_d",
+        &["1e308", "0 to 4 robot sizes"],
+    );
+    refused("forward_d = 1e6", "forward_d", &["1000000"]);
+    refused("turn_forward_d = 5", "turn_forward_d", &["0 to 4"]);
+    // Periods where the backends disagreed (1e-9) or an action never ended (1e12 substeps).
+    refused(
+        "control_period_s = 1e-9\nphysics_dt_s = 1e-9",
+        "control_period_s",
+        &["1e-9", "0.01 to 10"],
+    );
+    refused(
+        "control_period_s = 1e6\nphysics_dt_s = 1e-6",
+        "control_period_s",
+        &["1000000"],
+    );
+    refused(
+        "control_period_s = 10\nphysics_dt_s = 1e-4",
+        "physics_dt_s",
+        &["100000 physics substeps", "at most 10000"],
+    );
+    refused(
+        "physics_dt_s = 1e-5",
+        "physics_dt_s",
+        &["0.0001 to control_period_s"],
+    );
+    // A robot that can never move.
+    refused(
+        "forward_d = 0\nturn_forward_d = 0\nturn_deg = 0",
+        "forward_d",
+        &["could never move"],
+    );
+    // A substep so long that a backend could step over a wall.
+    refused(
+        "forward_d = 1.0",
+        "forward_d",
+        &["1 physics substep is 1 per substep", "at most 0.5"],
+    );
+    refused(
+        "turn_deg = 90",
+        "turn_deg",
+        &["at most 45 degrees per substep"],
+    );
+    // What the paper and the tests use, and the bounds themselves, pass.
+    for ok in [
+        "",
+        "forward_d = 1.0\nphysics_dt_s = 0.05",
+        "forward_d = 0\nturn_forward_d = 0.05",
+        "turn_deg = 180\nphysics_dt_s = 0.0625",
+        "forward_d = 4\ncontrol_period_s = 10\nphysics_dt_s = 0.001",
+    ] {
+        spec(ok).validate("a.toml").unwrap();
+    }
+}
+
+#[test]
+fn tile_coding_sizes_have_an_upper_bound_named_by_flag() {
+    let dir = common::tiny_dir();
+    let d = dir.path();
+    // Each used to ask for gigabytes at once.
+    for (args, flag) in [
+        (&["--grlpr-colors", "1000000000"][..], "--grlpr-colors"),
+        (
+            &["--repr", "coordinates", "--coord-tilings", "1000000000"],
+            "--coord-tilings",
+        ),
+        (
+            &[
+                "--repr",
+                "color-distance",
+                "--distance-tilings",
+                "1000000000",
+            ],
+            "--distance-tilings",
+        ),
+        (
+            &["--repr", "color-distance", "--distance-rays", "100000"],
+            "--distance-rays",
+        ),
+    ] {
+        let mut a = vec![
+            "train",
+            "--world",
+            "tiny.toml",
+            "--episodes",
+            "1",
+            "--out",
+            "g",
+        ];
+        a.extend_from_slice(args);
+        let err = fails(d, &a, 2);
+        assert!(err.contains(&format!("{flag}: ")), "{err}");
+        assert!(err.contains("4096") || err.contains("360"), "{err}");
+        assert!(!d.join("g").exists(), "{err}");
+    }
 }
 
 /// The best test's policy is kept beside the last one, and `--checkpoint-every` keeps the policy

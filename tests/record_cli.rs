@@ -533,7 +533,10 @@ fn repair_skips_a_damaged_chunk_and_keeps_every_chunk_around_it() {
             out.contains("bad.mcap: damaged: 1 stretch could not be read and was skipped"),
             "{name}: {out}"
         );
-        assert!(out.contains(&format!("kept: {kept} messages")), "{name}: {out}");
+        assert!(
+            out.contains(&format!("kept: {kept} messages")),
+            "{name}: {out}"
+        );
         assert!(
             out.contains(&format!("skipped: bytes {start} to ")) && out.contains("CRC"),
             "{name}: {out}"
@@ -542,7 +545,10 @@ fn repair_skips_a_damaged_chunk_and_keeps_every_chunk_around_it() {
         let (fixed, complete) = read(&d.join("fixed.mcap"));
         assert!(complete);
         let before = messages_before(&chunks, start);
-        assert!(fixed[..before] == original[..before], "{name}: the chunks before");
+        assert!(
+            fixed[..before] == original[..before],
+            "{name}: the chunks before"
+        );
         assert!(
             fixed[before..] == original[before + n..],
             "{name}: every chunk after the damaged one"
@@ -569,7 +575,10 @@ fn repair_reads_only_regular_files() {
     let d = dir.path();
     // `/dev/zero` would be read until memory runs out, a FIFO would block forever.
     let err = fails(d, &["record", "repair", "/dev/zero", "-o", "out.mcap"], 1);
-    assert!(err.contains("is a character device, not a regular file"), "{err}");
+    assert!(
+        err.contains("is a character device, not a regular file"),
+        "{err}"
+    );
     let made = std::process::Command::new("mkfifo")
         .arg(d.join("fifo"))
         .status()

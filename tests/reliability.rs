@@ -108,7 +108,11 @@ fn an_output_on_stdout_streams_through_a_pipe_and_appends_to_a_log() {
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert!(stdout.contains(header), "{stdout}");
     // `>> log`: the CSV and the summary line are appended; the log's earlier lines stay.
     let log = d.join("log");
@@ -118,12 +122,22 @@ fn an_output_on_stdout_streams_through_a_pipe_and_appends_to_a_log() {
         .stdout(append)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = std::fs::read_to_string(&log).unwrap();
     assert!(text.starts_with("old line\n"), "{text}");
-    assert!(text.contains(header) && text.contains("actions in 1 episodes"), "{text}");
     assert!(
-        std::fs::symlink_metadata(&log).unwrap().file_type().is_file(),
+        text.contains(header) && text.contains("actions in 1 episodes"),
+        "{text}"
+    );
+    assert!(
+        std::fs::symlink_metadata(&log)
+            .unwrap()
+            .file_type()
+            .is_file(),
         "the log is the same file"
     );
 }

@@ -944,3 +944,68 @@ fn a_robot_without_any_collision_is_an_error() {
     assert_eq!(loc, "link[*].collision");
     contains_all(&msg, &["no <collision>", "full backend"]);
 }
+
+/// The diffbot's URDF with `from` replaced by `to` once, parsed.
+fn diffbot_with(from: &str, to: &str) -> qnav::Result<DiffDrive> {
+    let text = std::fs::read_to_string(crate::common::repo_path("robots/diffbot.urdf")).unwrap();
+    assert!(text.contains(from), "{from}");
+    parse(&text.replacen(from, to, 1), Path::new("d.urdf"))
+}
+
+#[test]
+fn a_drive_wheel_whose_effort_limit_is_zero_or_negative_is_refused() {
+    let limit = r#"<limit effort="1.0" velocity="6.5"/>"#;
+    for (effort, why) in [("0", "can give no torque"), ("-1", "is negative")] {
+        match diffbot_with(
+            limit,
+            &format!(r#"<limit effort="{effort}" velocity="6.5"/>"#),
+        ) {
+            Err(Error::Invalid {
+                location, message, ..
+            }) => {
+                assert_eq!(location, "joint[wheel_left_joint].limit.effort");
+                contains_all(&message, &[&format!("effort limit {effort} N m"), why]);
+            }
+            other => panic!("effort {effort}: expected Error::Invalid, got {other:?}"),
+        }
+    }
+    // No <limit> at all is no limit, as before.
+    let d = diffbot_with(limit, "").unwrap();
+    assert_eq!(d.left_wheel_joint, "wheel_left_joint");
+}
+
+#[test]
+fn an_origin_too_far_to_keep_its_precision_is_refused() {
+    // At 1e20 m the sensor at x = -0.02 m came out at 0.000 without a word.
+    for (from, to, location) in [
+        (
+            r#"<origin xyz="0 0 0.010" rpy="0 0 0"/>"#,
+            r#"<origin xyz="1e20 0 0.010" rpy="0 0 0"/>"#,
+            "joint[base_joint].origin.xyz",
+        ),
+        (
+            r#"<origin xyz="-0.02 0 0.09" rpy="0 0 0"/>"#,
+            r#"<origin xyz="-0.02 0 101" rpy="0 0 0"/>"#,
+            "joint[scan_joint].origin.xyz",
+        ),
+    ] {
+        match diffbot_with(from, to) {
+            Err(Error::Invalid {
+                location: l,
+                message,
+                ..
+            }) => {
+                assert_eq!(l, location, "{message}");
+                contains_all(&message, &["at most 100 m"]);
+                assert!(message.len() < 200, "{message}");
+            }
+            other => panic!("{to}: expected Error::Invalid, got {other:?}"),
+        }
+    }
+    let d = diffbot_with(
+        r#"<origin xyz="-0.02 0 0.09" rpy="0 0 0"/>"#,
+        r#"<origin xyz="-0.02 0 0.09" rpy="0 0 0"/>"#,
+    )
+    .unwrap();
+    assert!((d.sensor.x_m - -0.02).abs() < 1e-9, "{}", d.sensor.x_m);
+}

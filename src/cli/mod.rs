@@ -36,6 +36,30 @@ pub struct Cli {
     pub command: Command,
 }
 
+impl Cli {
+    /// Parses the process's arguments as clap's derive parser does, except that every option
+    /// that takes a value takes a negative number as one: `--dt -1` is the value -1, for the
+    /// library to judge, not an unknown flag `-1`.
+    pub fn try_parse_args() -> std::result::Result<Self, clap::Error> {
+        use clap::{CommandFactory, FromArgMatches};
+        let mut cmd = negative_numbers(Self::command());
+        let matches = cmd.try_get_matches_from_mut(std::env::args_os())?;
+        Self::from_arg_matches(&matches).map_err(|e| e.format(&mut cmd))
+    }
+}
+
+/// `cmd` and its subcommands with every value-taking argument accepting negative numbers.
+fn negative_numbers(cmd: clap::Command) -> clap::Command {
+    cmd.mut_args(|a| {
+        if a.get_action().takes_values() {
+            a.allow_negative_numbers(true)
+        } else {
+            a
+        }
+    })
+    .mut_subcommands(negative_numbers)
+}
+
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
@@ -86,7 +110,10 @@ const FLAGS: &[(&str, &str)] = &[
         "--coord-tilings/--coord-tile/--coord-heading-tile",
     ),
     ("repr.coordinates.tile_heading_deg", "--coord-heading-tile"),
+    ("repr.coordinates.tilings", "--coord-tilings"),
     ("repr.distance", "--distance-tilings/--distance-tile"),
+    ("repr.distance.tilings", "--distance-tilings"),
+    ("repr.distance.rays", "--distance-rays"),
     ("parallelism", "--threads"),
     ("reproduce.seeds", "--seeds"),
     ("transfer.policies", "--policy"),
@@ -228,6 +255,14 @@ pub(crate) fn parse_pose(option: &str, s: &str) -> Result<Pose2> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
     let nums: Option<Vec<f64>> = parts.iter().map(|p| p.parse::<f64>().ok()).collect();
     match nums.as_deref() {
+        // A heading beyond a turn either way is a typo, and 1e308 degrees wraps to noise.
+        Some([_, _, deg]) if deg.abs() > 360.0 => Err(Error::usage(
+            option,
+            format!(
+                "heading {} degrees; expected -360 to 360, like 1.5,0.6,90",
+                crate::error::num(*deg)
+            ),
+        )),
         Some([x, y, deg]) if x.is_finite() && y.is_finite() && deg.is_finite() => Ok(Pose2::new(
             *x,
             *y,

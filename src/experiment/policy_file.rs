@@ -176,16 +176,18 @@ impl PolicyFile {
                 format!("expected \"{FORMAT}\"; is this a policy.qnav file?"),
             ));
         }
-        match head.get("version").and_then(serde_json::Value::as_u64) {
-            Some(v) if v == u64::from(VERSION) => {}
-            v => {
-                let found = v.map_or_else(|| "missing".to_owned(), |v| v.to_string());
-                return Err(Error::invalid(
-                    path,
-                    "version",
-                    format!("{found}; this qnav reads version {VERSION}"),
-                ));
-            }
+        let version = head.get("version");
+        if version.and_then(serde_json::Value::as_u64) != Some(u64::from(VERSION)) {
+            let found = match version {
+                None => "missing".to_owned(),
+                Some(serde_json::Value::String(s)) => format!("{s:?}, a string"),
+                Some(v) => v.to_string(),
+            };
+            return Err(Error::invalid(
+                path,
+                "version",
+                format!("{found}; this qnav reads version {VERSION} (the number)"),
+            ));
         }
         let mut head = head;
         let stored = head

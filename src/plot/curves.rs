@@ -135,11 +135,23 @@ pub fn render_xy(
 ) -> String {
     let (w, h) = (900.0, 520.0);
     let (left, right, top, bottom) = (70.0, 210.0, 40.0, 60.0);
-    let xs = curves.iter().flat_map(|c| c.points.iter().map(|p| p.0));
+    // A point that is not a number (a NaN or infinite value in a curve file) is left out, the
+    // line broken there: it would put `NaN` in the SVG, and an infinite one would make the axis
+    // endless.
+    let finite = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite();
+    let xs = curves
+        .iter()
+        .flat_map(|c| c.points.iter().filter(|p| finite(p)).map(|p| p.0));
     let ys = curves
         .iter()
-        .flat_map(|c| c.points.iter().map(|p| p.1))
-        .chain(bands.iter().flatten().map(|b| b.1));
+        .flat_map(|c| c.points.iter().filter(|p| finite(p)).map(|p| p.1))
+        .chain(
+            bands
+                .iter()
+                .flatten()
+                .map(|b| b.1)
+                .filter(|y| y.is_finite()),
+        );
     let x_max = xs.fold(f64::MIN, f64::max);
     let x_max = if x_max > 0.0 { x_max } else { 1.0 };
     let y_max = ys.fold(1.0f64, f64::max);
@@ -203,35 +215,38 @@ pub fn render_xy(
     );
     for (i, (c, band)) in curves.iter().zip(bands).enumerate() {
         let color = PALETTE[i % PALETTE.len()];
-        let upper = c.points.iter().zip(band).map(|((x, _), (_, hi))| (*x, *hi));
-        let lower = c
-            .points
-            .iter()
-            .zip(band)
-            .rev()
-            .map(|((x, _), (lo, _))| (*x, lo.max(0.0)));
-        let outline: Vec<String> = upper
-            .chain(lower)
-            .map(|(x, y)| format!("{:.1},{:.1}", px(x), py(y)))
-            .collect();
-        let _ = writeln!(
-            s,
-            r#"<polygon points="{}" fill="{color}" fill-opacity="0.18" stroke="none"/>"#,
-            outline.join(" ")
-        );
+        let whole = |k: usize| {
+            finite(&c.points[k])
+                && band
+                    .get(k)
+                    .is_some_and(|b| b.0.is_finite() && b.1.is_finite())
+        };
+        for run in runs(c.points.len().min(band.len()), whole) {
+            let upper = run.clone().map(|k| (c.points[k].0, band[k].1));
+            let lower = run.rev().map(|k| (c.points[k].0, band[k].0.max(0.0)));
+            let outline: Vec<String> = upper
+                .chain(lower)
+                .map(|(x, y)| format!("{:.1},{:.1}", px(x), py(y)))
+                .collect();
+            let _ = writeln!(
+                s,
+                r#"<polygon points="{}" fill="{color}" fill-opacity="0.18" stroke="none"/>"#,
+                outline.join(" ")
+            );
+        }
     }
     for (i, c) in curves.iter().enumerate() {
         let color = PALETTE[i % PALETTE.len()];
-        let pts: Vec<String> = c
-            .points
-            .iter()
-            .map(|(x, y)| format!("{:.1},{:.1}", px(*x), py(*y)))
-            .collect();
-        let _ = writeln!(
-            s,
-            r#"<polyline points="{}" fill="none" stroke="{color}" stroke-width="1.6"/>"#,
-            pts.join(" ")
-        );
+        for run in runs(c.points.len(), |k| finite(&c.points[k])) {
+            let pts: Vec<String> = run
+                .map(|k| format!("{:.1},{:.1}", px(c.points[k].0), py(c.points[k].1)))
+                .collect();
+            let _ = writeln!(
+                s,
+                r#"<polyline points="{}" fill="none" stroke="{color}" stroke-width="1.6"/>"#,
+                pts.join(" ")
+            );
+        }
         let ly = top + 14.0 + 18.0 * i as f64;
         let _ = writeln!(
             s,
@@ -248,8 +263,57 @@ pub fn render_xy(
     s
 }
 
+/// The runs of consecutive indices below `n` for which `keep` holds.
+fn runs(n: usize, keep: impl Fn(usize) -> bool) -> Vec<std::ops::Range<usize>> {
+    let mut out = Vec::new();
+    let mut start = None;
+    for k in 0..=n {
+        match (start, k < n && keep(k)) {
+            (None, true) => start = Some(k),
+            (Some(a), false) => {
+                out.push(a..k);
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
 fn xml(t: &str) -> String {
     t.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn points_that_are_not_numbers_are_left_out_and_break_the_line() {
+        let curve = Curve {
+            label: "r".into(),
+            points: vec![
+                (0.0, 1.0),
+                (10.0, 2.0),
+                (20.0, f64::NAN),
+                (30.0, f64::INFINITY),
+                (40.0, 3.0),
+                (f64::NAN, 1.0),
+                (50.0, 4.0),
+            ],
+        };
+        let band = vec![(0.5, 1.5); 7];
+        let svg = render_banded(&[curve], &[band], Metric::Successes, "t");
+        assert!(!svg.contains("NaN") && !svg.contains("inf"), "{svg}");
+        // Three runs of finite points: 0-10, 40, 50.
+        assert_eq!(svg.matches("<polyline").count(), 3, "{svg}");
+        assert_eq!(svg.matches("<polygon").count(), 3, "{svg}");
+        // The axes come from the finite points: y up to 4, x up to 50.
+        assert!(
+            svg.contains(">4</text>") && svg.contains(">50</text>"),
+            "{svg}"
+        );
+    }
 }

@@ -179,12 +179,34 @@ impl ReprConfig {
                 ),
             );
         }
-        if self.grlpr_colors < 3 {
+        if self.grlpr_colors < 3 || self.grlpr_colors > MAX_TILINGS {
             return bad(
                 "repr.grlpr_colors",
                 format!(
-                    "{}; expected at least 3 (none, one landmark, unknown)",
+                    "{}; expected 3 (none, one landmark, unknown) to {MAX_TILINGS} (each colour \
+                     is a tiling, an active tile every step)",
                     self.grlpr_colors
+                ),
+            );
+        }
+        for (field, n) in [
+            ("repr.coordinates.tilings", self.coordinates.tilings),
+            ("repr.distance.tilings", self.distance.tilings),
+        ] {
+            if n > MAX_TILINGS {
+                return bad(
+                    field,
+                    format!("{n}; expected 1 to {MAX_TILINGS} (an active tile every step each)"),
+                );
+            }
+        }
+        if self.distance.rays > MAX_DISTANCE_RAYS {
+            return bad(
+                "repr.distance.rays",
+                format!(
+                    "{}; expected 0 (the landmark rays) to {MAX_DISTANCE_RAYS} lidar rays (one a \
+                     degree; more repeat rays)",
+                    self.distance.rays
                 ),
             );
         }
@@ -221,6 +243,15 @@ impl ReprConfig {
         Ok(())
     }
 }
+
+/// The most tilings a tile-coded representation may have (GRLPR's colours, the coordinate and
+/// distance tilings): 4096. Each tiling is one active tile of every step and of every update;
+/// the paper's office needs 24 colours, tile-coding baselines use 8 to 64 tilings, and a world
+/// with a landmark on every metre of a large building's walls a few hundred colours.
+pub const MAX_TILINGS: usize = 4096;
+
+/// The most lidar rays color-distance may read: 360, one a degree; the lidar has 72.
+pub const MAX_DISTANCE_RAYS: usize = 360;
 
 /// The GRLPR offsets of policy files written before the offsets were a setting.
 fn legacy_offsets() -> Displacement {

@@ -103,52 +103,119 @@ impl Default for ActionSpec {
     }
 }
 
+/// The farthest one action may go forward: 4 robot sizes, 16 times the paper's 0.25. A
+/// qualitative state changes over a fraction of a robot size; longer actions skip states.
+pub const MAX_ACTION_D: f64 = 4.0;
+/// The farthest the robot may move in one physics substep: half its size, so that the chassis
+/// overlaps any wall it would cross at the end of some substep (a substep's end is where each
+/// backend looks for contact). The paper moves 0.25 d in its one substep.
+pub const MAX_SUBSTEP_D: f64 = 0.5;
+/// The most the robot may turn in one physics substep, degrees: the paper turns 20.
+pub const MAX_SUBSTEP_DEG: f64 = 45.0;
+/// The control period's range, seconds: 10 ms to 10 s around the paper's 0.25 s.
+pub const CONTROL_PERIOD_RANGE_S: (f64, f64) = (0.01, 10.0);
+/// The shortest physics substep, seconds: 0.1 ms (10 kHz), finer than any backend needs.
+pub const MIN_PHYSICS_DT_S: f64 = 1e-4;
+/// The most physics substeps one action may take: 10,000, so that no action runs for more than
+/// about a second even on the full backend, and Ctrl-C, which is honoured between actions, is
+/// always prompt.
+pub const MAX_SUBSTEPS: usize = 10_000;
+
 impl ActionSpec {
-    /// Checks the values; `source` names where they came from for the message.
+    /// Checks the values; `source` names where they came from for the message. The bounds are
+    /// the constants above: the robot must be able to move, and each substep must be small
+    /// enough for the backends to see every wall.
     pub fn validate(&self, source: &str) -> Result<()> {
-        let check = |ok: bool, field: &str, v: f64, what: &str| {
+        let check = |ok: bool, field: &str, v: f64, what: String| {
             if ok {
                 Ok(())
             } else {
                 Err(Error::invalid(
                     source,
                     field,
-                    format!("{v} is out of range; expected {what}"),
+                    format!("{} is out of range; expected {what}", crate::error::num(v)),
                 ))
             }
         };
+        let distance = |v: f64| v.is_finite() && (0.0..=MAX_ACTION_D).contains(&v);
+        let d_range = format!("a distance from 0 to {MAX_ACTION_D} robot sizes");
         check(
-            self.forward_d.is_finite() && self.forward_d >= 0.0,
+            distance(self.forward_d),
             "forward_d",
             self.forward_d,
-            "a distance >= 0 in robot sizes",
+            d_range.clone(),
         )?;
         check(
             self.turn_deg.is_finite() && self.turn_deg.abs() <= 180.0,
             "turn_deg",
             self.turn_deg,
-            "degrees in [-180, 180]",
+            "degrees in [-180, 180]".into(),
         )?;
         check(
-            self.turn_forward_d.is_finite() && self.turn_forward_d >= 0.0,
+            distance(self.turn_forward_d),
             "turn_forward_d",
             self.turn_forward_d,
-            "a distance >= 0 in robot sizes",
+            d_range,
         )?;
+        let (lo, hi) = CONTROL_PERIOD_RANGE_S;
         check(
-            self.control_period_s.is_finite() && self.control_period_s > 0.0,
+            self.control_period_s.is_finite() && (lo..=hi).contains(&self.control_period_s),
             "control_period_s",
             self.control_period_s,
-            "seconds > 0",
+            format!("seconds from {lo} to {hi}"),
         )?;
         check(
             self.physics_dt_s.is_finite()
-                && self.physics_dt_s > 0.0
+                && self.physics_dt_s >= MIN_PHYSICS_DT_S
                 && self.physics_dt_s <= self.control_period_s,
             "physics_dt_s",
             self.physics_dt_s,
-            "seconds > 0 and at most control_period_s",
-        )
+            format!("seconds from {MIN_PHYSICS_DT_S} to control_period_s"),
+        )?;
+        let n = self.substeps();
+        if n > MAX_SUBSTEPS {
+            return Err(Error::invalid(
+                source,
+                "physics_dt_s",
+                format!(
+                    "{} s makes {n} physics substeps per action (control_period_s / \
+                     physics_dt_s); expected at most {MAX_SUBSTEPS}",
+                    crate::error::num(self.physics_dt_s)
+                ),
+            ));
+        }
+        if self.forward_d == 0.0 && self.turn_forward_d == 0.0 {
+            return Err(Error::invalid(
+                source,
+                "forward_d",
+                "0, and turn_forward_d is 0 too: the robot could never move; expected a \
+                 distance > 0 for at least one of them",
+            ));
+        }
+        let per_substep = |field: &str, v: f64, max: f64, unit: &str| {
+            if v / n as f64 <= max {
+                return Ok(());
+            }
+            Err(Error::invalid(
+                source,
+                field,
+                format!(
+                    "{} {unit} in {n} physics substep{} is {} per substep; expected at most \
+                     {max} {unit} per substep (a smaller physics_dt_s gives more substeps)",
+                    crate::error::num(v),
+                    if n == 1 { "" } else { "s" },
+                    crate::error::num(v / n as f64),
+                ),
+            ))
+        };
+        per_substep("forward_d", self.forward_d, MAX_SUBSTEP_D, "robot sizes")?;
+        per_substep(
+            "turn_forward_d",
+            self.turn_forward_d,
+            MAX_SUBSTEP_D,
+            "robot sizes",
+        )?;
+        per_substep("turn_deg", self.turn_deg.abs(), MAX_SUBSTEP_DEG, "degrees")
     }
 
     /// Physics substeps per basic action.

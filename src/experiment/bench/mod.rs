@@ -122,10 +122,11 @@ impl BenchSettings {
                 format!("{}; expected 3 to 100000", self.lidar_rays),
             );
         }
-        if !(self.range_m.is_finite() && self.range_m > 0.0) {
+        // A real lidar reaches some 100 m; a larger range in robot sizes overflows to inf.
+        if !(self.range_m.is_finite() && self.range_m > 0.0 && self.range_m <= 1000.0) {
             return bad(
                 "bench.range_m",
-                format!("{}; expected metres > 0", self.range_m),
+                format!("{}; expected metres in (0, 1000]", self.range_m),
             );
         }
         if !(self.seconds.is_finite() && self.seconds > 0.0 && self.seconds <= 3600.0) {

@@ -162,6 +162,26 @@ impl Model<'_> {
             if v.is_finite() && v > 0.0 {
                 speeds.push(v);
             }
+            // The effort is a torque limit, a magnitude. qnav's motors take their torque from
+            // the dynamics profile, but a wheel whose own limit says it can give none (a
+            // <limit> with a velocity and effort 0; urdf-rs gives 0 and 0 without one) could
+            // not drive, and a negative one is no limit at all: both are mistakes to report.
+            let effort = joint.limit.effort;
+            if effort < 0.0 || (effort == 0.0 && v > 0.0) {
+                return Err(self.err(
+                    format!("joint[{}].limit.effort", joint.name),
+                    format!(
+                        "effort limit {} N m {}; expected the wheel motor's torque limit > 0 \
+                         N m (or no <limit> for none)",
+                        fmt_num(effort),
+                        if effort < 0.0 {
+                            "is negative"
+                        } else {
+                            "means the motor can give no torque"
+                        }
+                    ),
+                ));
+            }
         }
         let max_wheel_speed_radps = speeds.into_iter().reduce(f64::min);
 

@@ -91,6 +91,7 @@ impl<'a> Model<'a> {
             parent_joint[c] = Some(j);
             children[p].push((j, c));
         }
+        check_offsets(robot, path)?;
         let roots: Vec<usize> = (0..n).filter(|&i| parent_joint[i].is_none()).collect();
         let root = match roots.as_slice() {
             [r] => *r,
@@ -196,6 +197,52 @@ impl<'a> Model<'a> {
     pub(super) fn base_name(&self) -> &'a str {
         &self.link(self.base).name
     }
+}
+
+/// The largest offset an `<origin xyz>` may have, metres. A robot this simulator is for is at
+/// most metres across; an offset beyond 100 m is a typo, and one of 1e20 m silently loses the
+/// centimetres of every frame below it (the sensor at -0.02 m came out at 0.000).
+pub(super) const MAX_OFFSET_M: f64 = 100.0;
+
+/// Fails if a joint's or a link element's origin is farther than [`MAX_OFFSET_M`].
+fn check_offsets(robot: &urdf_rs::Robot, path: &Path) -> Result<()> {
+    let far = |pose: &urdf_rs::Pose| pose.xyz.0.iter().any(|v| v.abs() > MAX_OFFSET_M);
+    let err = |loc: String, pose: &urdf_rs::Pose| {
+        let [x, y, z] = pose.xyz.0;
+        Error::invalid(
+            path,
+            loc,
+            format!(
+                "{} {} {} m; expected offsets of at most {MAX_OFFSET_M} m (a robot is metres \
+                 across, and larger offsets lose the precision of the frames below them)",
+                crate::error::num(x),
+                crate::error::num(y),
+                crate::error::num(z)
+            ),
+        )
+    };
+    for joint in &robot.joints {
+        if far(&joint.origin) {
+            return Err(err(
+                format!("joint[{}].origin.xyz", joint.name),
+                &joint.origin,
+            ));
+        }
+    }
+    for link in &robot.links {
+        let origins = std::iter::once(("inertial", &link.inertial.origin))
+            .chain(link.visual.iter().map(|v| ("visual", &v.origin)))
+            .chain(link.collision.iter().map(|c| ("collision", &c.origin)));
+        for (kind, origin) in origins {
+            if far(origin) {
+                return Err(err(
+                    format!("link[{}].{kind}.origin.xyz", link.name),
+                    origin,
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]
