@@ -127,7 +127,9 @@ class QnavEnv(RebuiltWhenUnpickled, gym.Env):
     Rewards: +1 at the goal and -1 on wall contact, both terminating; reaching
     ``max_basic_actions`` truncates. ``info``: ``outcome`` (running, goal, collision, truncated),
     ``basic_actions`` (of this step), ``episode_basic_actions``, ``pose`` (x_m, y_m, heading_rad,
-    float64), ``episode`` (its number since the last seeded reset).
+    float64), ``episode_index`` (its number since the last seeded reset). No key is one that
+    Gymnasium's wrappers reserve (``episode`` and ``_episode`` are ``RecordEpisodeStatistics``'s,
+    ``final_obs`` and ``final_info`` the same-step autoreset's).
 
     Seeding: ``reset(seed=s)`` starts episode 0 of run seed s in a freshly built simulator; each
     later ``reset()`` starts the next episode. Episode k draws its start, dynamics and sensor

@@ -46,7 +46,7 @@ pub fn info_dict<'py>(py: Python<'py>, info: &InfoData) -> PyResult<Bound<'py, P
         info.episode_basic_actions,
     )?;
     d.set_item(intern!(py, "pose"), crate::ndarray::vector(py, &info.pose)?)?;
-    d.set_item(intern!(py, "episode"), info.episode)?;
+    d.set_item(intern!(py, "episode_index"), info.episode)?;
     Ok(d)
 }
 

@@ -68,8 +68,8 @@ fn infos<'py>(py: Python<'py>, data: &[&StepData]) -> PyResult<Bound<'py, PyDict
             crate::ndarray::array(py, &[n, 3], &poses)?,
         ),
         (
-            intern!(py, "episode"),
-            intern!(py, "_episode"),
+            intern!(py, "episode_index"),
+            intern!(py, "_episode_index"),
             ints(&|s| s.info.episode as i64)?,
         ),
     ];
@@ -333,7 +333,7 @@ fn masked_infos<'py>(
             crate::ndarray::vector(py, &episode_basic)?,
         ),
         ("pose", crate::ndarray::array(py, &[n, 3], &pose)?),
-        ("episode", crate::ndarray::vector(py, &episode)?),
+        ("episode_index", crate::ndarray::vector(py, &episode)?),
     ];
     for (key, value) in entries {
         d.set_item(key, value)?;

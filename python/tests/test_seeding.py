@@ -35,7 +35,7 @@ def test_unseeded_resets_continue_the_seeded_run():
     _, info0 = env.reset(seed=11)
     _, info1 = env.reset()
     _, info2 = env.reset()
-    assert (info0["episode"], info1["episode"], info2["episode"]) == (0, 1, 2)
+    assert (info0["episode_index"], info1["episode_index"], info2["episode_index"]) == (0, 1, 2)
     env2 = gym.make("qnav/Office-v0")
     env2.reset(seed=11)
     assert pose_bits(env2.reset()[1]) == pose_bits(info1)

@@ -64,7 +64,7 @@ def test_autoreset_resets_the_step_after_an_end_and_ignores_its_action():
     _, rew, term, trunc, info = env.step(np.array([0, 0]))
     assert rew[0] == 0.0 and not term[0] and not trunc[0]
     assert info["outcome"][0] == "running" and info["episode_basic_actions"][0] == 0
-    assert info["episode"][0] == 1
+    assert info["episode_index"][0] == 1
 
 
 def test_reset_mask_resets_only_the_selected_environments():
@@ -73,7 +73,7 @@ def test_reset_mask_resets_only_the_selected_environments():
     moved, _, _, _, _ = env.step(np.array([0, 0, 0]))
     obs, info = env.reset(options={"reset_mask": np.array([True, False, False])})
     assert np.array_equal(obs[1:], moved[1:])
-    assert list(info["_episode"]) == [True, False, False] and info["episode"][0] == 1
+    assert list(info["_episode_index"]) == [True, False, False] and info["episode_index"][0] == 1
 
 
 def test_gymnasium_vector_checks_pass():
