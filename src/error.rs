@@ -4,7 +4,10 @@
 use std::path::PathBuf;
 
 mod atomic;
-pub use atomic::{AtomicFile, names_stdout, temp_path_beside, write_atomic, write_atomic_with};
+pub use atomic::{
+    AtomicFile, Streaming, claim_stdout_for, create_streaming, names_stdout, stdout_taken,
+    temp_path_beside, write_atomic, write_atomic_with,
+};
 
 /// Everything that can go wrong in qnav, as a value the binary turns into a message and an exit code.
 #[derive(Debug, thiserror::Error)]

@@ -140,6 +140,44 @@ fn an_output_on_stdout_streams_through_a_pipe_and_appends_to_a_log() {
             .is_file(),
         "the log is the same file"
     );
+    // A recording on stdout: streamed whole through a pipe (it cannot seek) and appended to a
+    // log, the same bytes as in a file, with the summary line on stderr instead of inside it.
+    ok(d, &["sim", "--steps", "20", "--mcap", "a.mcap"]);
+    let recording = std::fs::read(d.join("a.mcap")).unwrap();
+    let out = qnav_cmd(d, &["sim", "--steps", "20", "--mcap", "/dev/stdout"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.stdout == recording, "the piped recording is the file's");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("actions in 1 episodes"));
+    std::fs::write(&log, "old line\n").unwrap();
+    let append = std::fs::OpenOptions::new().append(true).open(&log).unwrap();
+    let out = qnav_cmd(d, &["sim", "--steps", "20", "--mcap", "/dev/stdout"])
+        .stdout(append)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read(&log).unwrap();
+    assert!(text[..9] == *b"old line\n" && text[9..] == recording[..]);
+    // So does a repaired recording.
+    let out = qnav_cmd(d, &["record", "repair", "a.mcap", "-o", "/dev/stdout"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.stdout == recording);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("complete already"));
 }
 
 #[test]

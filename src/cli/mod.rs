@@ -187,9 +187,14 @@ fn dispatch(cli: Cli) -> Result<()> {
     }
 }
 
-/// Writes one line to stdout (see `outln!`).
+/// Writes one line to stdout (see `outln!`); to stderr once a recording took stdout
+/// (`--mcap /dev/stdout`), whose bytes the line must not land among.
 pub(crate) fn write_line(args: std::fmt::Arguments<'_>) -> Result<()> {
     use std::io::Write;
+    if crate::error::stdout_taken() {
+        crate::error::write_note(args);
+        return Ok(());
+    }
     let mut out = std::io::stdout().lock();
     out.write_fmt(args)
         .and_then(|()| out.write_all(b"\n"))

@@ -32,9 +32,7 @@ pub fn run(cmd: RecordCommand) -> Result<()> {
                 ));
             }
             let r = crate::record::repair(&input, &output)?;
-            // A recording written to stdout must not have the report printed into it.
-            let to_stderr = crate::error::names_stdout(&output);
-            report(&input.display().to_string(), &r, to_stderr)?;
+            report(&input.display().to_string(), &r)?;
             crate::error::note!("wrote {}", output.display());
             Ok(())
         }
@@ -44,21 +42,8 @@ pub fn run(cmd: RecordCommand) -> Result<()> {
 /// The most damaged stretches and refused records listed one by one; the rest are counted.
 const LISTED: usize = 20;
 
-/// What a repair kept and dropped, on stdout (on stderr with `to_stderr`).
-fn report(name: &str, r: &crate::record::RepairReport, to_stderr: bool) -> Result<()> {
-    let say = |line: std::fmt::Arguments<'_>| {
-        if to_stderr {
-            crate::error::write_note(line);
-            Ok(())
-        } else {
-            crate::cli::write_line(line)
-        }
-    };
-    macro_rules! outln {
-        ($($arg:tt)*) => {
-            say(format_args!($($arg)*))
-        };
-    }
+/// What a repair kept and dropped, on stdout (on stderr when the repaired file went to stdout).
+fn report(name: &str, r: &crate::record::RepairReport) -> Result<()> {
     let end = if r.complete {
         "footer and summary present"
     } else if r.data_complete {

@@ -9,8 +9,9 @@
 //! - a pipe, a FIFO, a terminal, a character or block device (`/dev/null`) is opened and written
 //!   in place.
 //!
-//! A write straight through is not atomic (there is nothing to rename), and it is not seekable
-//! when it goes to a pipe: [`AtomicFile::seekable`] says so to writers that would seek.
+//! A write straight through is not atomic (there is nothing to rename), and it never seeks: it
+//! may go to a pipe, or to a file opened to append (`>> log`), where a write after a seek lands
+//! at the end all the same. [`AtomicFile::seekable`] says so to writers that would seek.
 
 use super::{Error, Result};
 use std::fs::File;
@@ -34,10 +35,10 @@ pub fn write_atomic_with<T>(
     write: impl FnOnce(&mut AtomicFile) -> Result<T>,
 ) -> Result<T> {
     match target(path)? {
-        Target::Through(file, seekable) => {
+        Target::Through(file) => {
             let mut out = AtomicFile {
                 file: BufWriter::new(file),
-                seekable,
+                seekable: false,
             };
             let value = write(&mut out)?;
             out.file.flush().map_err(|e| Error::io(path, e))?;
@@ -77,7 +78,7 @@ pub struct AtomicFile {
 }
 
 impl AtomicFile {
-    /// Whether the output can seek: false for a pipe or a terminal written straight through.
+    /// Whether the output may seek: false for anything written straight through.
     pub fn seekable(&self) -> bool {
         self.seekable
     }
@@ -103,8 +104,8 @@ impl Seek for AtomicFile {
 enum Target {
     /// A regular file, or none yet: written beside and renamed over this path.
     Replace(PathBuf),
-    /// Written in place (a descriptor, a pipe, a device); whether it can seek.
-    Through(File, bool),
+    /// Written in place, front to back (a descriptor, a pipe, a device).
+    Through(File),
 }
 
 /// Resolves `path` to what a write of it must do (see the module).
@@ -137,8 +138,7 @@ fn target(path: &Path) -> Result<Target> {
                     .write(true)
                     .open(&p)
                     .map_err(|e| Error::io(path, e))?;
-                let seekable = can_seek(&file);
-                return Ok(Target::Through(file, seekable));
+                return Ok(Target::Through(file));
             }
             _ => return Ok(Target::Replace(p)),
         }
@@ -148,6 +148,56 @@ fn target(path: &Path) -> Result<Target> {
         "-",
         "too many levels of symbolic links",
     ))
+}
+
+/// A file opened for output that is written as it goes rather than atomically (a recording,
+/// which a killed run must leave readable up to its last chunk): by the same rules as
+/// [`write_atomic`] but for the temporary file, a regular file (or none yet) is created or
+/// truncated, anything else written through.
+#[derive(Debug)]
+pub struct Streaming {
+    /// The file, positioned at its start (or, for a descriptor, where it stands).
+    pub file: File,
+    /// Whether it may seek: false for what is written through (see the module).
+    pub seekable: bool,
+    /// Whether it is a regular file this call created or truncated (which a failed write may
+    /// remove); false for what was written through.
+    pub regular: bool,
+}
+
+/// Opens `path` for streamed output (see [`Streaming`]).
+pub fn create_streaming(path: &Path) -> Result<Streaming> {
+    match target(path)? {
+        Target::Through(file) => Ok(Streaming {
+            file,
+            seekable: false,
+            regular: false,
+        }),
+        Target::Replace(p) => {
+            let file = File::create(&p).map_err(|e| Error::io(path, create_error(path, e)))?;
+            Ok(Streaming {
+                file,
+                seekable: true,
+                regular: true,
+            })
+        }
+    }
+}
+
+/// Set once a binary output (a recording) goes to standard output.
+static STDOUT_TAKEN: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Marks standard output as taken by a binary output if `path` names it: the command's own
+/// lines then go to stderr ([`stdout_taken`]), so that they do not end up inside the file.
+pub fn claim_stdout_for(path: &Path) {
+    if names_stdout(path) {
+        STDOUT_TAKEN.store(true, std::sync::atomic::Ordering::Relaxed);
+    }
+}
+
+/// Whether a binary output took standard output ([`claim_stdout_for`]).
+pub fn stdout_taken() -> bool {
+    STDOUT_TAKEN.load(std::sync::atomic::Ordering::Relaxed)
 }
 
 /// Whether a write of `path` goes to this process's standard output (`/dev/stdout`, or a link
@@ -205,14 +255,9 @@ fn through_descriptor(path: &Path, p: &Path, fd: u32) -> Result<Target> {
             .open(p)
             .map(std::os::fd::OwnedFd::from),
     };
-    let file = File::from(dup.map_err(|e| Error::io(path, e))?);
-    let seekable = can_seek(&file);
-    Ok(Target::Through(file, seekable))
-}
-
-/// Whether `file` can seek (a regular file or a device like `/dev/null`, not a pipe).
-fn can_seek(mut file: &File) -> bool {
-    file.stream_position().is_ok()
+    Ok(Target::Through(File::from(
+        dup.map_err(|e| Error::io(path, e))?,
+    )))
 }
 
 /// A failure to create the temporary file of `path`, saying when its directory is missing.

@@ -38,36 +38,78 @@ pub struct McapSink<W: Write + Seek> {
     sequences: Vec<u32>,
 }
 
-impl McapSink<BufWriter<std::fs::File>> {
-    /// Creates (or truncates) the file at `path`. Fails at once, naming the path, if it cannot be
+/// The file a recording streams into: seekable (a regular file, `/dev/null`), or a pipe or
+/// terminal, which the writer fills front to back, keeping each chunk in memory until it is done.
+pub enum McapOut {
+    /// A file the writer may seek in (to fill in a chunk's length when it ends).
+    Seekable(BufWriter<std::fs::File>),
+    /// A pipe or a terminal.
+    Stream(mcap::write::NoSeek<BufWriter<std::fs::File>>),
+}
+
+impl Write for McapOut {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        match self {
+            McapOut::Seekable(w) => w.write(buf),
+            McapOut::Stream(w) => w.write(buf),
+        }
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        match self {
+            McapOut::Seekable(w) => w.flush(),
+            McapOut::Stream(w) => w.flush(),
+        }
+    }
+}
+
+impl Seek for McapOut {
+    fn seek(&mut self, pos: SeekFrom) -> io::Result<u64> {
+        match self {
+            McapOut::Seekable(w) => w.seek(pos),
+            McapOut::Stream(w) => w.seek(pos),
+        }
+    }
+}
+
+impl McapSink<McapOut> {
+    /// Creates (or truncates) the file at `path`; a link is followed, and a descriptor
+    /// (`/dev/stdout`), a pipe or a device is written through, never replaced or truncated (see
+    /// [`crate::error::create_streaming`]). Fails at once, naming the path, if it cannot be
     /// created, so that a run does not start only to lose its recording.
     pub fn create(path: &Path) -> Result<Self> {
-        if path.is_dir() {
-            return Err(Error::io(
+        crate::error::claim_stdout_for(path);
+        let out = crate::error::create_streaming(path).map_err(|e| match e {
+            Error::Io { path, source } => Error::io(
                 path,
                 io::Error::new(
-                    io::ErrorKind::IsADirectory,
-                    "is a directory; expected the path of an .mcap file to create",
+                    source.kind(),
+                    format!("cannot create the recording: {source}"),
                 ),
-            ));
-        }
-        let file = std::fs::File::create(path).map_err(|e| {
-            let why = match path.parent() {
-                Some(d) if !d.as_os_str().is_empty() && !d.is_dir() => {
-                    format!("directory {} does not exist", d.display())
-                }
-                _ => e.to_string(),
-            };
-            Error::io(
-                path,
-                io::Error::new(e.kind(), format!("cannot create the recording: {why}")),
-            )
+            ),
+            e => e,
         })?;
-        // A device like /dev/full is opened, written and reported, never removed.
-        let created = std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_file());
-        let mut sink = Self::new(BufWriter::new(file), path)?;
-        sink.file = created.then(|| path.to_path_buf());
-        Ok(sink)
+        let (w, options) = if out.seekable {
+            (McapOut::Seekable(BufWriter::new(out.file)), write_options())
+        } else {
+            (
+                McapOut::Stream(mcap::write::NoSeek::new(BufWriter::new(out.file))),
+                write_options().disable_seeking(true),
+            )
+        };
+        let name = path.to_path_buf();
+        let writer = options.create(w).map_err(|e| write_error(&name, e))?;
+        Ok(Self {
+            writer,
+            name,
+            // A device like /dev/full is opened, written and reported, never removed; nor is
+            // the file a link names.
+            file: (out.regular
+                && std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_file()))
+            .then(|| path.to_path_buf()),
+            channels: Vec::new(),
+            sequences: Vec::new(),
+        })
     }
 }
 

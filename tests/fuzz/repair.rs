@@ -233,13 +233,20 @@ fn repair_of_a_qnav_recording_damaged_at_a_stride_keeps_every_other_chunk() {
 }
 
 #[test]
-#[ignore = "long: every byte of a 144 kB qnav recording, about 15 minutes; \
+#[ignore = "long: every byte of a 144 kB qnav recording, about 15 minutes on 2 cores; \
             cargo test --release --test main -- fuzz::repair --ignored"]
 fn long_repair_of_a_qnav_recording_damaged_at_every_byte() {
     let original = qnav_recording();
-    let n = sweep("qnav sim", &original, &Damage::ALL[..1], 1);
-    assert_eq!(n, original.len());
-    sweep("qnav sim", &original, &Damage::ALL[1..], 7);
     let small = small_recording();
-    sweep("small", &small, &Damage::ALL, 1);
+    // One thread per kind of damage: every byte for XOR 0xFF, every seventh for the others.
+    std::thread::scope(|s| {
+        for (i, damage) in Damage::ALL.iter().enumerate() {
+            let (original, small) = (&original, &small);
+            s.spawn(move || {
+                let stride = if i == 0 { 1 } else { 7 };
+                sweep("qnav sim", original, &[*damage], stride);
+                sweep("small", small, &[*damage], 1);
+            });
+        }
+    });
 }

@@ -32,7 +32,7 @@ use super::mcap_file::write_options;
 use crate::error::{Error, Result};
 use input::{Framed, Input, Raw};
 use mcap::records::{Record, op};
-use std::collections::BTreeSet;
+use std::collections::{BTreeSet, VecDeque};
 use std::io::{self, Seek, Write};
 use std::path::Path;
 
@@ -106,6 +106,7 @@ pub fn repair(input: &Path, output: &Path) -> Result<RepairReport> {
             ),
         ));
     }
+    crate::error::claim_stdout_for(output);
     let mut src = Input::open(input)?;
     let declarations = summary::declarations(&mut src)?;
     let first = src.record(mcap::MAGIC.len() as u64)?;
@@ -244,6 +245,13 @@ enum End {
     Torn(u64, String),
 }
 
+/// The most records that wait for later ones to confirm their lengths: between two chunks
+/// there are a few message indexes; a file without chunks has its messages at the top level,
+/// and the 1024th after one confirms it.
+const MAX_PENDING: usize = 1024;
+/// The most bytes such records may hold while they wait.
+const MAX_PENDING_BYTES: u64 = 64 << 20;
+
 /// A top-level record of the data section, checked.
 enum Checked {
     /// A chunk whose content (here, uncompressed) checks out against its sizes and CRC.
@@ -267,12 +275,14 @@ impl Copy<'_> {
     ) -> Result<RepairReport> {
         let mut pos = mcap::MAGIC.len() as u64;
         let mut data_ended = false;
-        // The last record of the kind that waits for the next one to confirm its length.
-        let mut pending: Option<Raw> = None;
+        // The records since the last one that vouches for its own length (a chunk), which wait
+        // for more to confirm theirs.
+        let mut pending: VecDeque<Raw> = VecDeque::new();
+        let mut pending_bytes = 0u64;
         let end = loop {
             let bad = match src.record(pos)? {
                 Framed::End => {
-                    self.flush(&mut writer, pending.take())?;
+                    self.flush(&mut writer, pending.drain(..))?;
                     break End::Clean;
                 }
                 Framed::Bad(what) => what,
@@ -285,11 +295,26 @@ impl Copy<'_> {
                 Framed::Record(raw) => match self.check(&raw)? {
                     Err(what) => what,
                     Ok(checked) => {
-                        self.flush(&mut writer, pending.take())?;
+                        if !matches!(checked, Checked::Other) {
+                            self.flush(&mut writer, pending.drain(..))?;
+                            pending_bytes = 0;
+                        }
                         match checked {
                             Checked::Other => {
                                 pos = raw.end;
-                                pending = Some(raw);
+                                pending_bytes += raw.body.len() as u64;
+                                pending.push_back(raw);
+                                // A long run of them (a file without chunks) is confirmed by
+                                // its length.
+                                while pending.len() > MAX_PENDING
+                                    || pending_bytes > MAX_PENDING_BYTES
+                                {
+                                    let Some(first) = pending.pop_front() else {
+                                        break;
+                                    };
+                                    pending_bytes -= first.body.len() as u64;
+                                    self.flush(&mut writer, std::iter::once(first))?;
+                                }
                                 continue;
                             }
                             Checked::Chunk(content) => {
@@ -314,12 +339,16 @@ impl Copy<'_> {
             if data_ended {
                 break End::Torn(pos, format!("the summary section: {bad}"));
             }
-            // A record whose length was damaged ends in the wrong place: the search starts
-            // inside the record before the bad one, if that one is still waiting.
-            let from = pending.as_ref().map_or(pos + 1, |p| p.start + 1);
-            match src.next_intact(from)? {
-                Some(next) if pending.as_ref().is_some_and(|p| next < p.end) => {
-                    if let Some(p) = pending.take() {
+            // A record whose length was damaged ends in the wrong place, and the records read
+            // after it are garbage that happened to parse: the search starts inside the first
+            // record still waiting, and an intact chunk found inside one of them shows which.
+            let from = pending.front().map_or(pos + 1, |p| p.start + 1);
+            let next = src.next_intact(from)?;
+            let wrong = next.and_then(|n| pending.iter().position(|p| n < p.end));
+            match (next, wrong) {
+                (Some(next), Some(i)) => {
+                    self.flush(&mut writer, pending.drain(..i))?;
+                    if let Some(p) = pending.front() {
                         self.report.damaged.push(Damage {
                             start: p.start,
                             end: next,
@@ -329,10 +358,11 @@ impl Copy<'_> {
                             ),
                         });
                     }
+                    pending.clear();
                     pos = next;
                 }
-                Some(next) => {
-                    self.flush(&mut writer, pending.take())?;
+                (Some(next), None) => {
+                    self.flush(&mut writer, pending.drain(..))?;
                     self.report.damaged.push(Damage {
                         start: pos,
                         end: next,
@@ -340,11 +370,12 @@ impl Copy<'_> {
                     });
                     pos = next;
                 }
-                None => {
-                    self.flush(&mut writer, pending.take())?;
+                (None, _) => {
+                    self.flush(&mut writer, pending.drain(..))?;
                     break End::Torn(pos, bad);
                 }
             }
+            pending_bytes = 0;
         };
         let mut report = self.report;
         report.data_complete = data_ended;
@@ -409,20 +440,19 @@ impl Copy<'_> {
         Ok(())
     }
 
-    /// Writes a record that waited for the next one, now confirmed.
+    /// Writes records that waited for more to confirm their lengths, now confirmed.
     fn flush<W: Write + Seek>(
         &mut self,
         writer: &mut mcap::Writer<W>,
-        pending: Option<Raw>,
+        confirmed: impl Iterator<Item = Raw>,
     ) -> Result<()> {
-        let Some(raw) = pending else {
-            return Ok(());
-        };
-        match mcap::parse_record(raw.opcode, &raw.body) {
-            Ok(r) => self.record(writer, raw.start, r, false),
+        for raw in confirmed {
             // Checked before it was held back.
-            Err(_) => Ok(()),
+            if let Ok(r) = mcap::parse_record(raw.opcode, &raw.body) {
+                self.record(writer, raw.start, r, false)?;
+            }
         }
+        Ok(())
     }
 
     /// What a footer that ends at `end` means: the end of an intact file if the end magic
