@@ -224,9 +224,10 @@ fn compact_numbers(s: String) -> String {
 /// The library's result type.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
-/// The most [`read_to_string`] reads: 1 GiB. The largest text inputs are policy files (a few MB
-/// for a tile-coded policy of the paper's sizes); the bound is there for what never ends, like
-/// `/dev/zero` or a pipe that keeps writing, which would otherwise take the machine's memory.
+/// The most [`read_to_string`] reads: 1 GiB. The largest text inputs are policy files (5.5 MB for
+/// the largest of a full reproduction; loading one takes several times its size, as a JSON tree
+/// first); the bound is there for what never ends, like `/dev/zero` or a pipe that keeps
+/// writing, which would otherwise take the machine's memory.
 pub const MAX_TEXT_INPUT_BYTES: u64 = 1 << 30;
 
 /// Reads a whole file as UTF-8, with the path in the error; at most [`MAX_TEXT_INPUT_BYTES`].
