@@ -418,6 +418,66 @@ fn a_namespace_argument_prefixes_every_link_and_joint() {
 }
 
 #[test]
+fn xml_specials_in_an_argument_value_stay_what_they_are() {
+    // A value given on the command line is text, not XML: `&` is an ampersand, not an entity.
+    let args = XacroArgs::new().with("namespace", "a&b<\"c'_");
+    let d = load_with_args(&fixture(BURGER), &args).unwrap();
+    assert_eq!(d.base_link, "a&b<\"c'_base_link");
+    assert_eq!(d.left_wheel_joint, "a&b<\"c'_wheel_left_joint");
+}
+
+/// The diffbot with `levels` xacro properties, each the one before it twice (`p0` is "ab"), and
+/// a link named by the last: xacro's billion laughs, 2^(levels + 1) bytes.
+fn property_bomb(levels: usize) -> String {
+    let text = std::fs::read_to_string(crate::common::repo_path("robots/diffbot.urdf")).unwrap();
+    let mut head = String::from(
+        "<robot name=\"diffbot\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n\
+         <xacro:property name=\"p0\" value=\"ab\"/>\n",
+    );
+    for i in 0..levels {
+        head.push_str(&format!(
+            "<xacro:property name=\"p{}\" value=\"${{p{i}}}${{p{i}}}\"/>\n",
+            i + 1
+        ));
+    }
+    text.replace("<robot name=\"diffbot\">", &head).replace(
+        "<link name=\"base_footprint\"/>",
+        &format!("<link name=\"base_footprint\"/><link name=\"${{p{levels}}}\"/>"),
+    )
+}
+
+#[test]
+fn a_xacro_property_bomb_is_refused_before_it_takes_the_memory() {
+    let path = Path::new("bomb.urdf");
+    // 2^61 bytes asked for; refused at the level that would pass 16 MiB, naming its line.
+    let bomb = property_bomb(60);
+    let line = 1 + bomb
+        .lines()
+        .position(|l| l.contains("name=\"p23\""))
+        .unwrap();
+    match parse_with_args(&bomb, path, &XacroArgs::new()) {
+        Err(Error::Invalid {
+            location, message, ..
+        }) => {
+            assert_eq!(location, format!("line {line}"), "{message}");
+            contains_all(
+                &message,
+                &["`${p22}`", "past 16 MiB", "the most qnav expands"],
+            );
+        }
+        other => panic!("expected Error::Invalid, got {other:?}"),
+    }
+    assert_eq!(qnav::robot::urdf::MAX_EXPANSION_BYTES, 16 << 20);
+    // A smaller one expands, and the error about its 131,072-character link name shows the
+    // name cut, with its length, instead of the whole expansion.
+    let e = parse_with_args(&property_bomb(16), path, &XacroArgs::new())
+        .unwrap_err()
+        .to_string();
+    assert!(e.len() < 1000, "{} bytes: {e}", e.len());
+    contains_all(&e, &["[131078 characters]", "separate trees"]);
+}
+
+#[test]
 fn an_argument_the_file_does_not_declare_is_an_error_naming_it() {
     let args: XacroArgs = [("nmspace", "tb3_")].into_iter().collect();
     match load_with_args(&fixture(BURGER), &args) {
@@ -883,4 +943,69 @@ fn a_robot_without_any_collision_is_an_error() {
     let (loc, msg) = diffbot_invalid(strip);
     assert_eq!(loc, "link[*].collision");
     contains_all(&msg, &["no <collision>", "full backend"]);
+}
+
+/// The diffbot's URDF with `from` replaced by `to` once, parsed.
+fn diffbot_with(from: &str, to: &str) -> qnav::Result<DiffDrive> {
+    let text = std::fs::read_to_string(crate::common::repo_path("robots/diffbot.urdf")).unwrap();
+    assert!(text.contains(from), "{from}");
+    parse(&text.replacen(from, to, 1), Path::new("d.urdf"))
+}
+
+#[test]
+fn a_drive_wheel_whose_effort_limit_is_zero_or_negative_is_refused() {
+    let limit = r#"<limit effort="1.0" velocity="6.5"/>"#;
+    for (effort, why) in [("0", "can give no torque"), ("-1", "is negative")] {
+        match diffbot_with(
+            limit,
+            &format!(r#"<limit effort="{effort}" velocity="6.5"/>"#),
+        ) {
+            Err(Error::Invalid {
+                location, message, ..
+            }) => {
+                assert_eq!(location, "joint[wheel_left_joint].limit.effort");
+                contains_all(&message, &[&format!("effort limit {effort} N m"), why]);
+            }
+            other => panic!("effort {effort}: expected Error::Invalid, got {other:?}"),
+        }
+    }
+    // No <limit> at all is no limit, as before.
+    let d = diffbot_with(limit, "").unwrap();
+    assert_eq!(d.left_wheel_joint, "wheel_left_joint");
+}
+
+#[test]
+fn an_origin_too_far_to_keep_its_precision_is_refused() {
+    // At 1e20 m the sensor at x = -0.02 m came out at 0.000 without a word.
+    for (from, to, location) in [
+        (
+            r#"<origin xyz="0 0 0.010" rpy="0 0 0"/>"#,
+            r#"<origin xyz="1e20 0 0.010" rpy="0 0 0"/>"#,
+            "joint[base_joint].origin.xyz",
+        ),
+        (
+            r#"<origin xyz="-0.02 0 0.09" rpy="0 0 0"/>"#,
+            r#"<origin xyz="-0.02 0 101" rpy="0 0 0"/>"#,
+            "joint[scan_joint].origin.xyz",
+        ),
+    ] {
+        match diffbot_with(from, to) {
+            Err(Error::Invalid {
+                location: l,
+                message,
+                ..
+            }) => {
+                assert_eq!(l, location, "{message}");
+                contains_all(&message, &["at most 100 m"]);
+                assert!(message.len() < 200, "{message}");
+            }
+            other => panic!("{to}: expected Error::Invalid, got {other:?}"),
+        }
+    }
+    let d = diffbot_with(
+        r#"<origin xyz="-0.02 0 0.09" rpy="0 0 0"/>"#,
+        r#"<origin xyz="-0.02 0 0.09" rpy="0 0 0"/>"#,
+    )
+    .unwrap();
+    assert!((d.sensor.x_m - -0.02).abs() < 1e-9, "{}", d.sensor.x_m);
 }
