@@ -81,6 +81,7 @@ pub mod studies;
 pub mod sweep;
 pub mod tiles;
 pub mod world;
+pub mod worldgen;
 
 pub use error::{Error, Result};
 

@@ -38,6 +38,30 @@ pub struct Cli {
     pub command: Command,
 }
 
+impl Cli {
+    /// Parses the process's arguments as clap's derive parser does, except that every option
+    /// that takes a value takes a negative number as one: `--dt -1` is the value -1, for the
+    /// library to judge, not an unknown flag `-1`.
+    pub fn try_parse_args() -> std::result::Result<Self, clap::Error> {
+        use clap::{CommandFactory, FromArgMatches};
+        let mut cmd = negative_numbers(Self::command());
+        let matches = cmd.try_get_matches_from_mut(std::env::args_os())?;
+        Self::from_arg_matches(&matches).map_err(|e| e.format(&mut cmd))
+    }
+}
+
+/// `cmd` and its subcommands with every value-taking argument accepting negative numbers.
+fn negative_numbers(cmd: clap::Command) -> clap::Command {
+    cmd.mut_args(|a| {
+        if a.get_action().takes_values() {
+            a.allow_negative_numbers(true)
+        } else {
+            a
+        }
+    })
+    .mut_subcommands(negative_numbers)
+}
+
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
@@ -88,7 +112,10 @@ const FLAGS: &[(&str, &str)] = &[
         "--coord-tilings/--coord-tile/--coord-heading-tile",
     ),
     ("repr.coordinates.tile_heading_deg", "--coord-heading-tile"),
+    ("repr.coordinates.tilings", "--coord-tilings"),
     ("repr.distance", "--distance-tilings/--distance-tile"),
+    ("repr.distance.tilings", "--distance-tilings"),
+    ("repr.distance.rays", "--distance-rays"),
     ("parallelism", "--threads"),
     ("reproduce.seeds", "--seeds"),
     ("transfer.policies", "--policy"),
@@ -128,6 +155,14 @@ const FLAGS: &[(&str, &str)] = &[
     ("repair.output", "-o/--output"),
     ("shard", "--shard"),
     ("shards", "--shards"),
+    ("import.tolerance_m", "--tolerance"),
+    ("import.min_wall_m", "--min-wall"),
+    ("import.min_obstacle_m", "--min-obstacle"),
+    ("import.goal", "--goal"),
+    ("import.robot_radius_m", "--robot"),
+    ("generate.size_m", "--size"),
+    ("generate.min_width_d", "--min-width"),
+    ("generate.kind", "--kind"),
 ];
 
 /// The flag that sets a config field.
@@ -201,9 +236,14 @@ fn dispatch(cli: Cli) -> Result<()> {
     }
 }
 
-/// Writes one line to stdout (see `outln!`).
+/// Writes one line to stdout (see `outln!`); to stderr once a recording took stdout
+/// (`--mcap /dev/stdout`), whose bytes the line must not land among.
 pub(crate) fn write_line(args: std::fmt::Arguments<'_>) -> Result<()> {
     use std::io::Write;
+    if crate::error::stdout_taken() {
+        crate::error::write_note(args);
+        return Ok(());
+    }
     let mut out = std::io::stdout().lock();
     out.write_fmt(args)
         .and_then(|()| out.write_all(b"\n"))
@@ -223,7 +263,7 @@ pub(crate) fn stop_on_signal() -> crate::run::stop::StopToken {
             std::process::exit(130);
         }
         set.request();
-        eprintln!(
+        crate::error::note!(
             "\nqnav: stopping after the current episode (what is done is kept); press Ctrl-C again to stop at once"
         );
     };
@@ -275,6 +315,14 @@ pub(crate) fn parse_pose(option: &str, s: &str) -> Result<Pose2> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
     let nums: Option<Vec<f64>> = parts.iter().map(|p| p.parse::<f64>().ok()).collect();
     match nums.as_deref() {
+        // A heading beyond a turn either way is a typo, and 1e308 degrees wraps to noise.
+        Some([_, _, deg]) if deg.abs() > 360.0 => Err(Error::usage(
+            option,
+            format!(
+                "heading {} degrees; expected -360 to 360, like 1.5,0.6,90",
+                crate::error::num(*deg)
+            ),
+        )),
         Some([x, y, deg]) if x.is_finite() && y.is_finite() && deg.is_finite() => Ok(Pose2::new(
             *x,
             *y,
@@ -304,7 +352,7 @@ pub(crate) fn work_bar(quiet: bool, template: &str) -> indicatif::ProgressBar {
 /// Writes an output file atomically and says so on stderr.
 pub(crate) fn write_output(path: &std::path::Path, content: &[u8]) -> Result<()> {
     crate::error::write_atomic(path, content)?;
-    eprintln!("wrote {}", path.display());
+    crate::error::note!("wrote {}", path.display());
     Ok(())
 }
 

@@ -75,7 +75,7 @@ impl RunDir {
             )
         } else {
             if resume {
-                eprintln!("note: {} has no policy yet; starting afresh", dir.display());
+                crate::error::note!("note: {} has no policy yet; starting afresh", dir.display());
             }
             let agent = Agent::new(
                 config.spec.repr.kind,

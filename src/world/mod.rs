@@ -4,6 +4,9 @@
 mod checks;
 pub mod file;
 pub mod free_space;
+pub mod map_image;
+pub mod map_yaml;
+pub mod occupancy;
 mod save;
 pub mod transform;
 
