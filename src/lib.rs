@@ -55,8 +55,9 @@
 //! The modules are floors: each imports only from those below it (`ARCHITECTURE.md` has the
 //! table, and a test holds the code to it). From the bottom: [`geom`], [`world`] and [`robot`]
 //! (with the bundled ones in [`bundled`], re-exported as [`WORLDS`], [`ROBOTS`], [`load_world`]
-//! and [`load_robot`]), [`sim`], [`sensors`], [`tiles`], [`repr`], [`learn`], [`env`],
-//! [`record`] and [`plot`], [`agent`], [`run`], [`sweep`] and [`bench`], [`studies`].
+//! and [`load_robot`]), [`sim`], [`sensors`], [`tiles`] and [`worldgen`] (worlds imported from
+//! occupancy maps or generated), [`repr`], [`learn`], [`env`](mod@env), [`record`] and
+//! [`plot`], [`agent`], [`run`], [`sweep`] and [`bench`](mod@bench), [`studies`].
 #![warn(missing_docs)]
 
 pub mod agent;

@@ -1,5 +1,5 @@
 //! Action values as sums of weights over active features: Q(s, a) = sum over i in F(s) of
-//! w[i][a]. A tabular value function has one feature per distinct state, a tile-coded one one per
+//! w\[i\]\[a\]. A tabular value function has one feature per distinct state, a tile-coded one one per
 //! distinct tile; both number their features in order of first appearance (tiles3's index hash
 //! table), so a state or tile never trained has no feature and its values are exactly 0. Both
 //! share the update, so Watkins Q(lambda) is written once.

@@ -1,4 +1,4 @@
-//! Representations: what the learner sees of an [`Observation`]. Each maps it to a discrete key
+//! Representations: what the learner sees of an [`Observation`](crate::sensors::Observation). Each maps it to a discrete key
 //! (tabular learning) or to the active tiles of a tile coder (function approximation):
 //!
 //! | name | paper | encoding |

@@ -1,5 +1,5 @@
 //! Worlds: wall segments (each wall may be a landmark), start poses and a goal region. Plain data;
-//! reading, writing and checking the `worlds/*.toml` files lives in [`file`].
+//! reading, writing and checking the `worlds/*.toml` files lives in [`file`](mod@file).
 
 mod checks;
 pub mod file;

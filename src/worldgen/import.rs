@@ -2,7 +2,7 @@
 //! lives in, its boundary traced along the cells' edges, wall segments fitted to it with the
 //! project's line fitting, and starts and a goal placed in it.
 //!
-//! 1. The grid is made as map_server makes it ([`super::occupancy`]).
+//! 1. The grid is made as map_server makes it ([`crate::world::occupancy`]).
 //! 2. Specks are dropped: occupied regions (8-connected) whose bounding box is smaller than the
 //!    minimum obstacle on both sides become free, as the noise of a scan-built map they mostly
 //!    are.
@@ -25,7 +25,7 @@ use serde::Serialize;
 use std::path::Path;
 
 /// The default fit tolerance, in cells: five sigmas of cell quantisation (see
-/// [`super::wall_fit`]); a wall then lies within a cell and a half of every boundary cell it
+/// `wall_fit.rs`); a wall then lies within a cell and a half of every boundary cell it
 /// stands for.
 pub const TOLERANCE_CELLS: f64 = 1.5;
 /// The default minimum wall length, in cells.

@@ -3,7 +3,7 @@
 //! an interrupted training run resumed; the first failure is returned after every other cell has
 //! had its turn, so one bad cell does not waste the rest.
 //!
-//! Sharded, a process runs the training runs `i` of the plan's order that its [`Shard`] owns,
+//! Sharded, a process runs the training runs `i` of the plan's order that its [`Shard`](crate::sweep::shard::Shard) owns,
 //! each with the evaluations of its policies (they need its policy files, and so the same
 //! process). A training run that another process holds (its run-directory lock) is left to it,
 //! with its evaluations: two processes given the same shard index divide its work between them.
