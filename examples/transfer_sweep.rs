@@ -7,9 +7,10 @@
 //! cargo run --release --example transfer_sweep -- runs/transfer-example
 //! ```
 
-use qnav::experiment::shard::Shard;
-use qnav::experiment::transfer::{Outcome, Sweep, TransferConfig, transfer};
-use qnav::{BackendKind, ReprKind, SeedsOptions, TrainConfig, seed_runs, train_seeds};
+use qnav::{
+    ReprKind, SeedsOptions, Sweep, SweepOptions, TrainConfig, TransferConfig, seed_runs,
+    train_seeds, transfer,
+};
 use std::path::PathBuf;
 
 fn main() -> qnav::Result<()> {
@@ -27,31 +28,19 @@ fn main() -> qnav::Result<()> {
             resume: true,
             ..SeedsOptions::default()
         };
-        train_seeds(&runs, &options, &|_, _| {})?;
+        train_seeds(&runs, &options)?;
         policies.extend(runs.iter().map(|r| r.dir.join("best-policy.qnav")));
     }
     let study = TransferConfig {
-        policies,
-        worlds: vec![],
-        profiles: vec!["paper".into()],
         sweeps: vec![Sweep::parse("translation_noise_frac=0,0.2,0.4")?],
-        backends: vec![BackendKind::Planar],
-        robots: vec![],
-        noise_seeds: 3,
-        landmarks: true,
-        max_basic_actions: None,
-        train: None,
+        ..TransferConfig::new(policies)
     };
-    // One process runs every cell (a batch task would pass its `Shard`).
-    let summary = match transfer(&study, &out.join("study"), 2, Shard::WHOLE, &|_, _| {})? {
-        Outcome::Complete(summary) => summary,
-        Outcome::Waiting { .. } => {
-            return Err(qnav::Error::config(
-                "transfer",
-                "cells of other shards are missing",
-            ));
-        }
+    // One process runs every cell (a batch task would pass its `Shard` in the options).
+    let options = SweepOptions {
+        threads: Some(2),
+        ..SweepOptions::default()
     };
+    let summary = transfer(&study, &out.join("study"), &options)?.complete()?;
     for g in &summary.groups {
         println!(
             "{} at translation_noise_frac {}: {} reach the goal",

@@ -4,10 +4,10 @@
 
 use crate::common::{self, fails, ok};
 use qnav::geom::P2;
-use qnav::world::import::{ImportConfig, import};
 use qnav::world::map_image;
 use qnav::world::map_yaml;
 use qnav::world::occupancy::{Cell, OccupancyGrid};
+use qnav::worldgen::import::{ImportConfig, import};
 use std::path::Path;
 
 /// The room's known walls: an outer polygon with a 32-degree wall, and a block inside it.
@@ -153,7 +153,7 @@ fn the_room_imports_to_its_known_walls_within_the_tolerance() {
         assert!(inside(&ROOM, &p) && !inside(&BLOCK, &p), "{s:?}");
         let (d, _) = world.nearest_wall(&p).unwrap();
         assert!(
-            d >= 0.1 + 0.5 * qnav::world::place::START_MARGIN_M,
+            d >= 0.1 + 0.5 * qnav::worldgen::place::START_MARGIN_M,
             "{s:?} {d}"
         );
     }

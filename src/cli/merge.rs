@@ -1,8 +1,10 @@
 //! `qnav merge`: the results of a sweep whose cells several processes ran.
 
 use crate::error::Result;
-use crate::experiment::reproduce::{Outcome, merge};
-use crate::experiment::sweep::{Sweep, recorded};
+use crate::studies::reproduce::Reproduction;
+use crate::studies::seeds::{SeedsOptions, SeedsStudy};
+use crate::studies::{StudyConfig, recorded};
+use crate::sweep::{self, Outcome};
 use clap::Args;
 use std::path::PathBuf;
 
@@ -23,22 +25,26 @@ pub struct MergeArgs {
 pub fn run(a: MergeArgs) -> Result<()> {
     let record = recorded(&a.dir)?;
     let shards = a.shards.unwrap_or(record.shards);
-    match record.sweep {
-        Sweep::Reproduce(config) => {
-            let results = merge(&config, &a.dir, shards)?;
-            super::reproduce::report_outcome(&Outcome::Complete(Box::new(results)), &a.dir)
+    match record.study {
+        StudyConfig::Reproduce(config) => {
+            let command = super::reproduce::report_command(&config, &a.dir);
+            let study = Reproduction::new(&config)?.with_command(command);
+            let results = sweep::merge(&study, &a.dir, shards)?;
+            super::reproduce::report_outcome(&Outcome::Complete(results), &a.dir)
         }
-        Sweep::Transfer(config) => {
-            let summary = crate::experiment::transfer::merge(&config, &a.dir, shards)?;
-            super::transfer::report_outcome(
-                &crate::experiment::transfer::Outcome::Complete(Box::new(summary)),
-                &config,
-                &a.dir,
-            )
+        StudyConfig::Transfer(config) => {
+            let summary = sweep::merge(config.as_ref(), &a.dir, shards)?;
+            super::transfer::report_outcome(&Outcome::Complete(summary), &config, &a.dir)
         }
-        Sweep::Train(seeds) => {
-            let path = crate::experiment::seeds::merge(&seeds, &a.dir, shards)?;
-            outln!("all seeds: {}", path.display())
+        StudyConfig::Train(seeds) => {
+            let study = SeedsStudy {
+                seeds: *seeds,
+                options: SeedsOptions::default(),
+            };
+            match sweep::merge(&study, &a.dir, shards)? {
+                Some(path) => outln!("all seeds: {}", path.display()),
+                None => Ok(()),
+            }
         }
     }
 }

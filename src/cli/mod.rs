@@ -10,6 +10,7 @@ macro_rules! outln {
 }
 
 mod bench;
+mod cluster;
 mod eval;
 mod inspect;
 mod merge;
@@ -21,6 +22,7 @@ mod robot;
 mod sim;
 mod train;
 mod transfer;
+mod values;
 mod world;
 
 use crate::error::{Error, Result};
@@ -151,6 +153,8 @@ const FLAGS: &[(&str, &str)] = &[
     ("bench.backends", "--backend"),
     ("live.address", "--live"),
     ("repair.output", "-o/--output"),
+    ("shard", "--shard"),
+    ("shards", "--shards"),
     ("import.tolerance_m", "--tolerance"),
     ("import.min_wall_m", "--min-wall"),
     ("import.min_obstacle_m", "--min-obstacle"),
@@ -161,15 +165,52 @@ const FLAGS: &[(&str, &str)] = &[
     ("generate.kind", "--kind"),
 ];
 
-/// A library error about a config field, as an error about the flag that set it.
+/// The flag that sets a config field.
+fn flag_of(field: &str) -> Option<&'static str> {
+    FLAGS
+        .iter()
+        .find(|(f, _)| *f == field)
+        .map(|(_, flag)| *flag)
+}
+
+/// A library error about a config field, as an error about the flag that set it. The fields its
+/// message names in backticks (`` `episodes` ``) are named by their flags too, but for the xacro
+/// arguments' messages, whose backticks quote a robot description's argument names.
 fn as_flag_error(e: Error) -> Error {
     match e {
-        Error::Config { field, message } => match FLAGS.iter().find(|(f, _)| *f == field) {
-            Some((_, flag)) => Error::usage(*flag, message),
-            None => Error::Config { field, message },
-        },
+        Error::Config { field, message } => {
+            let message = if field == "xacro_args" {
+                message
+            } else {
+                flags_in(&message)
+            };
+            match flag_of(&field) {
+                Some(flag) => Error::usage(flag, message),
+                None => Error::Config { field, message },
+            }
+        }
         e => e,
     }
+}
+
+/// `message` with every `` `field` `` that a flag sets replaced by the flag.
+fn flags_in(message: &str) -> String {
+    let mut out = String::with_capacity(message.len());
+    let mut rest = message;
+    while let Some(open) = rest.find('`') {
+        let Some(len) = rest[open + 1..].find('`') else {
+            break;
+        };
+        let quoted = &rest[open + 1..open + 1 + len];
+        out.push_str(&rest[..open]);
+        match flag_of(quoted) {
+            Some(flag) => out.push_str(flag),
+            None => out.push_str(&rest[open..open + len + 2]),
+        }
+        rest = &rest[open + len + 2..];
+    }
+    out.push_str(rest);
+    out
 }
 
 /// Runs a parsed command line.
@@ -210,25 +251,31 @@ pub(crate) fn write_line(args: std::fmt::Arguments<'_>) -> Result<()> {
         .map_err(|e| Error::io("stdout", e))
 }
 
-/// Ctrl-C or SIGTERM: runs stop at their next episode boundary (a drive at its next action) and
-/// commit what they did; a second signal stops at once.
-pub(crate) fn stop_on_signal() {
-    let handler = || {
-        if crate::experiment::stop::requested() {
+/// The token Ctrl-C or SIGTERM sets: runs given it stop at their next episode boundary (a drive
+/// at its next action) and commit what they did; a second signal stops at once. The process has
+/// one handler, so every command of one process shares the token.
+pub(crate) fn stop_on_signal() -> crate::run::stop::StopToken {
+    static SIGNALLED: std::sync::OnceLock<crate::run::stop::StopToken> = std::sync::OnceLock::new();
+    let token = SIGNALLED.get_or_init(crate::run::stop::StopToken::new);
+    let set = token.clone();
+    let handler = move || {
+        if set.requested() {
             std::process::exit(130);
         }
-        crate::experiment::stop::request();
+        set.request();
         crate::error::note!(
             "\nqnav: stopping after the current episode (what is done is kept); press Ctrl-C again to stop at once"
         );
     };
-    // Only fails if a handler is set already (a second `run` in one process): that one serves.
+    // Only fails if a handler is set already (a second `run` in one process): that one serves,
+    // and it sets the same token.
     let _ = ctrlc::set_handler(handler);
+    token.clone()
 }
 
 /// The shard count a `--merge` names shards of: `--shards`, else the sweep's recorded one.
 pub(crate) fn merge_shards(shards: Option<usize>, out: &std::path::Path) -> usize {
-    let recorded = crate::experiment::sweep::recorded(out).ok();
+    let recorded = crate::studies::recorded(out).ok();
     shards.or(recorded.map(|r| r.shards)).unwrap_or(1)
 }
 
@@ -307,6 +354,22 @@ pub(crate) fn write_output(path: &std::path::Path, content: &[u8]) -> Result<()>
     crate::error::write_atomic(path, content)?;
     crate::error::note!("wrote {}", path.display());
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn fields_in_backticks_become_their_flags() {
+        assert_eq!(
+            super::flags_in("only `episodes` may change; use another `out`"),
+            "only --episodes may change; use another --out"
+        );
+        // Other quoted words stay, and so does a lone backtick.
+        assert_eq!(
+            super::flags_in("`namespace` has no value; `shard` K/N ` left"),
+            "`namespace` has no value; --shard K/N ` left"
+        );
+    }
 }
 
 /// Values for a robot description's `<xacro:arg>`s, shared by every command with `--robot`.

@@ -1,10 +1,11 @@
 //! `qnav reproduce`: the paper's Section 5 in one command.
 
+use crate::cli::cluster::{BatchJob, Engine};
 use crate::error::{Error, Result};
-use crate::experiment::cluster::{BatchJob, Engine};
-use crate::experiment::reproduce::{Outcome, Part, ReproduceConfig, Work, merge, reproduce};
-use crate::experiment::shard::Shard;
 use crate::sim::BackendKind;
+use crate::studies::reproduce::{Part, ReproduceConfig, Reproduction, Results, Work};
+use crate::sweep::shard::Shard;
+use crate::sweep::{self, Outcome, SweepOptions};
 use clap::Args;
 use indicatif::ProgressBar;
 use std::path::PathBuf;
@@ -66,26 +67,9 @@ pub struct ReproduceArgs {
     pub claim: String,
 }
 
-fn part_name(p: Part) -> &'static str {
-    match p {
-        Part::Table1 => "table1",
-        Part::Baselines => "baselines",
-        Part::Table2 => "table2",
-        Part::Fig8 => "fig8",
-        Part::Fig9 => "fig9",
-        Part::Ablation => "ablation",
-    }
-}
-
-fn value_name<T: clap::ValueEnum>(v: &T) -> String {
-    v.to_possible_value()
-        .map(|p| p.get_name().to_owned())
-        .unwrap_or_default()
-}
-
 /// The arguments after `qnav` that run `config` again (without --out and the shard flags).
 fn command_args(config: &ReproduceConfig) -> Vec<String> {
-    let parts: Vec<&str> = config.parts.iter().map(|p| part_name(*p)).collect();
+    let parts: Vec<&str> = config.parts.iter().map(|p| p.name()).collect();
     let mut args: Vec<String> = [
         "reproduce",
         "--seeds",
@@ -93,9 +77,9 @@ fn command_args(config: &ReproduceConfig) -> Vec<String> {
         "--only",
         &parts.join(","),
         "--backend",
-        &value_name(&config.backend),
+        config.backend.name(),
         "--segments",
-        &value_name(&config.segments),
+        config.segments.name(),
     ]
     .map(str::to_owned)
     .to_vec();
@@ -103,6 +87,18 @@ fn command_args(config: &ReproduceConfig) -> Vec<String> {
         args.push("--quick".into());
     }
     args
+}
+
+/// The command line REPORT.md names as the one that reproduces it.
+pub(crate) fn report_command(config: &ReproduceConfig, out: &std::path::Path) -> String {
+    format!(
+        "qnav reproduce --out {} --seeds {}{} --backend {} --segments {}",
+        out.display(),
+        config.seeds,
+        if config.quick { " --quick" } else { "" },
+        config.backend.name(),
+        config.segments.name()
+    )
 }
 
 fn emit(a: &ReproduceArgs, config: &ReproduceConfig, engine: Engine) -> Result<()> {
@@ -140,7 +136,7 @@ fn emit(a: &ReproduceArgs, config: &ReproduceConfig, engine: Engine) -> Result<(
             path.display(),
             path.display(),
             a.claim,
-            crate::experiment::cluster::K8S_MOUNT
+            crate::cli::cluster::K8S_MOUNT
         ),
     }
 }
@@ -163,50 +159,52 @@ pub fn run(a: ReproduceArgs) -> Result<()> {
     };
     parts.sort();
     parts.dedup();
+    let base = if a.quick {
+        ReproduceConfig::quick()
+    } else {
+        ReproduceConfig::paper()
+    };
     let config = ReproduceConfig {
-        seeds: a.seeds.unwrap_or(if a.quick { 2 } else { 10 }),
+        seeds: a.seeds.unwrap_or(base.seeds),
         parts,
-        quick: a.quick,
         backend: a.backend,
         segments: a.segments,
+        ..base
     };
     if let Some(engine) = a.emit {
         return emit(&a, &config, engine);
     }
     let outcome = if a.merge {
         let shards = super::merge_shards(a.shards, &a.out);
-        Outcome::Complete(Box::new(merge(&config, &a.out, shards).map_err(out_flag)?))
+        let study = Reproduction::new(&config)?.with_command(report_command(&config, &a.out));
+        Outcome::Complete(sweep::merge(&study, &a.out, shards)?)
     } else {
         let shard = Shard::from_args(a.shard.as_deref(), a.shards)?;
         let pb = super::work_bar(
             a.quiet,
             "reproduce [{bar:40}] {percent:>3}%  {elapsed_precise} (about {eta} left)  {msg}",
         );
-        super::stop_on_signal();
-        let result = reproduce(&config, &a.out, a.threads, shard, &|w| on_work(&pb, w));
+        let options = SweepOptions {
+            threads: a.threads,
+            shard,
+            stop: super::stop_on_signal(),
+            progress: Some(&|w| on_work(&pb, w)),
+        };
+        let result = Reproduction::new(&config).and_then(|study| {
+            let study = study.with_command(report_command(&config, &a.out));
+            sweep::run(&study, &a.out, &options)
+        });
         pb.finish();
-        result.map_err(out_flag)?
+        result?.outcome
     };
     report_outcome(&outcome, &a.out)
 }
 
-fn out_flag(e: Error) -> Error {
-    match e {
-        Error::Config { field, message } if field == "out" => Error::usage("--out", message),
-        e => e,
-    }
-}
-
 /// Tells what a reproduction (or one shard of it, or a merge) left in `out`.
-pub(crate) fn report_outcome(outcome: &Outcome, out: &std::path::Path) -> Result<()> {
+pub(crate) fn report_outcome(outcome: &Outcome<Box<Results>>, out: &std::path::Path) -> Result<()> {
     match outcome {
         Outcome::Complete(results) => {
-            let parts: Vec<&str> = results
-                .settings
-                .parts
-                .iter()
-                .map(|p| part_name(*p))
-                .collect();
+            let parts: Vec<&str> = results.settings.parts.iter().map(|p| p.name()).collect();
             outln!(
                 "reproduced {} with {} seeds -> {}",
                 parts.join(", "),
@@ -217,5 +215,10 @@ pub(crate) fn report_outcome(outcome: &Outcome, out: &std::path::Path) -> Result
         Outcome::Waiting { missing, cells } => {
             super::waiting(missing.len(), *cells, &out.join("REPORT.md"), out)
         }
+        Outcome::Stopped => Err(Error::Interrupted {
+            message: "every finished cell is kept and an unfinished training run is committed at \
+                      its last episode; run the same command again to continue"
+                .into(),
+        }),
     }
 }

@@ -1,19 +1,22 @@
 //! `qnav train`: Watkins Q(lambda) on a representation, with periodic greedy tests.
 
+use crate::agent::setup::AgentSpec;
 use crate::env::EnvConfig;
 use crate::error::{Error, Result};
-use crate::experiment::figures::draw_run;
-use crate::experiment::policy_file::PolicyFile;
-use crate::experiment::record_every::RecordEvery;
-use crate::experiment::seeds::{self, SeedRun, SeedsOptions, guard_fresh, seed_runs, train_seeds};
-use crate::experiment::setup::AgentSpec;
-use crate::experiment::shard::Shard;
-use crate::experiment::sweep::{self, Sweep, TrainSeeds};
-use crate::experiment::train::{EpisodeRecorder, Progress, TestNoise, TrainConfig, run_name};
 use crate::learn::QLambdaParams;
 use crate::learn::policy::TieBreak;
 use crate::repr::{CoordinateTiling, DistanceTiling, ReprConfig, ReprKind, SegmentSource};
+use crate::run::config::{TestNoise, TrainConfig, run_name};
+use crate::run::figures::draw_run;
+use crate::run::policy_file::PolicyFile;
+use crate::run::record_every::RecordEvery;
+use crate::run::train::{EpisodeRecorder, Progress};
 use crate::sensors::SensorConfig;
+use crate::studies::seeds::{
+    SeedRun, SeedsOptions, SeedsStudy, TrainSeeds, guard_fresh, seed_runs, train_seeds,
+};
+use crate::sweep::shard::Shard;
+use crate::sweep::{self, Outcome, SweepOptions};
 use crate::tiles::Displacement;
 use clap::Args;
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
@@ -223,16 +226,15 @@ impl MetricTilingArgs {
 impl TrainArgs {
     /// The validated configuration for one seed.
     pub fn config(&self, seed: u64) -> Result<TrainConfig> {
-        let mut repr = ReprConfig::new(self.repr);
+        let mut repr = ReprConfig::for_world(self.repr, &crate::bundled::world(&self.world)?);
         repr.landmarks = self.landmarks.is_on();
         repr.segments = self.segments;
         repr.grlpr_offsets = self.grlpr_offsets;
         repr.near_depth_d = self.near_depth;
         self.metric.apply(&mut repr);
-        repr.grlpr_colors = match self.grlpr_colors {
-            Some(n) => n,
-            None => crate::repr::colors_expected(&crate::bundled::world(&self.world)?),
-        };
+        if let Some(n) = self.grlpr_colors {
+            repr.grlpr_colors = n;
+        }
         let params = QLambdaParams {
             alpha: self.alpha,
             gamma: self.gamma,
@@ -251,7 +253,7 @@ impl TrainArgs {
             spec: AgentSpec {
                 repr,
                 sensors: SensorConfig::default(),
-                actions: crate::experiment::setup::load_actions(self.actions.as_deref())?,
+                actions: crate::agent::setup::load_actions(self.actions.as_deref())?,
                 env: EnvConfig {
                     max_basic_actions: self.max_actions,
                     max_repeats: self.max_repeats,
@@ -342,7 +344,7 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
     })?;
     if resume {
         for r in &runs {
-            let policy = r.dir.join("policy.qnav");
+            let policy = r.dir.join(crate::run::config::POLICY_FILE);
             if policy.exists() {
                 let done = PolicyFile::load(&policy)?.counters.episodes;
                 if done >= r.config.episodes {
@@ -359,23 +361,37 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
         .iter()
         .map(|r| bar(&multi, &run_name(&r.config), r.config.episodes, a.quiet))
         .collect();
+    let progress = |i: usize, p: Progress| on_progress(&bars[i], p);
+    let stop = super::stop_on_signal();
     let options = SeedsOptions {
         resume,
-        parallelism: a.threads,
+        threads: a.threads,
         recorder: recording.as_ref().map(|r| r as &dyn EpisodeRecorder),
+        progress: Some(&progress),
+        stop: stop.clone(),
     };
-    if let Some(s) = &sweep {
-        sweep::record(&a.out, &Sweep::Train(Box::new(s.clone())), shard.count)?;
-    }
-    super::stop_on_signal();
-    let summaries = train_seeds(&runs, &options, &|i, p| on_progress(&bars[i], p));
+    let trained = match sweep {
+        Some(seeds) => {
+            let study = SeedsStudy { seeds, options };
+            let sweep_options = SweepOptions {
+                threads: a.threads,
+                shard,
+                stop: stop.clone(),
+                progress: None,
+            };
+            sweep::run(&study, &a.out, &sweep_options).map(|s| (s.ran, Some(s.outcome)))
+        }
+        None => train_seeds(&runs, &options).map(|t| {
+            let ran = t.into_iter().map(|(r, s)| (r.clone(), s)).collect();
+            (ran, None)
+        }),
+    };
     bars.iter().for_each(ProgressBar::finish);
-    let summaries = summaries?;
-    let interrupted = summaries.iter().any(|s| s.interrupted);
+    let (trained, outcome) = trained?;
     let mut dirs = Vec::new();
-    for (s, run) in summaries.iter().zip(&runs) {
+    for (run, s) in &trained {
         let dir = &run.dir;
-        let figures = draw_run(s, dir)?;
+        let figures = draw_run(s, dir, &stop)?;
         outln!(
             "{}: {} episodes in {:.1} s ({:.0} episodes/s, {:.0} basic actions/s); final test {}/{}; collisions: {} training, {} test; {} states, {} state-action pairs this session -> {}",
             s.name,
@@ -401,7 +417,7 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
         )?;
         dirs.push(dir.clone());
     }
-    if interrupted {
+    if trained.iter().any(|(_, s)| s.interrupted) || outcome == Some(Outcome::Stopped) {
         return Err(Error::Interrupted {
             message: format!(
                 "every run committed its last episode; continue with the same command and --resume \
@@ -410,25 +426,12 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
             ),
         });
     }
-    if let Some(s) = &sweep {
-        let missing = seeds::missing(s, &a.out)?;
-        if missing.is_empty() {
-            let all: Vec<PathBuf> = seed_runs(&s.base, &s.seeds, &a.out)
-                .into_iter()
-                .map(|r| r.dir)
-                .collect();
-            if all.len() > 1 {
-                let path = seeds::draw_all_seeds(&s.base, &all, &a.out)?;
-                outln!("all seeds: {}", display(&path))?;
-            }
-        } else {
-            super::waiting(
-                missing.len(),
-                s.seeds.len(),
-                &a.out.join("curves.svg"),
-                &a.out,
-            )?;
+    match outcome {
+        Some(Outcome::Complete(Some(curves))) => outln!("all seeds: {}", display(&curves))?,
+        Some(Outcome::Waiting { missing, cells }) => {
+            super::waiting(missing.len(), cells, &a.out.join("curves.svg"), &a.out)?;
         }
+        _ => {}
     }
     Ok(dirs)
 }

@@ -2,7 +2,9 @@
 //! in DejaVu Sans, bundled (`assets/fonts`, its licence beside it), so a figure looks the same on
 //! a machine without fonts.
 
+use crate::error::{Error, Result, write_atomic};
 use resvg::{tiny_skia, usvg};
+use std::path::Path;
 use std::sync::{Arc, OnceLock};
 
 /// The fonts: DejaVu Sans, also standing in for the figures' other families.
@@ -19,7 +21,7 @@ fn fonts() -> Arc<usvg::fontdb::Database> {
 }
 
 /// Renders an SVG document to PNG bytes at its own size, on white.
-pub fn render(svg: &str) -> Result<Vec<u8>, String> {
+pub fn render(svg: &str) -> std::result::Result<Vec<u8>, String> {
     render_with(svg, |_| {})
 }
 
@@ -29,7 +31,7 @@ pub fn render_over(
     svg: &str,
     under: &tiny_skia::Pixmap,
     transform: tiny_skia::Transform,
-) -> Result<Vec<u8>, String> {
+) -> std::result::Result<Vec<u8>, String> {
     render_with(svg, |p| {
         let paint = tiny_skia::PixmapPaint {
             quality: tiny_skia::FilterQuality::Nearest,
@@ -42,7 +44,7 @@ pub fn render_over(
 fn render_with(
     svg: &str,
     under: impl FnOnce(&mut tiny_skia::PixmapMut),
-) -> Result<Vec<u8>, String> {
+) -> std::result::Result<Vec<u8>, String> {
     let options = usvg::Options {
         fontdb: fonts(),
         ..Default::default()
@@ -57,4 +59,14 @@ fn render_with(
     pixmap
         .encode_png()
         .map_err(|e| format!("PNG not written: {e}"))
+}
+
+/// Writes `svg` to `path` and its rendering to the same path with `.png`, creating the directory.
+pub fn save_svg_png(path: &Path, svg: &str) -> Result<()> {
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    }
+    write_atomic(path, svg.as_bytes())?;
+    let png = render(svg).map_err(|m| Error::invalid(path, "-", m))?;
+    write_atomic(&path.with_extension("png"), &png)
 }

@@ -1,4 +1,4 @@
-//! Representations: what the learner sees of an [`Observation`]. Each maps it to a discrete key
+//! Representations: what the learner sees of an [`Observation`](crate::sensors::Observation). Each maps it to a discrete key
 //! (tabular learning) or to the active tiles of a tile coder (function approximation):
 //!
 //! | name | paper | encoding |
@@ -22,7 +22,7 @@ pub mod segments;
 pub use encoder::Encoder;
 
 pub use metric::{CoordinateTiling, DistanceTiling};
-pub use rlpr::{REGION_NAMES, Regions, RlprBits, RlprCounts, rlpr};
+pub use rlpr::{BIT_NAMES, REGION_NAMES, Regions, RlprBits, RlprCounts, rlpr};
 pub use segments::SegmentSource;
 
 use crate::error::{Error, Result};
@@ -36,7 +36,7 @@ pub const NONE_CODE: u32 = 0;
 pub const UNKNOWN_CODE: u32 = u32::MAX;
 
 /// The representations of the paper.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ReprKind {
     /// (x, y, heading), tile-coded.
@@ -164,6 +164,17 @@ impl ReprConfig {
             coordinates: CoordinateTiling::default(),
             distance: DistanceTiling::default(),
             table_size: 1 << 22,
+        }
+    }
+
+    /// The representation as qnav trains it in `world`: the paper's defaults, and GRLPR's N (its
+    /// colours and tilings) the colours `world` shows ([`colors_expected`]) rather than the 25 of
+    /// [`ReprConfig::new`]. The one place that chooses N from a world: training, the benchmark and
+    /// the Python environments all take it from here.
+    pub fn for_world(kind: ReprKind, world: &World) -> Self {
+        Self {
+            grlpr_colors: colors_expected(world),
+            ..Self::new(kind)
         }
     }
 

@@ -94,7 +94,7 @@ pub fn parse(text: &str, path: &Path) -> Result<MapMeta> {
             Error::invalid(
                 path,
                 key,
-                format!("missing; a map_server YAML needs {key} (see `qnav world import --help`)"),
+                format!("missing; a map_server map YAML needs {key}"),
             )
         })
     };

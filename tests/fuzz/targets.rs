@@ -83,7 +83,7 @@ pub(super) fn in_file(dir: &Path, file: &str, input: &[u8], load: impl Fn(&Path)
 
 pub(super) fn action_case(dir: &Path, input: &[u8]) -> bool {
     let accepted = in_file(dir, "actions.toml", input, |p| {
-        qnav::experiment::setup::load_actions(Some(p)).is_ok()
+        qnav::agent::setup::load_actions(Some(p)).is_ok()
     });
     // The same text as a library user parses it.
     if let Ok(spec) = toml::from_str::<qnav::sim::ActionSpec>(&String::from_utf8_lossy(input)) {
@@ -176,7 +176,7 @@ pub(super) fn policy_seeds() -> &'static [Vec<u8>] {
                     ..qnav::TrainConfig::paper(&world, kind).unwrap()
                 };
                 let out = dir.path().join(kind.name());
-                qnav::experiment::train::train(&config, &out, false, &|_| {}).unwrap();
+                qnav::train(&config, &out, &qnav::TrainOptions::default()).unwrap();
                 let policy = std::fs::read(out.join("policy.qnav")).unwrap();
                 eprintln!(
                     "fuzz policy: seed {} of {} bytes",
@@ -191,7 +191,7 @@ pub(super) fn policy_seeds() -> &'static [Vec<u8>] {
 
 pub(super) fn policy_case(dir: &Path, input: &[u8]) -> bool {
     in_file(dir, "policy.qnav", input, |p| {
-        qnav::experiment::policy_file::PolicyFile::load(p).is_ok()
+        qnav::run::policy_file::PolicyFile::load(p).is_ok()
     })
 }
 
@@ -256,7 +256,8 @@ pub(super) fn map_image_seeds() -> Vec<Vec<u8>> {
 /// Decodes the image, and imports it when it decodes (a few thousand cells at most, so that a
 /// case stays fast): tracing, fitting and placing must not panic either.
 pub(super) fn map_image_case(input: &[u8]) -> bool {
-    use qnav::world::{import, map_image, map_yaml, occupancy};
+    use qnav::world::{map_image, map_yaml, occupancy};
+    use qnav::worldgen::import;
     let Ok(image) = map_image::decode(input, Path::new("fuzz.pgm")) else {
         return false;
     };
