@@ -61,15 +61,17 @@ impl ExtractedLine {
 /// its many small vectors, allocated afresh, cost more than the fits.
 #[derive(Default)]
 struct Scratch {
-    /// Each ray's point and range, if it is one.
-    points: Vec<Option<(P2, f64)>>,
+    /// Each ray's point (the origin where it has none) and range (NaN where it has none).
+    xy: Vec<P2>,
+    range: Vec<f64>,
     /// Whether ray `i`'s point is the neighbour of ray `i + 1`'s.
     linked: Vec<bool>,
-    /// The runs' rays, one after another, and each run's range in it with whether it is a ring.
-    rays: Vec<usize>,
+    /// The runs of neighbouring points: first ray, number of points (a run's rays follow each
+    /// other, cyclically), and whether it is a ring.
     runs: Vec<(usize, usize, bool)>,
-    /// The current run's points and their moment sums.
+    /// The points of a run across the scan's seam, in ray order.
     pts: Vec<P2>,
+    /// The current run's moment sums.
     sums: Vec<[f64; 5]>,
     /// The line fitted to each extracted line, and the line owning each ray.
     fitted: Vec<Line>,
@@ -102,72 +104,62 @@ fn extract_with(scan: &LidarScan, ex: &Extractor, s: &mut Scratch, lines: &mut V
     if n < 3 {
         return;
     }
-    s.points.clear();
     // A reading at the limit is the scanner's "no return" (noise is clamped there), not a
     // wall: it would bend the line towards the range circle.
     let limit_m = ex.range_m * (1.0 - 1e-9);
-    let usable = |d: f64| d.is_finite() && d > 0.0 && d < limit_m;
-    if scan.dirs_in_robot.len() == n {
-        // The points as `LidarScan::point_in_robot` computes them, in one pass.
-        let [ox, oy] = scan.origin_in_robot;
-        s.points.extend(
-            scan.hits
-                .iter()
-                .zip(scan.dirs_in_robot.iter())
-                .map(|(h, u)| {
-                    let d = h.filter(|h| usable(h.distance_m))?.distance_m;
-                    Some((P2::new(ox + d * u.x, oy + d * u.y), d))
-                }),
-        );
-    } else {
-        s.points.extend((0..n).map(|i| {
-            let h = scan.hits[i].filter(|h| usable(h.distance_m))?;
-            scan.point_in_robot(i).map(|p| (p, h.distance_m))
-        }));
-    }
-    let points = &s.points;
-    let link = |a: &Option<(P2, f64)>, b: &Option<(P2, f64)>| match (a, b) {
-        (Some((p, r1)), Some((q, r2))) => (p - q).norm() <= ex.gap_limit_m(*r1, *r2),
-        _ => false,
+    fill_points(scan, limit_m, &mut s.xy, &mut s.range);
+    let (xy, range) = (&s.xy, &s.range);
+    // A ray without a point has a NaN range, which fails every comparison.
+    let link = |p: &P2, q: &P2, r1: f64, r2: f64| {
+        r1 > 0.0 && r2 > 0.0 && (p - q).norm() <= ex.gap_limit_m(r1, r2)
     };
     s.linked.clear();
+    s.linked.extend(
+        xy.windows(2)
+            .zip(range.windows(2))
+            .map(|(p, r)| link(&p[0], &p[1], r[0], r[1])),
+    );
     s.linked
-        .extend(points.windows(2).map(|w| link(&w[0], &w[1])));
-    s.linked.push(link(&points[n - 1], &points[0]));
-    runs(&s.points, &s.linked, &mut s.rays, &mut s.runs);
+        .push(link(&xy[n - 1], &xy[0], range[n - 1], range[0]));
+    runs(&s.range, &s.linked, &mut s.runs);
     s.fitted.clear();
     for r in 0..s.runs.len() {
-        let (from, to, cyclic) = s.runs[r];
-        s.pts.clear();
-        s.pts.extend(
-            s.rays[from..to]
-                .iter()
-                .filter_map(|&i| s.points[i].map(|p| p.0)),
-        );
+        let (first, count, cyclic) = s.runs[r];
         if cyclic {
-            let (rays, pts, pieces) = split_ring(s.rays[from..to].to_vec(), s.pts.clone(), ex);
+            let (offset, pts, pieces) = split_ring(s.xy.clone(), ex);
             let run = Run::new(&pts);
-            keep_lines(&run, &rays, &pieces, ex, lines, &mut s.fitted);
-        } else {
-            let run = Run::reusing(&s.pts, std::mem::take(&mut s.sums));
-            let pieces = split_and_merge(&run, ex);
-            keep_lines(&run, &s.rays[from..to], &pieces, ex, lines, &mut s.fitted);
-            s.sums = run.into_sums();
+            keep_lines(&run, offset, n, &pieces, ex, lines, &mut s.fitted);
+            continue;
         }
+        let pts = if first + count <= n {
+            &s.xy[first..first + count]
+        } else {
+            s.pts.clear();
+            s.pts.extend_from_slice(&s.xy[first..]);
+            s.pts.extend_from_slice(&s.xy[..first + count - n]);
+            &s.pts[..]
+        };
+        let run = Run::reusing(pts, std::mem::take(&mut s.sums));
+        let pieces = split_and_merge(&run, ex);
+        keep_lines(&run, first, n, &pieces, ex, lines, &mut s.fitted);
+        s.sums = run.into_sums();
     }
     extend_ends(scan, &s.linked, lines, &s.fitted, ex.split_m, &mut s.owner);
 }
 
-/// Adds the pieces of a run that are long enough, with their fitted lines.
+/// Adds the pieces of a run that are long enough, with their fitted lines; the run's points are
+/// those of rays `first`, `first + 1`, ... (of `n`, cyclically).
 fn keep_lines(
     run: &Run,
-    rays: &[usize],
+    first: usize,
+    n: usize,
     pieces: &Pieces,
     ex: &Extractor,
     lines: &mut Vec<ExtractedLine>,
     fitted: &mut Vec<Line>,
 ) {
     let pts = run.pts;
+    let ray = |i: usize| (first + i) % n;
     for &(lo, hi) in pieces {
         if hi + 1 - lo < ex.min_points || length(&pts[lo..=hi]) < ex.min_length_m {
             continue;
@@ -179,8 +171,8 @@ fn keep_lines(
         };
         let (a, b) = (line.project(&pts[lo]), line.project(&pts[hi]));
         lines.push(ExtractedLine {
-            first_ray: rays[lo],
-            last_ray: rays[hi],
+            first_ray: ray(lo),
+            last_ray: ray(hi),
             points: hi + 1 - lo,
             a_in_robot: [a.x, a.y],
             b_in_robot: [b.x, b.y],
@@ -189,31 +181,59 @@ fn keep_lines(
     }
 }
 
-/// The runs of neighbouring points, each as its rays in counter-clockwise order (a range of
-/// `rays`), and whether it closes on itself (every point linked to the next, all the way round).
-fn runs(
-    points: &[Option<(P2, f64)>],
-    linked: &[bool],
-    rays: &mut Vec<usize>,
-    out: &mut Vec<(usize, usize, bool)>,
-) {
-    let n = points.len();
-    rays.clear();
+/// Each ray's point in the robot frame (as [`LidarScan::point_in_robot`] computes it) and its
+/// range, if its reading is a return below `limit_m`; else the origin and NaN. Into `xy` and
+/// `range`, cleared first.
+fn fill_points(scan: &LidarScan, limit_m: f64, xy: &mut Vec<P2>, range: &mut Vec<f64>) {
+    let n = scan.hits.len();
+    range.clear();
+    range.extend(scan.hits.iter().map(|h| match h {
+        Some(h) if h.distance_m > 0.0 && h.distance_m < limit_m => h.distance_m,
+        _ => f64::NAN,
+    }));
+    xy.clear();
+    if scan.dirs_in_robot.len() == n {
+        // The arithmetic of `point_in_robot`, in one pass.
+        let [ox, oy] = scan.origin_in_robot;
+        xy.extend(range.iter().zip(scan.dirs_in_robot.iter()).map(|(&d, u)| {
+            if d > 0.0 {
+                P2::new(ox + d * u.x, oy + d * u.y)
+            } else {
+                P2::origin()
+            }
+        }));
+    } else {
+        xy.extend((0..n).map(|i| {
+            let p = (range[i] > 0.0).then(|| scan.point_in_robot(i)).flatten();
+            p.unwrap_or_else(P2::origin)
+        }));
+    }
+}
+
+/// The runs of neighbouring points, each as its first ray and number of points (its rays follow
+/// each other, cyclically: a ray without a point is never linked), and whether it closes on
+/// itself (every point linked to the next, all the way round).
+fn runs(range: &[f64], linked: &[bool], out: &mut Vec<(usize, usize, bool)>) {
+    let n = range.len();
     out.clear();
     let Some(brk) = linked.iter().position(|l| !l) else {
-        rays.extend(0..n);
         out.push((0, n, true));
         return;
     };
     // Starting just after a break, no run is cut by the scan's seam.
-    let mut start = 0;
-    for i in (brk + 1..n).chain(0..=brk) {
-        if points[i].is_some() {
-            rays.push(i);
+    let (mut first, mut count) = (0, 0);
+    let mut i = brk;
+    for _ in 0..n {
+        i = if i + 1 == n { 0 } else { i + 1 };
+        if range[i] > 0.0 {
+            if count == 0 {
+                first = i;
+            }
+            count += 1;
         }
-        if !linked[i] && rays.len() > start {
-            out.push((start, rays.len(), false));
-            start = rays.len();
+        if !linked[i] && count > 0 {
+            out.push((first, count, false));
+            count = 0;
         }
     }
 }
@@ -222,7 +242,7 @@ fn runs(
 /// the pieces at either side of the start are one line, start again at the end of the first
 /// piece, a real split point, so that no line is cut at the start. Then the boundary at the start,
 /// which the refinement of split points has not seen, is refined too.
-fn split_ring(rays: Vec<usize>, pts: Vec<P2>, ex: &Extractor) -> (Vec<usize>, Vec<P2>, Pieces) {
+fn split_ring(pts: Vec<P2>, ex: &Extractor) -> (usize, Vec<P2>, Pieces) {
     let len = pts.len();
     // First cut opposite the start, where the ring is farthest from it.
     let far = (0..len).max_by(|&i, &j| {
@@ -232,7 +252,7 @@ fn split_ring(rays: Vec<usize>, pts: Vec<P2>, ex: &Extractor) -> (Vec<usize>, Ve
     });
     let pieces = split_and_merge_cut(&Run::new(&pts), ex, far);
     if pieces.len() < 2 {
-        return (rays, pts, pieces);
+        return (0, pts, pieces);
     }
     let (first_hi, last_lo) = (pieces[0].1, pieces[pieces.len() - 1].0);
     let across: Vec<P2> = pts[last_lo..]
@@ -243,22 +263,22 @@ fn split_ring(rays: Vec<usize>, pts: Vec<P2>, ex: &Extractor) -> (Vec<usize>, Ve
     // The start cuts the run at an arbitrary point, not at a bend: one line holding both pieces
     // is enough to call them one wall.
     let whole = Run::new(&across).fits_within(0, across.len() - 1, ex.split_m);
-    let (rays, pts, pieces) = if whole {
+    let (offset, pts, pieces) = if whole {
         // Start again at the first bend, and cut first at the next one.
         let start = first_hi + 1;
         let next = (pieces.len() >= 3).then(|| pieces[1].1 + 1 - start);
-        let (rays, pts) = (rotate(&rays, start), rotate(&pts, start));
+        let pts = rotate(&pts, start);
         let pieces = split_and_merge_cut(&Run::new(&pts), ex, next.or(Some(len / 2)));
-        (rays, pts, pieces)
+        (start % len, pts, pieces)
     } else {
-        (rays, pts, pieces)
+        (0, pts, pieces)
     };
     if pieces.len() < 2 {
-        return (rays, pts, pieces);
+        return (offset, pts, pieces);
     }
     // Move the first piece to the end, so that its boundary with the last is inside the run.
     let shift = pieces[0].1 + 1;
-    let (rays, pts) = (rotate(&rays, shift), rotate(&pts, shift));
+    let pts = rotate(&pts, shift);
     let mut moved: Pieces = pieces[1..]
         .iter()
         .map(|&(lo, hi)| (lo - shift, hi - shift))
@@ -267,7 +287,7 @@ fn split_ring(rays: Vec<usize>, pts: Vec<P2>, ex: &Extractor) -> (Vec<usize>, Ve
     let run = Run::new(&pts);
     refine(&run, &mut moved, ex.split_m);
     let pieces = merge(&run, moved, ex);
-    (rays, pts, pieces)
+    ((offset + shift) % len, pts, pieces)
 }
 
 /// `v` started at index `start`, cyclically.

@@ -100,8 +100,46 @@ impl<'a> Run<'a> {
         (0.5 * (xx + yy) - (half * half + xy * xy).sqrt()).max(0.0)
     }
 
+    /// Whether every point of `lo..=hi` is shown to lie within `tol_m` of the line through the
+    /// two ends by the sum of their squared distances from it (from the sums, without a pass
+    /// over the points): at most `tol_m` squared, so is each one. `false` says nothing.
+    fn near_chord(&self, lo: usize, hi: usize, tol_m: f64) -> bool {
+        if hi >= self.pts.len() {
+            return false;
+        }
+        let (a, b) = (self.pts[lo], self.pts[hi]);
+        let d = b - a;
+        let len = d.norm();
+        if len <= 1e-12 {
+            return false;
+        }
+        let (nx, ny) = (-d.y / len, d.x / len);
+        let (n, m, [xx, xy, yy]) = self.scatter(lo, hi);
+        // The points' offsets from the chord: the scatter about their mean, plus the mean's.
+        let o = self.pts[0];
+        let off = nx * (o.x + m[0] - a.x) + ny * (o.y + m[1] - a.y);
+        let sum = nx * nx * xx + 2.0 * nx * ny * xy + ny * ny * yy + n * off * off;
+        sum <= tol_m * tol_m
+    }
+
     /// Whether the least-squares line of points `lo..=hi` holds every one within `tol_m`.
+    ///
+    /// The squared residuals are the sum of the points' squared distances from that line: at
+    /// most a quarter of `tol_m` squared, every point is within it; above `tol_m` squared times
+    /// the points, one is not. Only in between are the points measured one by one. The margins
+    /// are far above the sums' rounding (1e-12 m^2 at the lengths of a scan), so the answer is
+    /// the one-by-one answer; a straight wall or a corner is told at once.
     pub(super) fn fits_within(&self, lo: usize, hi: usize, tol_m: f64) -> bool {
+        if hi >= lo + 2 && hi < self.pts.len() {
+            let s = self.squared_residuals(lo, hi);
+            let tol2 = tol_m * tol_m;
+            if s <= 0.25 * tol2 {
+                return true;
+            }
+            if s > (hi + 1 - lo) as f64 * tol2 * (1.0 + 1e-6) + 1e-9 {
+                return false;
+            }
+        }
         match self.line(lo, hi) {
             Some(line) => self.pts[lo..=hi].iter().all(|p| line.distance(p) <= tol_m),
             None => true,
@@ -141,10 +179,17 @@ pub(super) fn split_and_merge_cut(run: &Run, ex: &Extractor, cut: Option<usize>)
             None => pieces.push((lo, hi)),
         }
     }
+    let before = pieces.len();
     let mut pieces = merge(run, pieces, ex);
-    refine(run, &mut pieces, ex.split_m);
+    let merged = pieces.len() < before;
+    let moved = refine(run, &mut pieces, ex.split_m);
     // A piece that lost its boundary points to a neighbour may now be one line with the other.
-    merge(run, pieces, ex)
+    // Pieces that neither merged nor moved would be compared as before, and merge no more.
+    if merged || moved {
+        merge(run, pieces, ex)
+    } else {
+        pieces
+    }
 }
 
 /// Where to split points `lo..=hi` (the last index of the left part), or `None` when no point
@@ -153,7 +198,7 @@ pub(super) fn split_and_merge_cut(run: &Run, ex: &Extractor, cut: Option<usize>)
 /// [`collinear`]).
 fn split_point(run: &Run, lo: usize, hi: usize, ex: &Extractor) -> Option<usize> {
     let pts = run.pts;
-    if hi < lo + 2 {
+    if hi < lo + 2 || run.near_chord(lo, hi, 0.9 * ex.split_m) {
         return None;
     }
     let (k, far_k) = farthest_from_chord(pts, lo, hi);
@@ -212,11 +257,26 @@ fn farthest_from_chord(pts: &[P2], lo: usize, hi: usize) -> (usize, f64) {
         return best;
     }
     let num = |p: &P2| crate::geom::cross(&d, &(p - o)).abs();
-    let top = pts[lo + 1..hi].iter().map(num).fold(0.0, f64::max);
+    // One pass: the largest numerator, the last point with it, and the largest after that point.
+    let (mut top, mut j_top, mut tail) = (0.0f64, hi - lo - 2, f64::NEG_INFINITY);
+    for (j, p) in pts[lo + 1..hi].iter().enumerate() {
+        let c = num(p);
+        if c >= top {
+            tail = f64::NEG_INFINITY;
+            top = c;
+            j_top = j;
+        } else if c > tail {
+            tail = c;
+        }
+    }
+    let k_top = lo + 1 + j_top;
     let far = top / len;
     // A numerator whose quotient rounds to `far` is within 2^-51 of `top` relatively; 1e-15 is
     // wider than that and never admits one that does not (each is checked by its division).
     let floor = top * (1.0 - 1e-15);
+    if tail < floor {
+        return (k_top, far);
+    }
     let k = (lo + 1..hi)
         .rev()
         .find(|&i| {
@@ -265,10 +325,11 @@ fn significance(run: &Run, a: (usize, usize), b: (usize, usize), ex: &Extractor)
 
 /// Moves the points at the boundary of neighbouring pieces to the piece whose line they are
 /// nearer: the split point is chosen on a chord, and near a corner a point of one wall can end up
-/// on the other wall's piece, within its tolerance, cutting the corner off.
-pub(super) fn refine(run: &Run, pieces: &mut Pieces, split_m: f64) {
+/// on the other wall's piece, within its tolerance, cutting the corner off. Whether any piece
+/// changed.
+pub(super) fn refine(run: &Run, pieces: &mut Pieces, split_m: f64) -> bool {
     let pts = run.pts;
-    absorb(run, pieces, split_m);
+    let mut moved = absorb(run, pieces, split_m);
     for k in 1..pieces.len() {
         let (a, b) = (pieces[k - 1], pieces[k]);
         if a.1 + 1 != b.0 {
@@ -285,15 +346,18 @@ pub(super) fn refine(run: &Run, pieces: &mut Pieces, split_m: f64) {
         while cut + 2 < b.1 && la.distance(&pts[cut + 1]) < lb.distance(&pts[cut + 1]) {
             cut += 1;
         }
+        moved |= cut != a.1;
         pieces[k - 1].1 = cut;
         pieces[k].0 = cut + 1;
     }
+    moved
 }
 
 /// Gives the points of pieces too short to have a direction of their own (one or two points, as
 /// the two points either side of a corner at coarse rays) to the neighbouring line they lie on,
-/// within `split_m`; a piece left empty is removed.
-fn absorb(run: &Run, pieces: &mut Pieces, split_m: f64) {
+/// within `split_m`; a piece left empty is removed. Whether any piece changed.
+fn absorb(run: &Run, pieces: &mut Pieces, split_m: f64) -> bool {
+    let mut moved = false;
     let pts = run.pts;
     let line = |p: (usize, usize)| (p.1 > p.0 + 1).then(|| run.line(p.0, p.1)).flatten();
     let mut k = 0;
@@ -326,6 +390,7 @@ fn absorb(run: &Run, pieces: &mut Pieces, split_m: f64) {
         while front + back < len && near(next, &pts[hi - back]) <= split_m {
             back += 1;
         }
+        moved |= front + back > 0;
         if front > 0 {
             pieces[k - 1].1 += front;
         }
@@ -339,6 +404,7 @@ fn absorb(run: &Run, pieces: &mut Pieces, split_m: f64) {
             k += 1;
         }
     }
+    moved
 }
 
 /// Distance from the first point to the last.
@@ -404,5 +470,50 @@ mod tests {
             let (k0, f0) = farthest_by_division(&pts, lo, hi);
             assert_eq!((k, f.to_bits()), (k0, f0.to_bits()), "case {case}: {pts:?}");
         }
+    }
+    /// Noisy walls, corners and arcs at tolerances about their spread, so that both shortcuts of
+    /// `fits_within` and the point-by-point check all answer: always the point-by-point answer;
+    /// and `near_chord` never claims a run whose farthest point is beyond its tolerance.
+    #[test]
+    fn sums_answer_as_the_points_do() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand::rngs::StdRng::seed_from_u64(9);
+        let (mut sure_yes, mut sure_no, mut measured, mut near) = (0, 0, 0, 0);
+        for case in 0..20_000 {
+            let n = rng.random_range(3..60);
+            let noise = 10f64.powf(rng.random_range(-4.0..-1.5));
+            let bend = rng.random_range(0.0..0.3);
+            let pts: Vec<P2> = (0..n)
+                .map(|i| {
+                    let x = 2.0 + i as f64 * 0.05;
+                    let y = 1.0 + 0.3 * x + rng.random_range(-noise..noise);
+                    match case % 3 {
+                        0 => P2::new(x, y),
+                        1 => P2::new(x, y + bend * (x - 2.0 - 0.025 * (n - 1) as f64).abs()),
+                        _ => P2::new(x, y + bend * (x - 2.0).powi(2)),
+                    }
+                })
+                .collect();
+            let run = Run::new(&pts);
+            let (lo, hi) = (rng.random_range(0..n - 2), n - 1);
+            let tol = noise * 10f64.powf(rng.random_range(-0.5..1.5));
+            let by_points = run
+                .line(lo, hi)
+                .is_none_or(|l| pts[lo..=hi].iter().all(|p| l.distance(p) <= tol));
+            assert_eq!(run.fits_within(lo, hi, tol), by_points, "case {case}");
+            let s = run.squared_residuals(lo, hi);
+            if s <= 0.25 * tol * tol {
+                sure_yes += 1;
+            } else if s > (hi + 1 - lo) as f64 * tol * tol {
+                sure_no += 1;
+            } else {
+                measured += 1;
+            }
+            if run.near_chord(lo, hi, tol) {
+                near += 1;
+                assert!(farthest_from_chord(&pts, lo, hi).1 <= tol, "case {case}");
+            }
+        }
+        assert!(sure_yes > 1000 && sure_no > 1000 && measured > 1000 && near > 1000);
     }
 }
