@@ -78,18 +78,20 @@ pub fn fit_polyline(points: &[P2], closed: bool, fit: &PolylineFit) -> Vec<Piece
     if n < 2 {
         return Vec::new();
     }
-    let (order, pts, pieces) = if closed && n >= 3 {
-        split_ring((0..n).collect(), points.to_vec(), &ex)
+    // Point `i` of `pts` is point `(first + i) % n` of the polyline.
+    let (first, pts, pieces) = if closed && n >= 3 {
+        split_ring(points.to_vec(), &ex)
     } else {
         let pieces = split_and_merge(&Run::new(points), &ex);
-        ((0..n).collect(), points.to_vec(), pieces)
+        (0, points.to_vec(), pieces)
     };
     let run = Run::new(&pts);
+    let order = |i: usize| (first + i) % n;
     pieces
         .iter()
         .filter_map(|&(lo, hi)| {
             let line = run.line(lo, hi)?;
-            Some(Piece::new(order[lo], order[hi], line, &pts[lo], &pts[hi]))
+            Some(Piece::new(order(lo), order(hi), line, &pts[lo], &pts[hi]))
         })
         .collect()
 }
