@@ -367,12 +367,19 @@ fn action_specs_that_no_backend_can_run_are_refused_naming_the_field() {
         "physics_dt_s",
         &["0.0001 to control_period_s"],
     );
-    // A robot that can never move.
+    // Actions that change nothing: a forward that does not move (the robot only moves while
+    // turning), turns that do not turn.
     refused(
         "forward_d = 0\nturn_forward_d = 0\nturn_deg = 0",
         "forward_d",
-        &["could never move"],
+        &["would not move the robot", "> 0"],
     );
+    refused(
+        "forward_d = 0\nturn_forward_d = 0.05",
+        "forward_d",
+        &["would not move the robot"],
+    );
+    refused("turn_deg = 0", "turn_deg", &["would not turn"]);
     // A substep so long that a backend could step over a wall.
     refused(
         "forward_d = 1.0",
@@ -388,7 +395,7 @@ fn action_specs_that_no_backend_can_run_are_refused_naming_the_field() {
     for ok in [
         "",
         "forward_d = 1.0\nphysics_dt_s = 0.05",
-        "forward_d = 0\nturn_forward_d = 0.05",
+        "turn_forward_d = 0",
         "turn_deg = 180\nphysics_dt_s = 0.0625",
         "forward_d = 4\ncontrol_period_s = 10\nphysics_dt_s = 0.001",
     ] {

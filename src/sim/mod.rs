@@ -184,12 +184,20 @@ impl ActionSpec {
                 ),
             ));
         }
-        if self.forward_d == 0.0 && self.turn_forward_d == 0.0 {
+        // An action that changes nothing is repeated until `max_repeats` every time it is
+        // chosen: a forward that does not move, or two turns that are one action.
+        if self.forward_d == 0.0 {
             return Err(Error::invalid(
                 source,
                 "forward_d",
-                "0, and turn_forward_d is 0 too: the robot could never move; expected a \
-                 distance > 0 for at least one of them",
+                "0: the forward action would not move the robot; expected a distance > 0",
+            ));
+        }
+        if self.turn_deg == 0.0 {
+            return Err(Error::invalid(
+                source,
+                "turn_deg",
+                "0: the left and right turns would not turn; expected degrees other than 0",
             ));
         }
         let per_substep = |field: &str, v: f64, max: f64, unit: &str| {
