@@ -29,7 +29,7 @@ fn overrides_change_one_field() {
     assert_eq!(p.physics.wheel_friction_right, 1.0);
     for (bad, needle) in [
         ("physics.wheel_grip=1", "wheel_grip"),
-        ("nonsense", "field=value"),
+        ("nonsense", "expected FIELD=VALUE"),
         ("physics.mass_scale=-1", "positive"),
         ("translation_noise_frac=abc", "not a number"),
         ("sensor=1", "numeric"),

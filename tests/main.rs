@@ -12,6 +12,7 @@ mod backends_agree;
 mod cli;
 mod cli_bench;
 mod cli_train;
+mod cli_values;
 mod dynamics;
 mod free_space;
 mod full_backend;

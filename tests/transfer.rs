@@ -91,6 +91,28 @@ fn randomized_dynamics_stay_in_their_ranges_and_follow_the_seed() {
     );
 }
 
+#[test]
+fn a_whole_number_field_is_randomised_over_its_whole_numbers() {
+    // It drew 12.21... and failed at episode 0.
+    let r = vec![Randomize::parse("physics.solver_iterations=1..64").unwrap()];
+    let base = qnav::DynamicsProfile::paper();
+    let mut rng = qnav::rng::stream(5, qnav::rng::Stream::Randomize);
+    let mut seen = std::collections::BTreeSet::new();
+    for _ in 0..2000 {
+        let n = draw(&base, &r, &mut rng).unwrap().physics.solver_iterations;
+        assert!((1..=64).contains(&n), "{n}");
+        seen.insert(n);
+    }
+    // Every value, the ends included, each about 2000 / 64 = 31 times.
+    assert_eq!(seen.len(), 64);
+    assert!(Randomize::parse("physics.solver_iterations=1.5..64").is_err());
+    assert!(Randomize::parse("physics.solver_iterations=0..64").is_err());
+    assert!(
+        Randomize::parse_all(&["wheel_slip_frac=0..0.1", "wheel_slip_frac=0.2..0.3"]).is_err(),
+        "a field randomised twice"
+    );
+}
+
 fn train(d: &std::path::Path, out: &str, extra: &[&str]) {
     let mut args = vec![
         "train",

@@ -22,7 +22,7 @@ pub struct MergeArgs {
 /// Runs `qnav merge`.
 pub fn run(a: MergeArgs) -> Result<()> {
     let record = recorded(&a.dir)?;
-    let shards = a.shards.unwrap_or(record.shards);
+    let shards = super::merge_shards(a.shards, &a.dir)?;
     match record.sweep {
         Sweep::Reproduce(config) => {
             let results = merge(&config, &a.dir, shards)?;

@@ -18,6 +18,7 @@ mod plot;
 mod record;
 mod reproduce;
 mod robot;
+mod seed_list;
 mod sim;
 mod train;
 mod transfer;
@@ -164,6 +165,17 @@ fn as_flag_error(e: Error) -> Error {
     }
 }
 
+/// A library error about the value a flag gave, as an error about that flag: one on the flag's
+/// own config field `own` keeps its message, one on a field inside the value (the dynamics field
+/// of `--set wheel_slip_frac=2`) names that field after the flag.
+pub(crate) fn as_error_of(flag: &str, own: &str, e: Error) -> Error {
+    match e {
+        Error::Config { field, message } if field == own => Error::usage(flag, message),
+        Error::Config { field, message } => Error::usage(flag, format!("{field}: {message}")),
+        e => e,
+    }
+}
+
 /// Runs a parsed command line.
 pub fn run(cli: Cli) -> Result<()> {
     dispatch(cli).map_err(as_flag_error)
@@ -218,10 +230,17 @@ pub(crate) fn stop_on_signal() {
     let _ = ctrlc::set_handler(handler);
 }
 
-/// The shard count a `--merge` names shards of: `--shards`, else the sweep's recorded one.
-pub(crate) fn merge_shards(shards: Option<usize>, out: &std::path::Path) -> usize {
+/// The shard count a `--merge` names shards of: `--shards` (at least 1), else the sweep's
+/// recorded one.
+pub(crate) fn merge_shards(shards: Option<usize>, out: &std::path::Path) -> Result<usize> {
+    if shards == Some(0) {
+        return Err(Error::usage(
+            "--shards",
+            "0; expected the count of shards the sweep ran as, at least 1",
+        ));
+    }
     let recorded = crate::experiment::sweep::recorded(out).ok();
-    shards.or(recorded.map(|r| r.shards)).unwrap_or(1)
+    Ok(shards.or(recorded.map(|r| r.shards)).unwrap_or(1))
 }
 
 /// What a shard says when other shards' cells are still missing.
@@ -353,7 +372,7 @@ impl PhysicsArgs {
     pub fn profile(&self) -> Result<crate::sim::DynamicsProfile> {
         let mut p = crate::sim::DynamicsProfile::resolve(&self.dynamics)?;
         for o in &self.set {
-            p.set(o)?;
+            p.set(o).map_err(|e| as_error_of("--set", "", e))?;
         }
         Ok(p)
     }

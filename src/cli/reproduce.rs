@@ -18,9 +18,10 @@ pub struct ReproduceArgs {
     /// Output directory: REPORT.md, results.json, figures/, runs/, evals/.
     #[arg(long)]
     pub out: PathBuf,
-    /// Training seeds per representation (the paper ran 2) [default: 10; 2 with --quick].
-    #[arg(long, value_name = "K")]
-    pub seeds: Option<u64>,
+    /// Training seeds per representation (the paper ran 2): N, the seeds 0 to N-1 (0..N says
+    /// the same, as every command's --seeds) [default: 10; 2 with --quick].
+    #[arg(long, value_name = "N", value_parser = super::seed_list::parse)]
+    pub seeds: Option<super::seed_list::Seeds>,
     /// Only these experiments (comma-separated).
     #[arg(long, value_enum, value_delimiter = ',')]
     pub only: Vec<Part>,
@@ -164,17 +165,25 @@ pub fn run(a: ReproduceArgs) -> Result<()> {
     parts.sort();
     parts.dedup();
     let config = ReproduceConfig {
-        seeds: a.seeds.unwrap_or(if a.quick { 2 } else { 10 }),
+        seeds: match a.seeds {
+            Some(s) => s.count_from_zero("--seeds", "reproduce")?,
+            None if a.quick => 2,
+            None => 10,
+        },
         parts,
         quick: a.quick,
         backend: a.backend,
         segments: a.segments,
     };
+    // Before --emit, whose job would ask for 0 cores a task.
+    if a.threads == Some(0) {
+        return Err(Error::usage("--threads", "0; expected at least 1"));
+    }
     if let Some(engine) = a.emit {
         return emit(&a, &config, engine);
     }
     let outcome = if a.merge {
-        let shards = super::merge_shards(a.shards, &a.out);
+        let shards = super::merge_shards(a.shards, &a.out)?;
         Outcome::Complete(Box::new(merge(&config, &a.out, shards).map_err(out_flag)?))
     } else {
         let shard = Shard::from_args(a.shard.as_deref(), a.shards)?;

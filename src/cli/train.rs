@@ -43,9 +43,10 @@ pub struct TrainArgs {
     /// Seed of the run.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Several seeds A..B (B excluded), run in parallel into OUT/seed-K.
-    #[arg(long, conflicts_with = "seed")]
-    pub seeds: Option<String>,
+    /// Several seeds, run in parallel into OUT/seed-K: N (the seeds 0 to N-1) or A..B (the
+    /// seeds A to B-1), as every command's --seeds.
+    #[arg(long, value_name = "N|A..B", value_parser = super::seed_list::parse, conflicts_with = "seed")]
+    pub seeds: Option<super::seed_list::Seeds>,
     /// With --seeds, run only shard K of N: the seeds i of the list with i mod N = K (resuming
     /// what is there, as a requeued batch task must).
     #[arg(long, value_name = "K/N", requires = "seeds")]
@@ -156,29 +157,19 @@ fn absolute_if_file(name_or_path: &str) -> String {
 /// The most seeds one `--seeds` runs: each holds a world, a backend and a value function in memory.
 const MAX_SEEDS: u64 = 1024;
 
-/// Parses `A..B`.
-fn parse_seeds(s: &str) -> Result<Vec<u64>> {
-    let bad = || {
-        Error::usage(
-            "--seeds",
-            format!("{s:?}; expected A..B with A < B, like 0..3"),
-        )
-    };
-    let (a, b) = s.split_once("..").ok_or_else(bad)?;
-    let (a, b): (u64, u64) = (
-        a.trim().parse().map_err(|_| bad())?,
-        b.trim().parse().map_err(|_| bad())?,
-    );
-    if a >= b {
-        return Err(bad());
-    }
-    if b - a > MAX_SEEDS {
+/// The seeds of `--seeds`, at most [`MAX_SEEDS`].
+fn seed_list(s: super::seed_list::Seeds) -> Result<Vec<u64>> {
+    let n = s.end - s.first;
+    if n > MAX_SEEDS {
         return Err(Error::usage(
             "--seeds",
-            format!("{s:?} is {} seeds; at most {MAX_SEEDS} run at once", b - a),
+            format!(
+                "{}..{} is {n} seeds; at most {MAX_SEEDS} run at once",
+                s.first, s.end
+            ),
         ));
     }
-    Ok((a..b).collect())
+    Ok(s.list())
 }
 
 /// The tile settings of `coordinates` and `color-distance`.
@@ -265,11 +256,7 @@ impl TrainArgs {
             random_starts: self.random_starts,
             checkpoint_every: self.checkpoint_every,
             test_noise: self.test_noise,
-            randomize: self
-                .randomize
-                .iter()
-                .map(|r| crate::sim::randomize::Randomize::parse(r))
-                .collect::<Result<_>>()?,
+            randomize: crate::sim::randomize::Randomize::parse_all(&self.randomize)?,
         })
     }
 }
@@ -309,7 +296,7 @@ pub fn run(a: TrainArgs) -> Result<Vec<PathBuf>> {
             Shard::from_args(a.shard.as_deref(), a.shards)?,
             Some(TrainSeeds {
                 base: a.config(0)?,
-                seeds: parse_seeds(s)?,
+                seeds: seed_list(*s)?,
             }),
         ),
         None => (Shard::WHOLE, None),

@@ -26,9 +26,10 @@ pub struct TransferArgs {
     /// Representations trained for the matrix.
     #[arg(long, value_enum, value_delimiter = ',', default_value = "color-grlpr")]
     pub train_repr: Vec<crate::repr::ReprKind>,
-    /// Training seeds per profile and representation.
-    #[arg(long, default_value_t = 3)]
-    pub train_seeds: u64,
+    /// Training seeds per profile and representation: N, the seeds 0 to N-1 (0..N says the
+    /// same, as every command's --seeds).
+    #[arg(long, value_name = "N", default_value = "3", value_parser = super::seed_list::parse)]
+    pub train_seeds: super::seed_list::Seeds,
     /// Episodes per training run.
     #[arg(long, default_value_t = crate::experiment::train::TrainConfig::EPISODES)]
     pub train_episodes: u64,
@@ -59,9 +60,10 @@ pub struct TransferArgs {
     /// Robots to run the policies on (default: each policy's own).
     #[arg(long, value_delimiter = ',')]
     pub robot: Vec<String>,
-    /// Noise seeds per cell.
-    #[arg(long, default_value_t = 3)]
-    pub seeds: u64,
+    /// Noise seeds per cell: N, the seeds 0 to N-1 (0..N says the same, as every command's
+    /// --seeds).
+    #[arg(long, value_name = "N", default_value = "3", value_parser = super::seed_list::parse)]
+    pub seeds: super::seed_list::Seeds,
     /// Landmarks: on, or off.
     #[arg(long, value_enum, default_value_t = super::OnOff::On)]
     pub landmarks: super::OnOff,
@@ -104,10 +106,22 @@ pub fn run(a: TransferArgs) -> Result<()> {
             "0; expected at least 1",
         ));
     }
+    let train_seeds = a.train_seeds.count_from_zero("--train-seeds", "transfer")?;
+    // Named here, where the flag is known: the library names the profile list `dynamics`.
+    for p in &a.train_profiles {
+        crate::sim::DynamicsProfile::resolve(p)
+            .map_err(|e| super::as_error_of("--train-profiles", "dynamics", e))?;
+    }
+    if a.train_episodes == 0 {
+        return Err(crate::Error::usage(
+            "--train-episodes",
+            "0; expected at least 1",
+        ));
+    }
     let sweeps = a
         .sweep
         .iter()
-        .map(|s| Sweep::parse(s))
+        .map(|s| Sweep::parse(s).map_err(|e| super::as_error_of("--sweep", "transfer.sweep", e)))
         .collect::<Result<Vec<_>>>()?;
     let config = TransferConfig {
         policies: a
@@ -120,7 +134,7 @@ pub fn run(a: TransferArgs) -> Result<()> {
         sweeps,
         backends: a.backend.clone(),
         robots: a.robot.clone(),
-        noise_seeds: a.seeds,
+        noise_seeds: a.seeds.count_from_zero("--seeds", "transfer")?,
         landmarks: a.landmarks.is_on(),
         max_basic_actions: a.max_actions,
         train: (!a.train_profiles.is_empty())
@@ -129,12 +143,9 @@ pub fn run(a: TransferArgs) -> Result<()> {
                     world: a.train_world.clone(),
                     reprs: a.train_repr.clone(),
                     profiles: a.train_profiles.clone(),
-                    randomize: a
-                        .train_randomize
-                        .iter()
-                        .map(|r| Randomize::parse(r))
-                        .collect::<Result<_>>()?,
-                    seeds: a.train_seeds,
+                    randomize: Randomize::parse_all(&a.train_randomize)
+                        .map_err(|e| super::as_error_of("--train-randomize", "randomize", e))?,
+                    seeds: train_seeds,
                     episodes: a.train_episodes,
                     backend: a.backend.first().copied().unwrap_or(BackendKind::Planar),
                 })
@@ -142,7 +153,7 @@ pub fn run(a: TransferArgs) -> Result<()> {
             .transpose()?,
     };
     let outcome = if a.merge {
-        let shards = super::merge_shards(a.shards, &a.out);
+        let shards = super::merge_shards(a.shards, &a.out)?;
         Outcome::Complete(Box::new(merge(&config, &a.out, shards)?))
     } else {
         let shard = Shard::from_args(a.shard.as_deref(), a.shards)?;

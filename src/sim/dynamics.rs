@@ -188,48 +188,52 @@ impl DynamicsProfile {
         Ok(out)
     }
 
-    /// Sets one field from the command line, like `physics.wheel_friction_left=0.4`. Errors name
-    /// the field set (the whole profile, `dynamics`, while there is none).
+    /// Sets one field, like `physics.wheel_friction_left=0.4`. Errors are about the field set
+    /// (`wheel_slip_frac: 2 is out of range ...`); whoever took the assignment (`--set`, a
+    /// randomised range, a sweep) says where it came from.
     pub fn set(&mut self, assignment: &str) -> Result<()> {
         let (key, value) = assignment.split_once('=').ok_or_else(|| {
-            Error::config("dynamics", format!("{assignment:?}; expected field=value"))
+            Error::config(
+                assignment.trim(),
+                "expected FIELD=VALUE, like wheel_slip_frac=0.1",
+            )
         })?;
-        let bad = |m: String| Error::config(key.trim(), m);
+        let key = key.trim();
+        let bad = |m: String| Error::config(key, m);
         let v: f64 = value
             .trim()
             .parse()
-            .map_err(|_| bad(format!("{value:?} is not a number ({key})")))?;
+            .map_err(|_| bad(format!("{value:?} is not a number")))?;
         let mut tree = toml::Table::try_from(&*self).map_err(|e| bad(e.to_string()))?;
-        let mut node = &mut tree;
-        let parts: Vec<&str> = key.trim().split('.').collect();
-        for part in &parts[..parts.len() - 1] {
-            node = node
-                .get_mut(*part)
-                .and_then(toml::Value::as_table_mut)
-                .ok_or_else(|| bad(format!("no section {part:?} in a dynamics profile")))?;
-        }
-        let leaf = parts[parts.len() - 1];
-        let value = match node.get(leaf) {
-            Some(x) if x.is_float() => toml::Value::Float(v),
-            Some(x) if x.is_integer() => {
-                if v.fract() != 0.0 || !(0.0..=1e9).contains(&v) {
-                    return Err(bad(format!("{key} takes a whole number, not {v}")));
-                }
-                toml::Value::Integer(v as i64)
-            }
-            _ => {
+        let (node, leaf, whole) = numeric_field(&mut tree, key)?;
+        let value = if whole {
+            if v.fract() != 0.0 || !(0.0..=1e9).contains(&v) {
                 return Err(bad(format!(
-                    "no numeric field {key:?} in a dynamics profile"
+                    "takes a whole number, not {}",
+                    crate::error::num(v)
                 )));
             }
+            toml::Value::Integer(v as i64)
+        } else {
+            toml::Value::Float(v)
         };
-        node.insert(leaf.to_owned(), value);
+        node.insert(leaf, value);
         let name = self.name.clone();
         *self = toml::Value::Table(tree)
             .try_into()
             .map_err(|e: toml::de::Error| bad(e.to_string()))?;
-        self.name = format!("{name}+{}", key.trim());
-        self.validate("--set")
+        self.name = format!("{name}+{key}");
+        match self.out_of_range() {
+            Some((field, message)) => Err(Error::config(field, message)),
+            None => Ok(()),
+        }
+    }
+
+    /// Whether `key` (`physics.solver_iterations`) is a field that takes whole numbers only.
+    pub fn takes_whole_number(&self, key: &str) -> Result<bool> {
+        let mut tree =
+            toml::Table::try_from(self).map_err(|e| Error::config(key, e.to_string()))?;
+        Ok(numeric_field(&mut tree, key.trim())?.2)
     }
 
     /// Reads a profile from a TOML file.
@@ -248,6 +252,14 @@ impl DynamicsProfile {
 
     /// Checks every field's range; `source` names the file or option for the message.
     pub fn validate(&self, source: &str) -> Result<()> {
+        match self.out_of_range() {
+            Some((field, message)) => Err(Error::invalid(source, field, message)),
+            None => Ok(()),
+        }
+    }
+
+    /// The first field out of its range, and what is wrong with it.
+    fn out_of_range(&self) -> Option<(&'static str, String)> {
         let fields = [
             ("translation_noise_frac", self.translation_noise_frac, 1.0),
             ("rotation_noise_frac", self.rotation_noise_frac, 1.0),
@@ -287,8 +299,7 @@ impl DynamicsProfile {
             ),
         ];
         if !(1..=64).contains(&self.physics.solver_iterations) {
-            return Err(Error::invalid(
-                source,
+            return Some((
                 "physics.solver_iterations",
                 format!(
                     "{} is out of range; expected 1 to 64",
@@ -299,21 +310,19 @@ impl DynamicsProfile {
         for (field, v, max) in fields {
             let factor = field.starts_with("physics.mass") || field.starts_with("physics.inertia");
             if factor && v <= 0.0 {
-                return Err(Error::invalid(
-                    source,
-                    field,
-                    format!("{v}; expected a positive factor"),
-                ));
+                return Some((field, format!("{v}; expected a positive factor")));
             }
             if !(v.is_finite() && (0.0..=max).contains(&v)) {
-                return Err(Error::invalid(
-                    source,
+                return Some((
                     field,
-                    format!("{v} is out of range; expected a value in [0, {max}]"),
+                    format!(
+                        "{} is out of range; expected a value in [0, {max}]",
+                        crate::error::num(v)
+                    ),
                 ));
             }
         }
-        Ok(())
+        None
     }
 
     /// Applies action noise to nominal body speeds over a control period of `period_s`.
@@ -386,4 +395,27 @@ pub fn symmetric<R: Rng + ?Sized>(rng: &mut R, half_width: f64) -> f64 {
     } else {
         0.0
     }
+}
+
+/// The table holding the numeric field `key` of a profile's tree (`physics.mass_scale`), the
+/// field's own name in it, and whether it takes whole numbers only.
+fn numeric_field<'a>(
+    tree: &'a mut toml::Table,
+    key: &str,
+) -> Result<(&'a mut toml::Table, String, bool)> {
+    let bad = |m: String| Error::config(key, m);
+    let (sections, leaf) = key.rsplit_once('.').unwrap_or(("", key));
+    let mut node = tree;
+    for part in sections.split('.').filter(|p| !p.is_empty()) {
+        node = node
+            .get_mut(part)
+            .and_then(toml::Value::as_table_mut)
+            .ok_or_else(|| bad(format!("no section {part:?} in a dynamics profile")))?;
+    }
+    let whole = match node.get(leaf) {
+        Some(x) if x.is_float() => false,
+        Some(x) if x.is_integer() => true,
+        _ => return Err(bad("no such numeric field in a dynamics profile".to_owned())),
+    };
+    Ok((node, leaf.to_owned(), whole))
 }

@@ -20,19 +20,17 @@ pub struct Randomize {
 }
 
 impl Randomize {
-    /// Parses `FIELD=LO..HI`; both ends must be valid settings of the field.
+    /// Parses `FIELD=LO..HI`; both ends must be valid settings of the field. Errors are on the
+    /// config field `randomize`.
     pub fn parse(s: &str) -> Result<Self> {
         let bad = |m: String| Error::config("randomize", m);
-        let (field, range) = s.split_once('=').ok_or_else(|| {
+        let form = || {
             bad(format!(
                 "{s:?}; expected FIELD=LO..HI like wheel_slip_frac=0..0.2"
             ))
-        })?;
-        let (lo, hi) = range.split_once("..").ok_or_else(|| {
-            bad(format!(
-                "{s:?}; expected FIELD=LO..HI like wheel_slip_frac=0..0.2"
-            ))
-        })?;
+        };
+        let (field, range) = s.split_once('=').ok_or_else(form)?;
+        let (lo, hi) = range.split_once("..").ok_or_else(form)?;
         let num = |v: &str| {
             v.trim()
                 .parse::<f64>()
@@ -47,8 +45,25 @@ impl Randomize {
         Ok(r)
     }
 
+    /// Parses every `FIELD=LO..HI` of a command line; a field may be randomised once (a second
+    /// range would silently replace the first's draw).
+    pub fn parse_all<S: AsRef<str>>(specs: &[S]) -> Result<Vec<Self>> {
+        let ranges = specs
+            .iter()
+            .map(|s| Self::parse(s.as_ref()))
+            .collect::<Result<Vec<_>>>()?;
+        distinct(&ranges)?;
+        Ok(ranges)
+    }
+
     /// Checks that `lo <= hi` and that both are valid settings of the field in `base`.
     pub fn validate(&self, base: &DynamicsProfile) -> Result<()> {
+        let spec = format!(
+            "{}={}..{}",
+            self.field,
+            crate::error::num(self.lo),
+            crate::error::num(self.hi)
+        );
         if self
             .lo
             .partial_cmp(&self.hi)
@@ -56,20 +71,49 @@ impl Randomize {
         {
             return Err(Error::config(
                 "randomize",
-                format!(
-                    "{}: {}..{} is not a range from low to high",
-                    self.field, self.lo, self.hi
-                ),
+                format!("{spec}: not a range from low to high"),
             ));
         }
         for v in [self.lo, self.hi] {
-            base.clone().set(&format!("{}={v}", self.field))?;
+            base.clone()
+                .set(&format!("{}={v}", self.field))
+                .map_err(|e| match e {
+                    Error::Config { field, message } if field == self.field => {
+                        Error::config("randomize", format!("{spec}: {message}"))
+                    }
+                    Error::Config { field, message } => {
+                        Error::config("randomize", format!("{spec}: {field}: {message}"))
+                    }
+                    e => e,
+                })?;
         }
         Ok(())
     }
 }
 
-/// `base` with every field of `ranges` drawn from `rng`, named `base~randomized`.
+/// Refuses a field that two ranges randomise.
+pub fn distinct(ranges: &[Randomize]) -> Result<()> {
+    for (i, r) in ranges.iter().enumerate() {
+        if let Some(first) = ranges[..i].iter().find(|f| f.field == r.field) {
+            return Err(Error::config(
+                "randomize",
+                format!(
+                    "{} is randomised twice ({}..{} and {}..{}); give each field one range",
+                    r.field,
+                    crate::error::num(first.lo),
+                    crate::error::num(first.hi),
+                    crate::error::num(r.lo),
+                    crate::error::num(r.hi)
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// `base` with every field of `ranges` drawn from `rng`, named `base~randomized`. A field of
+/// whole numbers (`physics.solver_iterations`) is drawn from the whole numbers of its range,
+/// each as likely.
 pub fn draw<R: Rng + ?Sized>(
     base: &DynamicsProfile,
     ranges: &[Randomize],
@@ -77,10 +121,13 @@ pub fn draw<R: Rng + ?Sized>(
 ) -> Result<DynamicsProfile> {
     let mut p = base.clone();
     for r in ranges {
-        let v = if r.hi > r.lo {
-            rng.random_range(r.lo..=r.hi)
-        } else {
+        let v = if r.hi <= r.lo {
             r.lo
+        } else if base.takes_whole_number(&r.field)? {
+            // Whole ends, checked when the range was parsed, within 0 to 1e9.
+            rng.random_range(r.lo as u64..=r.hi as u64) as f64
+        } else {
+            rng.random_range(r.lo..=r.hi)
         };
         p.set(&format!("{}={v}", r.field))?;
     }
