@@ -33,6 +33,44 @@ fn a_closed_pipe_ends_the_program_quietly() {
     assert_eq!(out.status.code(), Some(0), "{err}");
 }
 
+/// Every `.rs` file under `dir`.
+fn rust_files(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_dir() {
+            rust_files(&p, out);
+        } else if p.extension().is_some_and(|x| x == "rs") {
+            out.push(p);
+        }
+    }
+}
+
+#[test]
+fn no_code_writes_stderr_but_through_the_note_that_survives_a_failed_stderr() {
+    // `eprintln!` panics when stderr is full or a closed pipe (rc 101 everywhere); the library's
+    // `note!` drops the line instead. A new `eprintln!` (a merge brings them) comes back here.
+    let mut files = Vec::new();
+    for dir in ["src", "python/src"] {
+        rust_files(&common::repo_path(dir), &mut files);
+    }
+    assert!(files.len() > 50, "{} files", files.len());
+    let own = common::repo_path("src/error.rs");
+    let mut found = Vec::new();
+    for f in files.iter().filter(|f| **f != own) {
+        let text = std::fs::read_to_string(f).unwrap();
+        for (i, line) in text.lines().enumerate() {
+            if line.contains("eprintln!") || line.contains("eprint!") {
+                found.push(format!("{}:{}: {}", f.display(), i + 1, line.trim()));
+            }
+        }
+    }
+    assert!(
+        found.is_empty(),
+        "use crate::error::note!:\n{}",
+        found.join("\n")
+    );
+}
+
 #[test]
 #[cfg(target_os = "linux")]
 fn a_full_disk_on_stdout_is_an_error_not_a_panic() {
