@@ -8,22 +8,7 @@ use common::{fails, ok, qnav};
 use std::path::Path;
 
 fn train(dir: &Path, out: &str, episodes: &str, extra: &[&str]) -> String {
-    let mut args = vec![
-        "train",
-        "--quiet",
-        "--world",
-        "tiny.toml",
-        "--repr",
-        "color-rlpr",
-        "--episodes",
-        episodes,
-        "--test-every",
-        "50",
-        "--seed",
-        "3",
-        "--out",
-        out,
-    ];
+    let mut args = common::tiny_train(out, episodes, &["--test-every", "50", "--seed", "3"]);
     args.extend_from_slice(extra);
     ok(dir, &args)
 }

@@ -8,29 +8,12 @@ use common::{fails, ok};
 
 /// `qnav train` on the tiny world, one episode per run, into `out`.
 fn train_args<'a>(out: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
-    let mut a = vec![
-        "train",
-        "--quiet",
-        "--world",
-        "tiny.toml",
-        "--repr",
-        "color-rlpr",
-        "--episodes",
-        "1",
-        "--out",
-        out,
-    ];
-    a.extend_from_slice(extra);
-    a
+    common::tiny_train(out, "1", extra)
 }
 
 fn seed_dirs(dir: &std::path::Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .filter(|n| n.starts_with("seed-"))
-        .collect();
-    v.sort();
+    let mut v = common::names(dir);
+    v.retain(|n| n.starts_with("seed-"));
     v
 }
 
@@ -246,24 +229,18 @@ fn a_randomised_field_is_given_once_and_a_whole_number_field_draws_whole_numbers
     // It failed at episode 0 on a fractional draw, leaving config.json and curve.csv.
     ok(
         d,
-        &[
-            "train",
-            "--quiet",
-            "--world",
-            "tiny.toml",
-            "--repr",
-            "color-rlpr",
-            "--backend",
-            "full",
-            "--episodes",
-            "3",
-            "--test-every",
-            "3",
-            "--randomize",
-            "physics.solver_iterations=1..64",
-            "--out",
+        &common::tiny_train(
             "w",
-        ],
+            "3",
+            &[
+                "--backend",
+                "full",
+                "--test-every",
+                "3",
+                "--randomize",
+                "physics.solver_iterations=1..64",
+            ],
+        ),
     );
     assert!(d.join("w/policy.qnav").exists());
 }

@@ -4,7 +4,7 @@
 
 use crate::common;
 
-use common::{fails, ok, qnav};
+use common::{fails, names, ok, qnav};
 use std::path::Path;
 
 /// (topic, log time, data) of every message, and whether the file read to its end.
@@ -96,23 +96,7 @@ fn sim_records_every_action_the_same_way_twice_and_leaves_the_csv_alone() {
 fn eval_records_every_test_run_one_after_another() {
     let dir = common::tiny_dir();
     let d = dir.path();
-    ok(
-        d,
-        &[
-            "train",
-            "--quiet",
-            "--world",
-            "tiny.toml",
-            "--repr",
-            "color-rlpr",
-            "--episodes",
-            "20",
-            "--test-every",
-            "10",
-            "--out",
-            "run",
-        ],
-    );
+    ok(d, &common::tiny_train("run", "20", &["--test-every", "10"]));
     let stderr = ok_stderr(
         d,
         &[
@@ -609,16 +593,6 @@ fn repairing_a_complete_file_keeps_every_message_and_the_bytes() {
     std::fs::write(d.join("c.mcap"), b"old").unwrap();
     repair(d, "a.mcap", "c.mcap");
     check_repaired(&d.join("c.mcap"), &original, original.len());
-}
-
-/// The names in `d`, sorted.
-fn names(d: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(d)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
 }
 
 #[test]

@@ -105,23 +105,7 @@ fn a_client_on_loopback_receives_every_topic_and_the_simulation_time() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     std::fs::write(d.join("tiny.toml"), common::TINY_WORLD).unwrap();
-    ok(
-        d,
-        &[
-            "train",
-            "--quiet",
-            "--world",
-            "tiny.toml",
-            "--repr",
-            "color-rlpr",
-            "--episodes",
-            "20",
-            "--test-every",
-            "10",
-            "--out",
-            "run",
-        ],
-    );
+    ok(d, &common::tiny_train("run", "20", &["--test-every", "10"]));
     let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_qnav"))
         .current_dir(d)
         .args([

@@ -114,20 +114,7 @@ fn a_whole_number_field_is_randomised_over_its_whole_numbers() {
 }
 
 fn train(d: &std::path::Path, out: &str, extra: &[&str]) {
-    let mut args = vec![
-        "train",
-        "--quiet",
-        "--world",
-        "tiny.toml",
-        "--repr",
-        "color-rlpr",
-        "--episodes",
-        "60",
-        "--test-every",
-        "30",
-        "--out",
-        out,
-    ];
+    let mut args = common::tiny_train(out, "60", &["--test-every", "30"]);
     args.extend_from_slice(extra);
     ok(d, &args);
 }

@@ -169,6 +169,40 @@ pub fn tiny_dir() -> tempfile::TempDir {
     dir
 }
 
+/// The arguments of a quiet `qnav train` of color-RLPR in `tiny.toml` ([`tiny_dir`]) for
+/// `episodes` episodes into `out`, then `extra`.
+pub fn tiny_train<'a>(out: &'a str, episodes: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
+    let mut a = vec![
+        "train",
+        "--quiet",
+        "--world",
+        "tiny.toml",
+        "--repr",
+        "color-rlpr",
+        "--episodes",
+        episodes,
+        "--out",
+        out,
+    ];
+    a.extend_from_slice(extra);
+    a
+}
+
+/// The names in directory `d`, sorted.
+pub fn names(d: &std::path::Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(d)
+        .expect("read dir")
+        .map(|e| {
+            e.expect("dir entry")
+                .file_name()
+                .to_string_lossy()
+                .into_owned()
+        })
+        .collect();
+    v.sort();
+    v
+}
+
 /// The value function of the policy in run directory `run`, as JSON.
 pub fn policy_values(run: &std::path::Path) -> serde_json::Value {
     let text = std::fs::read_to_string(run.join("policy.qnav")).expect("read policy.qnav");
