@@ -8,22 +8,7 @@ use common::{fails, ok, qnav};
 use std::path::Path;
 
 fn train(dir: &Path, out: &str, episodes: &str, extra: &[&str]) -> String {
-    let mut args = vec![
-        "train",
-        "--quiet",
-        "--world",
-        "tiny.toml",
-        "--repr",
-        "color-rlpr",
-        "--episodes",
-        episodes,
-        "--test-every",
-        "50",
-        "--seed",
-        "3",
-        "--out",
-        out,
-    ];
+    let mut args = common::tiny_train(out, episodes, &["--test-every", "50", "--seed", "3"]);
     args.extend_from_slice(extra);
     ok(dir, &args)
 }
@@ -367,12 +352,19 @@ fn action_specs_that_no_backend_can_run_are_refused_naming_the_field() {
         "physics_dt_s",
         &["0.0001 to control_period_s"],
     );
-    // A robot that can never move.
+    // Actions that change nothing: a forward that does not move (the robot only moves while
+    // turning), turns that do not turn.
     refused(
         "forward_d = 0\nturn_forward_d = 0\nturn_deg = 0",
         "forward_d",
-        &["could never move"],
+        &["would not move the robot", "> 0"],
     );
+    refused(
+        "forward_d = 0\nturn_forward_d = 0.05",
+        "forward_d",
+        &["would not move the robot"],
+    );
+    refused("turn_deg = 0", "turn_deg", &["would not turn"]);
     // A substep so long that a backend could step over a wall.
     refused(
         "forward_d = 1.0",
@@ -388,7 +380,7 @@ fn action_specs_that_no_backend_can_run_are_refused_naming_the_field() {
     for ok in [
         "",
         "forward_d = 1.0\nphysics_dt_s = 0.05",
-        "forward_d = 0\nturn_forward_d = 0.05",
+        "turn_forward_d = 0",
         "turn_deg = 180\nphysics_dt_s = 0.0625",
         "forward_d = 4\ncontrol_period_s = 10\nphysics_dt_s = 0.001",
     ] {

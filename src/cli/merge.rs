@@ -24,7 +24,7 @@ pub struct MergeArgs {
 /// Runs `qnav merge`.
 pub fn run(a: MergeArgs) -> Result<()> {
     let record = recorded(&a.dir)?;
-    let shards = a.shards.unwrap_or(record.shards);
+    let shards = super::merge_shards(a.shards, &a.dir)?;
     match record.study {
         StudyConfig::Reproduce(config) => {
             let command = super::reproduce::report_command(&config, &a.dir);

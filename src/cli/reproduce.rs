@@ -19,9 +19,10 @@ pub struct ReproduceArgs {
     /// Output directory: REPORT.md, results.json, figures/, runs/, evals/.
     #[arg(long)]
     pub out: PathBuf,
-    /// Training seeds per representation (the paper ran 2) [default: 10; 2 with --quick].
-    #[arg(long, value_name = "K")]
-    pub seeds: Option<u64>,
+    /// Training seeds per representation (the paper ran 2): N, the seeds 0 to N-1 (0..N says
+    /// the same, as every command's --seeds) [default: 10; 2 with --quick].
+    #[arg(long, value_name = "N", value_parser = super::seed_list::parse)]
+    pub seeds: Option<super::seed_list::Seeds>,
     /// Only these experiments (comma-separated).
     #[arg(long, value_enum, value_delimiter = ',')]
     pub only: Vec<Part>,
@@ -165,17 +166,24 @@ pub fn run(a: ReproduceArgs) -> Result<()> {
         ReproduceConfig::paper()
     };
     let config = ReproduceConfig {
-        seeds: a.seeds.unwrap_or(base.seeds),
+        seeds: match a.seeds {
+            Some(s) => s.count_from_zero("--seeds", "reproduce")?,
+            None => base.seeds,
+        },
         parts,
         backend: a.backend,
         segments: a.segments,
         ..base
     };
+    // Before --emit, whose job would ask for 0 cores a task.
+    if a.threads == Some(0) {
+        return Err(Error::usage("--threads", "0; expected at least 1"));
+    }
     if let Some(engine) = a.emit {
         return emit(&a, &config, engine);
     }
     let outcome = if a.merge {
-        let shards = super::merge_shards(a.shards, &a.out);
+        let shards = super::merge_shards(a.shards, &a.out)?;
         let study = Reproduction::new(&config)?.with_command(report_command(&config, &a.out));
         Outcome::Complete(sweep::merge(&study, &a.out, shards)?)
     } else {

@@ -326,7 +326,7 @@ fn generate(a: GenerateArgs) -> Result<()> {
             world.walls.len(),
             world.starts.len()
         )?;
-        eprintln!("wrote {}", a.output.display());
+        crate::error::note!("wrote {}", a.output.display());
         return Ok(());
     };
     if count == 0 {
@@ -418,7 +418,7 @@ fn import(a: ImportArgs) -> Result<()> {
     } else {
         print_report(&report, took_s)?;
     }
-    eprintln!("wrote {}", a.output.display());
+    crate::error::note!("wrote {}", a.output.display());
     Ok(())
 }
 
