@@ -30,22 +30,7 @@ fn train_seeds_gives_the_runs_of_the_command_line_and_guards_them() {
     assert_eq!(trained[1].0.dir, d.join("lib/seed-4"));
     ok(
         d,
-        &[
-            "train",
-            "--quiet",
-            "--world",
-            "tiny.toml",
-            "--repr",
-            "color-rlpr",
-            "--episodes",
-            "100",
-            "--test-every",
-            "50",
-            "--seeds",
-            "3..5",
-            "--out",
-            "cli",
-        ],
+        &common::tiny_train("cli", "100", &["--test-every", "50", "--seeds", "3..5"]),
     );
     for seed in [3, 4] {
         let read = |root: &str| {
