@@ -110,6 +110,30 @@ fn the_plan_is_canonical_and_shares_runs_between_parts() {
         .training("baselines/color-rlpr-random-starts/seed-0")
         .unwrap();
     assert!(random.config.random_starts);
+    // The ablation: ten seeds of each of its four set-ups, landmark-free in its own world and in
+    // the unknown one; its color-GRLPR runs are Fig. 8's.
+    let ablation = planner(12).plan(&[Part::Ablation]).unwrap();
+    assert_eq!(ablation.trainings.len(), 40);
+    assert!(ablation.training("corridors/near-rlpr/seed-9").is_some());
+    assert!(ablation.training("corridors/near-rlpr/seed-10").is_none());
+    for world in ["corridors", "unknown"] {
+        let n = |kind: &str| {
+            (ablation.evals.iter())
+                .filter(|e| e.world == world && e.run.contains(kind) && !e.landmarks && !e.goal)
+                .count()
+        };
+        assert_eq!((n("near-grlpr"), n("color-rlpr")), (30, 30), "{world}");
+    }
+    // Sec. 5.1's long runs: the first five seeds of both set-ups, 250,000 episodes in office.
+    let long = planner(12).plan(&[Part::Long]).unwrap();
+    let keys: Vec<&str> = long.trainings.iter().map(|t| t.key.as_str()).collect();
+    assert_eq!(keys.len(), 10);
+    assert_eq!(keys[0], "long/color-rlpr/seed-0");
+    assert_eq!(keys[9], "long/color-grlpr/seed-4");
+    assert!(long.evals.is_empty());
+    assert!(long.trainings.iter().all(|t| t.config.episodes == 250_000
+        && t.config.world == "office"
+        && t.config.test_every == 100));
     // More seeds only add cells: a reproduction grows without redoing what it has.
     let more = planner(3).plan(&Part::ALL).unwrap();
     assert!(
@@ -265,6 +289,7 @@ fn scopes(key: &str) -> Vec<String> {
         (Some("table2"), _) => vec!["transfer".into()],
         (Some("corridors"), _) => vec!["corridors".into()],
         (Some("corridors-early"), _) => vec!["corridors-early".into(), "corridors".into()],
+        (Some("long"), _) => vec!["long".into(), "office".into()],
         _ => panic!("{key}: no experiment"),
     }
 }
@@ -326,6 +351,9 @@ fn every_field_of_every_planned_run_is_an_entry_of_the_protocol_with_its_value()
             ("wander.noise_seeds", scale.wander_noise_seeds),
             ("wander.max_basic_actions", scale.wander_actions as u64),
             ("sweep.seeds", scale.sweep_seeds),
+            ("ablation.seeds", scale.ablation_seeds),
+            ("long.seeds", scale.long_seeds),
+            ("long.episodes", scale.long_episodes),
             ("test_every", scale.test_every),
         ] {
             assert_eq!(p.count(q, key).unwrap(), v, "{key}");

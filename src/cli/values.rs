@@ -85,6 +85,7 @@ value_enum!(crate::studies::reproduce::Part {
     Fig8: "Fig. 8: landmarks off, no goal, in the training world `corridors`",
     Fig9: "Fig. 9: the same policies in the unknown world",
     Ablation: "Sec. 5.2's last paragraph: only the immediate surroundings (R9..R13) against full RLPR",
+    Long: "Sec. 5.1: color-RLPR and color-GRLPR in `office` over 250,000 episodes",
 });
 
 #[cfg(test)]

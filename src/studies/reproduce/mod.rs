@@ -45,17 +45,20 @@ pub enum Part {
     Fig9,
     /// Sec. 5.2's last paragraph: only the immediate surroundings (R9..R13) against full RLPR.
     Ablation,
+    /// Sec. 5.1: color-RLPR and color-GRLPR in `office` over 250,000 episodes.
+    Long,
 }
 
 impl Part {
     /// Every part, in report order.
-    pub const ALL: [Part; 6] = [
+    pub const ALL: [Part; 7] = [
         Part::Table1,
         Part::Baselines,
         Part::Table2,
         Part::Fig8,
         Part::Fig9,
         Part::Ablation,
+        Part::Long,
     ];
 
     /// Lower-case name.
@@ -67,6 +70,7 @@ impl Part {
             Part::Fig8 => "fig8",
             Part::Fig9 => "fig9",
             Part::Ablation => "ablation",
+            Part::Long => "long",
         }
     }
 }
@@ -92,15 +96,21 @@ pub struct Scale {
     pub table2_noise_seeds: u64,
     /// Noise seeds per Fig. 8/9 run (qnav's choice).
     pub wander_noise_seeds: u64,
-    /// Training seeds of the baseline sweep and the ablation at most (qnav's choice).
+    /// Training seeds of the baseline sweep at most (qnav's choice).
     pub sweep_seeds: u64,
+    /// Training seeds of the ablation at most (qnav's choice, pre-registered).
+    pub ablation_seeds: u64,
+    /// Episodes of Sec. 5.1's long runs in `office` (the paper's 250,000).
+    pub long_episodes: u64,
+    /// Training seeds of the long runs at most (qnav's choice, pre-registered).
+    pub long_seeds: u64,
 }
 
 /// A reproduction's settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ReproduceConfig {
     /// Training seeds of every representation, as their numbers (the baseline sweep and the
-    /// ablation take the first [`Scale::sweep_seeds`] of them).
+    /// ablation and the long runs take their first ones).
     #[serde(deserialize_with = "crate::studies::seed_numbers::deserialize")]
     pub seeds: Vec<u64>,
     /// The experiments, in report order.
@@ -164,9 +174,10 @@ impl ReproduceConfig {
         protocol::Protocol::load(&self.protocol, &self.overrides)
     }
 
-    /// The seeds of the baseline sweep and the ablation: the first `sweep_seeds` of them.
-    pub fn sweep_seeds(&self, scale: &Scale) -> Vec<u64> {
-        let n = usize::try_from(scale.sweep_seeds).unwrap_or(usize::MAX);
+    /// The first `n` seeds: the baseline sweep's ([`Scale::sweep_seeds`]), the ablation's, the
+    /// long runs'.
+    pub fn first_seeds(&self, n: u64) -> Vec<u64> {
+        let n = usize::try_from(n).unwrap_or(usize::MAX);
         self.seeds.iter().copied().take(n).collect()
     }
 

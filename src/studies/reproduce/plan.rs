@@ -2,7 +2,7 @@
 //! the reproduction's settings, in one canonical order. A cell owns one directory (training) or
 //! one file (evaluation) named from its settings, so a finished cell is found and skipped.
 
-pub use super::protocol::{Protocol, TABLE2_WORLDS, VARIANTS, Variant};
+pub use super::protocol::{LONG, Protocol, TABLE2_WORLDS, VARIANTS, Variant};
 use super::{Part, Scale};
 use crate::error::Result;
 use crate::repr::ReprKind;
@@ -98,8 +98,8 @@ pub const ABLATION: [ReprKind; 4] = [
 
 /// Builds plans: the settings every cell is a function of.
 pub struct Planner {
-    /// Training seeds, as their numbers (the sweep and the ablation take the first
-    /// [`Scale::sweep_seeds`]).
+    /// Training seeds, as their numbers (the sweep, the ablation and the long runs take the first
+    /// [`Scale::sweep_seeds`], [`Scale::ablation_seeds`], [`Scale::long_seeds`]).
     pub seeds: Vec<u64>,
     /// Episode counts and evaluation sizes (the protocol's, or its `quick.` ones).
     pub scale: Scale,
@@ -110,7 +110,8 @@ pub struct Planner {
 impl Planner {
     /// A run of `kind` with `seed` whose fields come from the protocol's entries under `scopes`
     /// (in order of precedence: `office`, `transfer`, `corridors`, `corridors-early` before
-    /// `corridors`, a variant before `office`); the first experiment among them gives the episodes.
+    /// `corridors`, a variant or `long` before `office`); the first experiment among them gives
+    /// the episodes.
     fn training(
         &self,
         key: String,
@@ -127,6 +128,7 @@ impl Planner {
                 "transfer" => Some(sc.transfer_episodes),
                 "corridors-early" => Some(sc.early_episodes),
                 "corridors" => Some(sc.corridors_episodes),
+                "long" => Some(sc.long_episodes),
                 _ => None,
             })
             .unwrap_or(sc.corridors_episodes);
@@ -181,13 +183,18 @@ impl Planner {
         }
     }
 
+    /// The first `n` of the block's seeds.
+    fn first(&self, n: u64) -> impl Iterator<Item = u64> + Clone + '_ {
+        let n = usize::try_from(n).unwrap_or(usize::MAX);
+        self.seeds.iter().copied().take(n)
+    }
+
     /// Every cell of `parts`, in canonical order: parts in their order, then representation,
     /// then seed; a training run that several parts need appears once, where first needed.
     pub fn plan(&self, parts: &[Part]) -> Result<Plan> {
         let mut plan = Plan::default();
         let seeds = self.seeds.iter().copied();
-        let sweep = usize::try_from(self.scale.sweep_seeds).unwrap_or(usize::MAX);
-        let sweep_seeds = self.seeds.iter().copied().take(sweep);
+        let sweep_seeds = self.first(self.scale.sweep_seeds);
         for part in parts {
             match part {
                 Part::Table1 => {
@@ -267,11 +274,22 @@ impl Planner {
                     }
                 }
                 Part::Ablation => {
+                    let worlds = self.protocol.texts(&[], "ablation.worlds")?;
                     for kind in ABLATION {
-                        for s in sweep_seeds.clone() {
+                        for s in self.first(self.scale.ablation_seeds) {
                             let run = self.corridors(kind, s)?;
-                            self.wander(&run, Which::Best, "corridors", true, &mut plan);
+                            for (i, world) in worlds.iter().enumerate() {
+                                self.wander(&run, Which::Best, world, i == 0, &mut plan);
+                            }
                             plan.add(run);
+                        }
+                    }
+                }
+                Part::Long => {
+                    for kind in LONG {
+                        for s in self.first(self.scale.long_seeds) {
+                            let key = format!("long/{}/seed-{s}", kind.name());
+                            plan.add(self.training(key, &["long", "office"], kind, s)?);
                         }
                     }
                 }

@@ -17,6 +17,9 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
+/// Sec. 5.1's long runs' representations ("when using color-RLPR or color-GRLPR").
+pub const LONG: [ReprKind; 2] = [ReprKind::ColorRlpr, ReprKind::ColorGrlpr];
+
 /// Table 2's worlds: the training world, then the modified ones.
 pub const TABLE2_WORLDS: [&str; 4] = [
     "office-transfer",
@@ -207,6 +210,22 @@ const SETTINGS: &[&str] = &[
     "wander.noise_seeds",
     "wander.max_basic_actions",
     "sweep.seeds",
+    "ablation.seeds",
+    "ablation.worlds",
+    "long.episodes",
+    "long.seeds",
+    "table2.angles_deg",
+    "table2.paper_runs",
+    "verdict.state_action_pairs",
+    "verdict.state_action_factor",
+    "verdict.table2_angle_deg",
+    "verdict.coverage_share",
+    "verdict.wall_follow_width_frac",
+    "verdict.wall_follow_share",
+    "verdict.sustained_successes",
+    "verdict.sustained_tests",
+    "verdict.spin_basic_actions",
+    "verdict.spin_displacement_d",
     "verdict.collision_free_share",
     "verdict.early_colliding_starts_min",
     "verdict.early_colliding_starts_max",
@@ -240,6 +259,7 @@ fn fixed() -> Vec<(&'static str, Value)> {
         ("table2.worlds", json!(TABLE2_WORLDS)),
         ("fig8.policy", json!("best")),
         ("fig9.world", json!("unknown")),
+        ("long.representations", json!(LONG.map(ReprKind::name))),
     ]
 }
 
@@ -250,7 +270,7 @@ type Fields<'a> = &'a [(&'a str, bool)];
 fn scope_ok(scope: &str) -> bool {
     matches!(
         scope,
-        "office" | "transfer" | "corridors" | "corridors-early"
+        "office" | "transfer" | "corridors" | "corridors-early" | "long"
     ) || scope
         .strip_prefix("variant.")
         .is_some_and(|v| VARIANTS.iter().any(|x| x.name == v))
@@ -594,6 +614,24 @@ impl Protocol {
             .ok_or_else(|| Error::invalid(&self.path, key, format!("{v}; expected a string")))
     }
 
+    /// A list of strings, at least one.
+    pub fn texts(&self, scopes: &[&str], key: &str) -> Result<Vec<String>> {
+        let v = self.value(scopes, key)?;
+        let bad = || Error::invalid(&self.path, key, format!("{v}; expected a list of strings"));
+        let list = v.as_array().filter(|a| !a.is_empty()).ok_or_else(bad)?;
+        list.iter()
+            .map(|x| x.as_str().map(str::to_owned).ok_or_else(bad))
+            .collect()
+    }
+
+    /// A list of numbers, at least one.
+    pub fn numbers(&self, scopes: &[&str], key: &str) -> Result<Vec<f64>> {
+        let v = self.value(scopes, key)?;
+        let bad = || Error::invalid(&self.path, key, format!("{v}; expected a list of numbers"));
+        let list = v.as_array().filter(|a| !a.is_empty()).ok_or_else(bad)?;
+        list.iter().map(|x| x.as_f64().ok_or_else(bad)).collect()
+    }
+
     /// Sets every field of `config` but the cell's own ([`CELL_LEAVES`]) from its entry under
     /// `scopes`; a field without an entry, or an entry whose value the field cannot take, is an
     /// error naming it.
@@ -669,6 +707,9 @@ impl Protocol {
             table2_noise_seeds: n("table2.noise_seeds")?,
             wander_noise_seeds: n("wander.noise_seeds")?,
             sweep_seeds: n("sweep.seeds")?,
+            ablation_seeds: n("ablation.seeds")?,
+            long_episodes: n("long.episodes")?,
+            long_seeds: n("long.seeds")?,
         })
     }
 

@@ -430,7 +430,7 @@ pub fn collect(
         );
     }
     if has(Part::Baselines) {
-        let sweep = config.sweep_seeds(&sc);
+        let sweep = config.first_seeds(sc.sweep_seeds);
         let mut sets = Vec::new();
         for k in [
             ReprKind::Coordinates,
@@ -484,7 +484,7 @@ pub fn collect(
         r.fig9 = Some(wander(out, plan, config, &sc, "unknown")?);
     }
     if has(Part::Ablation) {
-        let sweep = config.sweep_seeds(&sc);
+        let sweep = config.first_seeds(sc.ablation_seeds);
         let mut rows = Vec::new();
         for k in ABLATION {
             let prefix = format!("corridors/{}/", k.name());
