@@ -81,19 +81,7 @@ fn a_run_writes_curve_summary_and_policy_and_is_deterministic() {
     assert_eq!(policy("a")["format"], "qnav-policy");
     assert_eq!(policy("a"), policy("b"), "same seed, same policy");
     // Training again into a finished run without --resume is refused.
-    let out = qnav(
-        d,
-        &[
-            "train",
-            "--quiet",
-            "--world",
-            "tiny.toml",
-            "--out",
-            "a",
-            "--episodes",
-            "10",
-        ],
-    );
+    let out = qnav(d, &common::tiny_train_as("color-grlpr", "a", "10", &[]));
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--resume"));
 }
@@ -118,23 +106,12 @@ fn resume_continues_exactly_where_the_run_stopped() {
     // Resuming with another configuration is refused.
     let out = qnav(
         d,
-        &[
-            "train",
-            "--quiet",
-            "--world",
-            "tiny.toml",
-            "--repr",
+        &common::tiny_train_as(
             "color-only",
-            "--episodes",
-            "300",
-            "--test-every",
-            "50",
-            "--seed",
-            "3",
-            "--out",
             "parts",
-            "--resume",
-        ],
+            "300",
+            &["--test-every", "50", "--seed", "3", "--resume"],
+        ),
     );
     assert_eq!(
         out.status.code(),
@@ -217,22 +194,12 @@ fn plot_draws_one_curve_per_run() {
     let d = dir.path();
     ok(
         d,
-        &[
-            "train",
-            "--quiet",
-            "--world",
-            "tiny.toml",
-            "--repr",
+        &common::tiny_train_as(
             "color-grlpr",
-            "--episodes",
-            "100",
-            "--test-every",
-            "50",
-            "--seeds",
-            "0..2",
-            "--out",
             "g",
-        ],
+            "100",
+            &["--test-every", "50", "--seeds", "0..2"],
+        ),
     );
     assert!(d.join("g/seed-0/curve.csv").is_file() && d.join("g/seed-1/curve.csv").is_file());
     ok(d, &["plot", "g", "-o", "c.svg"]);
@@ -307,18 +274,7 @@ fn an_action_spec_file_sets_the_basic_actions() {
     std::fs::write(d.join("typo.toml"), "turn_degrees = 5\n").unwrap();
     let out = qnav(
         d,
-        &[
-            "train",
-            "--quiet",
-            "--world",
-            "tiny.toml",
-            "--episodes",
-            "5",
-            "--out",
-            "t",
-            "--actions",
-            "typo.toml",
-        ],
+        &common::tiny_train_as("color-grlpr", "t", "5", &["--actions", "typo.toml"]),
     );
     assert!(String::from_utf8_lossy(&out.stderr).contains("turn_degrees"));
 }
@@ -490,20 +446,12 @@ fn best_policy_and_checkpoints_are_kept() {
     // Checkpoints only at tests.
     let out = qnav(
         d,
-        &[
-            "train",
-            "--quiet",
-            "--world",
-            "tiny.toml",
-            "--episodes",
-            "100",
-            "--test-every",
-            "50",
-            "--checkpoint-every",
-            "70",
-            "--out",
+        &common::tiny_train_as(
+            "color-grlpr",
             "bad",
-        ],
+            "100",
+            &["--test-every", "50", "--checkpoint-every", "70"],
+        ),
     );
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--checkpoint-every"));
@@ -512,7 +460,7 @@ fn best_policy_and_checkpoints_are_kept() {
 /// With landmarks off, GRLPR's decisions rest on the tilings that group the unknown colour with
 /// trained colours. `qnav inspect` shows them: with N = 25 and uniform offsets the upper tilings
 /// (19..24 for the tiny world's six landmarks) join tiling 0; with Sutton's offsets, only tiling 0,
-/// the one that holds every colour in one tile. By default N comes from the world: 8 here.
+/// the one that holds every colour in one tile. N is the paper's 25 by default (Sec. 4.3).
 #[test]
 fn inspect_shows_which_tilings_decide_with_landmarks_off() {
     let dir = common::tiny_dir();
@@ -521,24 +469,19 @@ fn inspect_shows_which_tilings_decide_with_landmarks_off() {
         let out = format!("g-{offsets}");
         ok(
             d,
-            &[
-                "train",
-                "--quiet",
-                "--world",
-                "tiny.toml",
-                "--repr",
+            &common::tiny_train_as(
                 "color-grlpr",
-                "--episodes",
-                "200",
-                "--test-every",
-                "100",
-                "--grlpr-offsets",
-                offsets,
-                "--grlpr-colors",
-                "25",
-                "--out",
                 &out,
-            ],
+                "200",
+                &[
+                    "--test-every",
+                    "100",
+                    "--grlpr-offsets",
+                    offsets,
+                    "--grlpr-colors",
+                    "25",
+                ],
+            ),
         );
         let policy = format!("{out}/policy.qnav");
         let v: serde_json::Value = serde_json::from_str(&ok(
@@ -576,39 +519,12 @@ fn inspect_shows_which_tilings_decide_with_landmarks_off() {
             .unwrap()
     };
     assert_eq!(config("g-uniform")["spec"]["repr"]["grlpr_colors"], 25);
-    ok(
-        d,
-        &[
-            "train",
-            "--quiet",
-            "--world",
-            "tiny.toml",
-            "--repr",
-            "color-grlpr",
-            "--episodes",
-            "10",
-            "--out",
-            "auto",
-        ],
-    );
+    ok(d, &common::tiny_train_as("color-grlpr", "auto", "10", &[]));
     // The paper's 25 by default (Sec. 4.3); the world's count only when asked for.
     assert_eq!(config("auto")["spec"]["repr"]["grlpr_colors"], 25);
     ok(
         d,
-        &[
-            "train",
-            "--quiet",
-            "--world",
-            "tiny.toml",
-            "--repr",
-            "color-grlpr",
-            "--episodes",
-            "10",
-            "--grlpr-colors",
-            "world",
-            "--out",
-            "world",
-        ],
+        &common::tiny_train_as("color-grlpr", "world", "10", &["--grlpr-colors", "world"]),
     );
     assert_eq!(
         config("world")["spec"]["repr"]["grlpr_colors"],

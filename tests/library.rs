@@ -125,23 +125,7 @@ fn library_errors_name_the_field_and_the_command_line_names_the_flag() {
 
 /// Trains a tiny tabular policy and returns its file's JSON, without the checksum.
 fn tiny_policy(d: &std::path::Path) -> serde_json::Value {
-    ok(
-        d,
-        &[
-            "train",
-            "--quiet",
-            "--world",
-            "tiny.toml",
-            "--repr",
-            "color-rlpr",
-            "--episodes",
-            "50",
-            "--test-every",
-            "50",
-            "--out",
-            "run",
-        ],
-    );
+    ok(d, &common::tiny_train("run", "50", &["--test-every", "50"]));
     let mut p: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(d.join("run/policy.qnav")).unwrap()).unwrap();
     // Edited on purpose: without its checksum, as the checksum error tells a user to do.
@@ -253,20 +237,7 @@ fn a_policy_is_evaluated_from_anywhere_and_refuses_zero_tilings() {
     let d = dir.path();
     ok(
         d,
-        &[
-            "train",
-            "--quiet",
-            "--world",
-            "tiny.toml",
-            "--repr",
-            "color-grlpr",
-            "--episodes",
-            "20",
-            "--test-every",
-            "20",
-            "--out",
-            "run",
-        ],
+        &common::tiny_train_as("color-grlpr", "run", "20", &["--test-every", "20"]),
     );
     // From another directory, the policy still finds the world it was trained in.
     let elsewhere = tempfile::tempdir().unwrap();

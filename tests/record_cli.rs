@@ -148,26 +148,20 @@ fn train_records_every_kth_episode_to_its_own_file() {
     let d = dir.path();
     ok(
         d,
-        &[
-            "train",
-            "--quiet",
-            "--world",
-            "tiny.toml",
-            "--repr",
-            "color-rlpr",
-            "--episodes",
-            "7",
-            "--test-every",
-            "7",
-            "--seed",
-            "3",
-            "--out",
+        &common::tiny_train(
             "run",
-            "--record-every",
-            "3",
-            "--mcap-dir",
-            "rec",
-        ],
+            "7",
+            &[
+                "--test-every",
+                "7",
+                "--seed",
+                "3",
+                "--record-every",
+                "3",
+                "--mcap-dir",
+                "rec",
+            ],
+        ),
     );
     let mut names: Vec<String> = std::fs::read_dir(d.join("rec"))
         .unwrap()
@@ -259,20 +253,12 @@ fn bad_recording_paths_fail_at_once_and_leave_nothing() {
     std::fs::write(d.join("afile"), b"x").unwrap();
     let err = fails(
         d,
-        &[
-            "train",
-            "--quiet",
-            "--world",
-            "tiny.toml",
-            "--episodes",
-            "2",
-            "--out",
+        &common::tiny_train_as(
+            "color-grlpr",
             "run",
-            "--record-every",
-            "1",
-            "--mcap-dir",
-            "afile",
-        ],
+            "2",
+            &["--record-every", "1", "--mcap-dir", "afile"],
+        ),
         1,
     );
     assert!(

@@ -293,23 +293,11 @@ fn too_many_seeds_say_what_the_limit_is() {
 fn a_second_run_on_a_directory_in_use_fails_naming_the_holder() {
     let dir = common::tiny_dir();
     let d = dir.path();
-    let mut first = qnav_cmd(
-        d,
-        &[
-            "train",
-            "--quiet",
-            "--world",
-            "tiny.toml",
-            "--episodes",
-            "100000",
-            "--out",
-            "r",
-        ],
-    )
-    .stdout(Stdio::null())
-    .stderr(Stdio::null())
-    .spawn()
-    .unwrap();
+    let mut first = qnav_cmd(d, &common::tiny_train_as("color-grlpr", "r", "100000", &[]))
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
     let lock = d.join("r/.lock");
     let pid = first.id().to_string();
     common::wait_until("the first run never took the lock", 60, ms(20), || {
@@ -317,17 +305,7 @@ fn a_second_run_on_a_directory_in_use_fails_naming_the_holder() {
     });
     let err = fails(
         d,
-        &[
-            "train",
-            "--quiet",
-            "--world",
-            "tiny.toml",
-            "--episodes",
-            "10",
-            "--out",
-            "r",
-            "--resume",
-        ],
+        &common::tiny_train_as("color-grlpr", "r", "10", &["--resume"]),
         2,
     );
     first.kill().unwrap();

@@ -172,13 +172,23 @@ pub fn tiny_dir() -> tempfile::TempDir {
 /// The arguments of a quiet `qnav train` of color-RLPR in `tiny.toml` ([`tiny_dir`]) for
 /// `episodes` episodes into `out`, then `extra`.
 pub fn tiny_train<'a>(out: &'a str, episodes: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
+    tiny_train_as("color-rlpr", out, episodes, extra)
+}
+
+/// [`tiny_train`] of representation `repr`.
+pub fn tiny_train_as<'a>(
+    repr: &'a str,
+    out: &'a str,
+    episodes: &'a str,
+    extra: &[&'a str],
+) -> Vec<&'a str> {
     let mut a = vec![
         "train",
         "--quiet",
         "--world",
         "tiny.toml",
         "--repr",
-        "color-rlpr",
+        repr,
         "--episodes",
         episodes,
         "--out",
