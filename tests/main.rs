@@ -41,6 +41,7 @@ mod shards;
 mod sweep_files;
 mod transfer;
 mod transfer_long;
+mod transfer_worlds;
 mod world_file;
 mod world_generate;
 mod world_import;

@@ -39,6 +39,7 @@ fn the_cells_are_a_grid_in_canonical_order() {
         robots: vec![],
         noise_seeds: vec![0, 1],
         landmarks: true,
+        goal: true,
         max_basic_actions: None,
         train: None,
     };

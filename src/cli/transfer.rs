@@ -5,7 +5,7 @@ use crate::sim::BackendKind;
 use crate::sim::randomize::Randomize;
 use crate::studies::transfer::table::Summary;
 use crate::studies::transfer::train_grid::TrainGrid;
-use crate::studies::transfer::{Sweep, TransferConfig, merge, transfer};
+use crate::studies::transfer::{Sweep, TransferConfig, expand_worlds, merge, transfer};
 use crate::sweep::shard::Shard;
 use crate::sweep::{Outcome, SweepOptions};
 use clap::Args;
@@ -42,7 +42,8 @@ pub struct TransferArgs {
     /// rows "PROFILE~randomized" of the matrix.
     #[arg(long, value_name = "FIELD=LO..HI")]
     pub train_randomize: Vec<String>,
-    /// Worlds to test in (default: each policy's own).
+    /// Worlds to test in (default: each policy's own): names, files, a directory (each .toml in
+    /// it), or generated:KIND:K (the K worlds generated-KIND-0.. of `qnav world generate`).
     #[arg(long, value_delimiter = ',')]
     pub world: Vec<String>,
     /// Test profiles the swept fields are set on: names from robots/dynamics.toml or .toml files.
@@ -69,6 +70,10 @@ pub struct TransferArgs {
     /// Landmarks: on, or off.
     #[arg(long, value_enum, default_value_t = super::OnOff::On)]
     pub landmarks: super::OnOff,
+    /// No goal: a run ends by collision or at the action cap (as in the paper's Fig. 8/9); the
+    /// study measures collisions and the share of the world explored.
+    #[arg(long)]
+    pub no_goal: bool,
     /// Basic actions per run at most (default: each policy's episode cap).
     #[arg(long)]
     pub max_actions: Option<usize>,
@@ -128,13 +133,15 @@ pub fn run(a: TransferArgs) -> Result<()> {
             .iter()
             .map(|p| std::path::absolute(p).unwrap_or_else(|_| p.clone()))
             .collect(),
-        worlds: a.world.clone(),
+        worlds: expand_worlds(&a.world)
+            .map_err(|e| super::as_error_of("--world", "transfer.worlds", e))?,
         profiles: a.dynamics.clone(),
         sweeps,
         backends: a.backend.clone(),
         robots: a.robot.clone(),
         noise_seeds: a.seeds.at_most("--seeds", 1000, "per cell")?,
         landmarks: a.landmarks.is_on(),
+        goal: !a.no_goal,
         max_basic_actions: a.max_actions,
         train: (!a.train_profiles.is_empty())
             .then(|| -> Result<TrainGrid> {
@@ -196,7 +203,7 @@ pub(crate) fn report_outcome(
             });
         }
     };
-    for g in &summary.groups {
+    for g in summary.groups.iter().chain(&summary.over_worlds) {
         let s = &g.setting;
         let values: Vec<String> = config
             .sweeps
@@ -204,8 +211,14 @@ pub(crate) fn report_outcome(
             .zip(&s.values)
             .map(|(w, v)| format!(" {}={v}", w.field))
             .collect();
+        let found = if config.goal {
+            format!("{} reach the goal", g.success)
+        } else {
+            let explored = g.explored_over_policies.map_or(0.0, |e| e.mean);
+            format!("{:.1} % of the world explored", 100.0 * explored)
+        };
         outln!(
-            "{} trained {} in {} on {} ({}) under {}{}: {} reach the goal, {:.1} % collide ({} policies)",
+            "{} trained {} in {} on {} ({}) under {}{}: {found}, {:.1} % collide ({} policies)",
             s.repr.name(),
             s.trained_under,
             s.world,
@@ -213,7 +226,6 @@ pub(crate) fn report_outcome(
             s.robot,
             s.profile,
             values.join(""),
-            g.success,
             100.0 * g.collision.rate,
             g.policies
         )?;

@@ -76,12 +76,78 @@ pub struct TransferConfig {
     pub noise_seeds: Vec<u64>,
     /// Landmarks seen.
     pub landmarks: bool,
+    /// The goal ends a run; without it a run ends by collision or at the action cap, and the
+    /// study measures collisions and the share of the world explored (the paper's Fig. 8/9).
+    #[serde(default = "yes", skip_serializing_if = "is_yes")]
+    pub goal: bool,
     /// Basic actions per run at most (default: each policy's episode cap).
     pub max_basic_actions: Option<usize>,
     /// Policies to train first, under each of several profiles (a train-under/test-under
     /// matrix); their best policies join `policies`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub train: Option<train_grid::TrainGrid>,
+}
+
+fn yes() -> bool {
+    true
+}
+
+fn is_yes(b: &bool) -> bool {
+    *b
+}
+
+/// The most worlds one entry of a world list may stand for.
+pub const MAX_WORLDS_PER_ENTRY: u64 = 10_000;
+
+/// A study's world list as its cells take it: `generated:KIND:K` stands for the K generated
+/// worlds `generated-KIND-0` to `generated-KIND-(K-1)` ([`crate::worldgen::generate::name`]), a
+/// directory for every `.toml` file in it (sorted by name), anything else for itself. The
+/// study records the expanded list, so that a directory that changed later is a study with
+/// other settings, not silently another one.
+pub fn expand_worlds(entries: &[String]) -> Result<Vec<String>> {
+    use crate::worldgen::generate::{KINDS, Kind};
+    let mut out = Vec::new();
+    for e in entries {
+        if let Some(rest) = e.strip_prefix("generated:") {
+            let kinds = KINDS;
+            let bad = || {
+                Error::config(
+                    "transfer.worlds",
+                    format!(
+                        "{e:?}; expected generated:KIND:K with KIND one of {} and K from 1 to \
+                         {MAX_WORLDS_PER_ENTRY}",
+                        kinds.map(Kind::name).join(", ")
+                    ),
+                )
+            };
+            let (kind, count) = rest.split_once(':').ok_or_else(bad)?;
+            let kind = (kinds.into_iter().find(|k| k.name() == kind)).ok_or_else(bad)?;
+            let count = (count.parse::<u64>().ok())
+                .filter(|k| (1..=MAX_WORLDS_PER_ENTRY).contains(k))
+                .ok_or_else(bad)?;
+            out.extend((0..count).map(|seed| crate::worldgen::generate::name(kind, seed)));
+        } else if Path::new(e).is_dir() {
+            let read = std::fs::read_dir(e).map_err(|err| Error::io(Path::new(e), err))?;
+            let mut files = Vec::new();
+            for entry in read {
+                let path = entry.map_err(|err| Error::io(Path::new(e), err))?.path();
+                if path.is_file() && path.extension().is_some_and(|x| x == "toml") {
+                    files.push(path.display().to_string());
+                }
+            }
+            if files.is_empty() {
+                return Err(Error::config(
+                    "transfer.worlds",
+                    format!("{e}: a directory with no world (.toml) files"),
+                ));
+            }
+            files.sort();
+            out.extend(files);
+        } else {
+            out.push(e.clone());
+        }
+    }
+    Ok(out)
 }
 
 /// One evaluation of a study.
@@ -196,6 +262,7 @@ impl TransferConfig {
             robots: vec![],
             noise_seeds: vec![0, 1, 2],
             landmarks: true,
+            goal: true,
             max_basic_actions: None,
             train: None,
         }
@@ -356,7 +423,7 @@ impl TransferConfig {
     /// policies it is given (the matrix's own are trained by it).
     pub fn resolve_inputs(&self) -> Result<()> {
         for w in &self.worlds {
-            crate::bundled::world(w)?;
+            crate::worldgen::generate::world(w)?;
         }
         for r in &self.robots {
             crate::bundled::robot_with_args(r, &crate::robot::urdf::XacroArgs::new())?;
@@ -383,7 +450,7 @@ impl TransferConfig {
     pub fn eval_config(&self, cell: &Cell, policy: &PolicyFile) -> Result<EvalConfig> {
         let world_name = cell.world.clone().unwrap_or_else(|| policy.world.clone());
         Ok(EvalConfig {
-            world: crate::bundled::world(&world_name)?,
+            world: crate::worldgen::generate::world(&world_name)?,
             robot: cell.robot.clone().unwrap_or_else(|| policy.robot.clone()),
             xacro_args: if cell.robot.is_none() {
                 policy.xacro_args.clone()
@@ -393,7 +460,7 @@ impl TransferConfig {
             backend: cell.backend,
             dynamics: self.dynamics(cell)?,
             landmarks: self.landmarks,
-            goal: true,
+            goal: self.goal,
             max_basic_actions: self.max_basic_actions,
             seed: cell.noise_seed,
         })

@@ -198,7 +198,7 @@ impl Study for TransferConfig {
                 let n = match starts.get(world) {
                     Some(&n) => n,
                     None => {
-                        let n = crate::bundled::world(world)?.starts.len();
+                        let n = crate::worldgen::generate::world(world)?.starts.len();
                         starts.insert(world.clone(), n);
                         n
                     }

@@ -57,6 +57,8 @@ pub struct Row {
     pub basic_actions_to_goal: Option<f64>,
     /// The same in seconds of simulated time.
     pub time_to_goal_s: Option<f64>,
+    /// Share of the world's free cells the cell's runs passed through together.
+    pub explored: f64,
 }
 
 /// The rows of every cell, in the cells' order.
@@ -101,6 +103,7 @@ pub fn rows(
                     / r.runs.len().max(1) as f64,
                 basic_actions_to_goal: to_goal,
                 time_to_goal_s: to_goal.map(|n| n * p.spec.actions.control_period_s),
+                explored: r.explored_all,
             }
         })
         .collect()
@@ -124,7 +127,7 @@ pub fn write_csv(path: &Path, config: &TransferConfig, rows: &[Row]) -> Result<(
     for sw in &config.sweeps {
         let _ = write!(s, ",{}", csv_field(&sw.field));
     }
-    s.push_str(",noise_seed,runs,successes,collisions,truncations,mean_path_m,mean_basic_actions_to_goal,mean_time_to_goal_s\n");
+    s.push_str(",noise_seed,runs,successes,collisions,truncations,mean_path_m,mean_basic_actions_to_goal,mean_time_to_goal_s,explored\n");
     for r in rows {
         let st = &r.setting;
         let _ = write!(
@@ -144,7 +147,7 @@ pub fn write_csv(path: &Path, config: &TransferConfig, rows: &[Row]) -> Result<(
         }
         let _ = writeln!(
             s,
-            ",{},{},{},{},{},{:.3},{},{}",
+            ",{},{},{},{},{},{:.3},{},{},{:.4}",
             r.noise_seed,
             r.runs,
             r.successes,
@@ -152,7 +155,8 @@ pub fn write_csv(path: &Path, config: &TransferConfig, rows: &[Row]) -> Result<(
             r.truncations,
             r.mean_path_m,
             opt(r.basic_actions_to_goal),
-            opt(r.time_to_goal_s)
+            opt(r.time_to_goal_s),
+            r.explored
         );
     }
     write_atomic(path, s.as_bytes())
@@ -171,6 +175,12 @@ pub struct Group {
     pub success_over_policies: Option<MeanCi>,
     /// Collisions over every run.
     pub collision: Rate,
+    /// Each policy's colliding share (over its cells): mean and 95 % interval over policies.
+    #[serde(default)]
+    pub collision_over_policies: Option<MeanCi>,
+    /// Each policy's mean explored share (over its cells): mean and 95 % interval over policies.
+    #[serde(default)]
+    pub explored_over_policies: Option<MeanCi>,
     /// Mean path length per run, metres.
     pub mean_path_m: f64,
     /// Mean time to the goal of successful runs, seconds.
@@ -184,32 +194,73 @@ pub struct Summary {
     pub config: TransferConfig,
     /// Groups.
     pub groups: Vec<Group>,
+    /// With several test worlds: the groups again with every world pooled (world "all N
+    /// worlds"), each policy's figures taken over all its worlds, so that the intervals are
+    /// over training seeds.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub over_worlds: Vec<Group>,
 }
 
 /// Pools the rows by setting.
 pub fn summarize(config: &TransferConfig, rows: &[Row]) -> Summary {
+    let worlds = {
+        let mut w: Vec<&str> = rows.iter().map(|r| r.setting.world.as_str()).collect();
+        w.sort_unstable();
+        w.dedup();
+        w.len()
+    };
+    let pooled: Vec<Row> = rows
+        .iter()
+        .map(|r| {
+            let mut r = r.clone();
+            r.setting.world = format!("all {worlds} worlds");
+            r
+        })
+        .collect();
+    Summary {
+        config: config.clone(),
+        groups: groups(rows),
+        over_worlds: if worlds > 1 {
+            groups(&pooled)
+        } else {
+            Vec::new()
+        },
+    }
+}
+
+/// One group per setting of `rows`, in their order.
+fn groups(rows: &[Row]) -> Vec<Group> {
     let mut settings: Vec<&Setting> = Vec::new();
     for r in rows {
         if !settings.contains(&&r.setting) {
             settings.push(&r.setting);
         }
     }
-    let groups = settings
+    settings
         .into_iter()
         .map(|st| {
             let of: Vec<&Row> = rows.iter().filter(|r| &r.setting == st).collect();
             let mut policies: Vec<&str> = of.iter().map(|r| r.policy.as_str()).collect();
+            policies.sort_unstable();
             policies.dedup();
-            let per_policy: Vec<f64> = policies
-                .iter()
-                .map(|p| {
-                    let mine: Vec<&&Row> = of.iter().filter(|r| r.policy == *p).collect();
-                    let (k, n) = mine
-                        .iter()
-                        .fold((0, 0), |(k, n), r| (k + r.successes, n + r.runs));
+            // Each policy's share of its runs (or mean over its cells), for intervals over
+            // policies: a policy's runs are not independent of each other.
+            let per_policy = |f: &dyn Fn(&[&Row]) -> f64| -> Option<MeanCi> {
+                let v: Vec<f64> = (policies.iter())
+                    .map(|p| {
+                        let mine: Vec<&Row> =
+                            of.iter().copied().filter(|r| r.policy == *p).collect();
+                        f(&mine)
+                    })
+                    .collect();
+                mean_ci(&v)
+            };
+            let share = |count: fn(&Row) -> u64| {
+                move |mine: &[&Row]| {
+                    let (k, n) = (mine.iter()).fold((0, 0), |(k, n), r| (k + count(r), n + r.runs));
                     k as f64 / n.max(1) as f64
-                })
-                .collect();
+                }
+            };
             let sum = |f: fn(&Row) -> u64| of.iter().map(|r| f(r)).sum::<u64>();
             let runs = sum(|r| r.runs);
             let times: Vec<f64> = of.iter().filter_map(|r| r.time_to_goal_s).collect();
@@ -217,18 +268,18 @@ pub fn summarize(config: &TransferConfig, rows: &[Row]) -> Summary {
                 setting: st.clone(),
                 policies: policies.len(),
                 success: wilson(sum(|r| r.successes), runs),
-                success_over_policies: mean_ci(&per_policy),
+                success_over_policies: per_policy(&share(|r| r.successes)),
                 collision: wilson(sum(|r| r.collisions), runs),
+                collision_over_policies: per_policy(&share(|r| r.collisions)),
+                explored_over_policies: per_policy(&|mine: &[&Row]| {
+                    mine.iter().map(|r| r.explored).sum::<f64>() / mine.len().max(1) as f64
+                }),
                 mean_path_m: of.iter().map(|r| r.mean_path_m).sum::<f64>() / of.len().max(1) as f64,
                 mean_time_to_goal_s: (!times.is_empty())
                     .then(|| times.iter().sum::<f64>() / times.len() as f64),
             }
         })
-        .collect();
-    Summary {
-        config: config.clone(),
-        groups,
-    }
+        .collect()
 }
 
 /// Writes `summary.json`.

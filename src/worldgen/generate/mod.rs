@@ -54,6 +54,43 @@ impl Kind {
     }
 }
 
+/// The prefix of a generated world's name: `generated-KIND-SEED` is the world `qnav world
+/// generate --kind KIND --seed SEED` writes with its default settings.
+pub const NAME_PREFIX: &str = "generated-";
+
+/// The kinds, in the order the command line lists them.
+pub const KINDS: [Kind; 3] = [Kind::Corridors, Kind::Office, Kind::Maze];
+
+/// The name [`world`] resolves to the generated world of `kind` and `seed` (default settings).
+pub fn name(kind: Kind, seed: u64) -> String {
+    format!("{NAME_PREFIX}{}-{seed}", kind.name())
+}
+
+/// A world file, a bundled world, or a generated one by [`name`] (`generated-corridors-17`):
+/// what a study over generated worlds loads its worlds with.
+pub fn world(name_or_path: &str) -> Result<World> {
+    if std::path::Path::new(name_or_path).is_file() || !name_or_path.starts_with(NAME_PREFIX) {
+        return crate::bundled::world(name_or_path);
+    }
+    let parsed = (name_or_path.strip_prefix(NAME_PREFIX))
+        .and_then(|rest| rest.rsplit_once('-'))
+        .and_then(|(kind, seed)| {
+            let kind = KINDS.into_iter().find(|k| k.name() == kind)?;
+            Some((kind, seed.parse::<u64>().ok()?))
+        });
+    let Some((kind, seed)) = parsed else {
+        return Err(Error::config(
+            "world",
+            format!(
+                "{name_or_path:?}; a generated world is named {NAME_PREFIX}KIND-SEED with KIND \
+                 one of {} and SEED a whole number",
+                KINDS.map(Kind::name).join(", ")
+            ),
+        ));
+    };
+    generate(&GenerateConfig::new(kind), seed)
+}
+
 /// The default narrowest corridor, robot sizes: the paper's office has its narrowest dead end at
 /// 0.8 m, 4 d for the 0.2 m robot.
 pub const MIN_WIDTH_D: f64 = 4.0;
