@@ -61,22 +61,29 @@ pub const ROBOTS: [(&str, &str, &str); 2] = [
     ),
 ];
 
-/// Loads a world from a file path, or a bundled world by name (`office`, `worlds/office.toml`).
+/// Loads a world from a file path, or a bundled world by name (`office`, `worlds/office.toml`),
+/// or a world of Table 2's angle family by name (`office-transfer-angle-75`: generated from
+/// `office-transfer`, [`crate::world::angles`]).
 pub fn world(name_or_path: &str) -> Result<World> {
     let path = Path::new(name_or_path);
     if path.is_file() {
         return crate::world::file::load(path);
+    }
+    if let Some(theta_deg) = crate::world::angles::parse(name_or_path) {
+        let theta_deg = theta_deg?;
+        return crate::world::angles::sheared(&world(crate::world::angles::BASE)?, theta_deg);
     }
     match WORLDS
         .iter()
         .find(|(name, p, _)| *name == name_or_path || *p == name_or_path)
     {
         Some((_, p, text)) => crate::world::file::parse(text, Path::new(p)),
-        None => Err(not_found(
-            "world",
-            name_or_path,
-            WORLDS.map(|w| w.0).as_slice(),
-        )),
+        None => {
+            let family = format!("{}DEG (DEG in (0, 90])", crate::world::angles::PREFIX);
+            let mut names = WORLDS.map(|w| w.0).to_vec();
+            names.push(&family);
+            Err(not_found("world", name_or_path, &names))
+        }
     }
 }
 

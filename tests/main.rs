@@ -10,6 +10,7 @@ mod common;
 
 mod architecture;
 
+mod angle_family;
 mod backends_agree;
 mod background;
 mod cli;

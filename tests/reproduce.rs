@@ -754,3 +754,208 @@ fn every_policy_draws_evaluation_noise_of_its_own() {
     // Not a training run's seed: training streams are seeded by the seed's small number.
     assert!(all.iter().all(|s| *s > 1 << 20), "{all:?}");
 }
+
+#[test]
+fn table2_evaluates_every_policy_in_every_world_of_the_angle_family() {
+    let plan = planner(2).plan(&[Part::Table2]).unwrap();
+    let angles = [90, 85, 80, 75, 70, 65, 60];
+    // 2 representations x 2 seeds x 2 policies x (4 worlds + 7 angles) x 5 noise seeds.
+    assert_eq!(plan.evals.len(), 2 * 2 * 2 * 11 * 5);
+    assert_eq!(plan.trainings.len(), 4, "no training added");
+    for run in ["table2/color-rlpr/seed-0", "table2/color-grlpr/seed-1"] {
+        for which in ["best", "last"] {
+            for a in angles {
+                for noise in 0..5 {
+                    let key = format!("{run}/office-transfer-angle-{a}-{which}-noise{noise}");
+                    let e = plan
+                        .evals
+                        .iter()
+                        .find(|e| e.key == key)
+                        .unwrap_or_else(|| panic!("{key} is not planned"));
+                    assert_eq!(e.world, format!("office-transfer-angle-{a}"));
+                    assert!(e.landmarks && e.goal && e.noise_seed == noise && e.run == run);
+                    // Drawn: the first seed's best policy at the judging angle only.
+                    assert_eq!(
+                        e.draw,
+                        run.ends_with("seed-0") && which == "best" && a == 75 && noise == 0,
+                        "{key}"
+                    );
+                }
+            }
+        }
+    }
+    // Canonical order: a policy's existing Table 2 worlds, then the family in the protocol's order.
+    let worlds: Vec<&str> = (plan.evals.iter())
+        .filter(|e| {
+            e.run == "table2/color-rlpr/seed-0" && e.which == Which::Best && e.noise_seed == 0
+        })
+        .map(|e| e.world.as_str())
+        .collect();
+    assert_eq!(worlds[..4], qnav::studies::reproduce::plan::TABLE2_WORLDS);
+    assert_eq!(worlds[4], "office-transfer-angle-90");
+    assert_eq!(worlds[10], "office-transfer-angle-60");
+    // A judging angle outside the family, or a bad angle in it, is refused naming the entry.
+    for (set, field) in [
+        ("verdict.table2_angle_deg=72", "verdict.table2_angle_deg"),
+        ("table2.angles_deg=[90.0, 120.0]", "table2.angles_deg"),
+        ("table2.angles_deg=[75.0, 75.0]", "table2.angles_deg"),
+    ] {
+        let protocol = Protocol::load("paper", &[Override::parse(set).unwrap()]).unwrap();
+        let p = Planner {
+            seeds: vec![0, 1],
+            scale: protocol.scale(false).unwrap(),
+            protocol,
+        };
+        let e = p.plan(&[Part::Table2]).unwrap_err().to_string();
+        assert!(e.contains(field), "{set}: {e}");
+    }
+}
+
+#[test]
+fn table2_claims_are_judged_at_the_squeezed_world_and_the_pre_registered_angle() {
+    use qnav::stats::Verdict::{Fails, Holds, Inconclusive};
+    use qnav::studies::reproduce::claims::{Bars, Table2Shares, table2_judged};
+    use qnav::studies::reproduce::curve::SeedShares;
+    let bars = Bars::of(&Protocol::load("paper", &[]).unwrap()).unwrap();
+    let shares = |success: &[f64], colliding: &[f64]| {
+        SeedShares::from_seeds(success.to_vec(), colliding.to_vec())
+    };
+    let judge = |rl: [&SeedShares; 2], gr: [&SeedShares; 2]| {
+        let c = table2_judged(
+            &Table2Shares {
+                squeezed: "office-transfer-squeezed",
+                angle_deg: 75.0,
+                rlpr: rl,
+                grlpr: gr,
+            },
+            &bars,
+        );
+        let ids: Vec<&str> = c.iter().map(|c| c.id.as_str()).collect();
+        assert_eq!(
+            ids,
+            [
+                "table2.both-succeed",
+                "table2.rlpr-collides-up-to-12-percent",
+                "table2.grlpr-hardly-crashes"
+            ]
+        );
+        assert!(
+            c[0].text
+                .contains("at 75 degrees (`office-transfer-angle-75`)"),
+            "{}",
+            c[0].text
+        );
+        c.iter().map(|c| c.verdict).collect::<Vec<_>>()
+    };
+    // Five seeds each. RLPR: 0.90-0.94 succeed, 0.04-0.08 collide; GRLPR: 0.97-1.0, 0-0.01.
+    let rl = shares(
+        &[0.90, 0.92, 0.94, 0.91, 0.93],
+        &[0.06, 0.04, 0.08, 0.05, 0.07],
+    );
+    let gr = shares(&[0.97, 1.0, 0.99, 0.98, 1.0], &[0.01, 0.0, 0.0, 0.01, 0.0]);
+    assert_eq!(judge([&rl, &rl], [&gr, &gr]), [Holds, Holds, Holds]);
+    // RLPR fails at 75 degrees alone: below 0.8 every seed, colliding 0.3; GRLPR's collisions
+    // are still low, and it succeeds more.
+    let bad = shares(
+        &[0.5, 0.55, 0.6, 0.52, 0.58],
+        &[0.3, 0.28, 0.32, 0.31, 0.29],
+    );
+    assert_eq!(judge([&rl, &bad], [&gr, &gr]), [Fails, Fails, Holds]);
+    // ... but not in the squeezed world alone: the angle decides GRLPR's line, not the squeezed
+    // world.
+    assert_eq!(judge([&bad, &rl], [&gr, &gr]), [Fails, Fails, Holds]);
+    // Seeds that straddle the bars: inconclusive.
+    let wide = shares(&[0.5, 1.0, 0.7, 1.0, 0.95], &[0.3, 0.0, 0.01, 0.0, 0.1]);
+    assert_eq!(
+        judge([&rl, &rl], [&gr, &wide]),
+        [Inconclusive, Holds, Inconclusive]
+    );
+    // GRLPR colliding above 0.02 at 75 degrees every seed: its line fails.
+    let crashes = shares(
+        &[0.97, 0.96, 0.98, 0.97, 0.96],
+        &[0.03, 0.04, 0.03, 0.04, 0.03],
+    );
+    assert_eq!(judge([&rl, &rl], [&gr, &crashes]), [Holds, Holds, Fails]);
+    // One seed: no interval, nothing decided.
+    let one = shares(&[1.0], &[0.0]);
+    assert_eq!(
+        judge([&one, &one], [&one, &one]),
+        [Inconclusive, Inconclusive, Inconclusive]
+    );
+}
+
+#[test]
+fn a_quick_table2_writes_the_angle_curve_its_figure_and_the_claims_at_the_judging_angle() {
+    let dir = tempfile::tempdir().unwrap();
+    // One seed, one noise seed, short runs: every cell of the family through the same code.
+    let args = [
+        "reproduce",
+        "--quick",
+        "--seeds",
+        "1",
+        "--only",
+        "table2",
+        "--set",
+        "quick.table2.noise_seeds=1",
+        "--set",
+        "spec.env.max_basic_actions=200",
+        "--out",
+        "t2",
+    ];
+    ok(dir.path(), &args);
+    let r = dir.path().join("t2");
+    for f in ["figures/table2-angles.svg", "figures/table2-angles.png"] {
+        assert!(r.join(f).is_file(), "{f}");
+    }
+    let svg = read(&r.join("figures/table2-angles.svg"));
+    assert!(svg.contains("paper, angle not given") && svg.contains(">squeezed</text>"));
+    let v: serde_json::Value = serde_json::from_str(&read(&r.join("results.json"))).unwrap();
+    let curve = &v["table2_angles"];
+    assert_eq!(curve["judged_deg"], 75.0);
+    assert_eq!(curve["paper_runs"], 50);
+    assert_eq!(curve["worlds"].as_array().unwrap().len(), 7);
+    assert_eq!(curve["worlds"][6]["world"], "office-transfer-angle-60");
+    let narrow = curve["worlds"][6]["narrowest_corridor_m"].as_f64().unwrap();
+    assert!((narrow - 60f64.to_radians().sin()).abs() < 1e-9, "{narrow}");
+    assert_eq!(
+        curve["rows"].as_array().unwrap().len(),
+        4,
+        "2 representations x 2 policies"
+    );
+    let point = &curve["rows"][0]["points"][3];
+    assert_eq!(point["angle_deg"], 75.0);
+    assert_eq!(
+        point["seeds"]["success_per_seed"].as_array().unwrap().len(),
+        1
+    );
+    assert_eq!(point["pooled"]["success"]["n"], 18);
+    let ids: Vec<&str> = (v["claims"].as_array().unwrap().iter())
+        .filter_map(|c| c["id"].as_str())
+        .collect();
+    assert_eq!(
+        ids,
+        [
+            "table2.both-succeed",
+            "table2.rlpr-collides-up-to-12-percent",
+            "table2.grlpr-hardly-crashes"
+        ]
+    );
+    let report = read(&r.join("REPORT.md"));
+    for part in [
+        "### Over the junction angle",
+        "figures/table2-angles.svg",
+        "judged at **75 degrees**",
+        "before any run of the family",
+        "| 75 (judged) | 0.900 m |",
+        "| 60 | 0.866 m |",
+        "\"both succeed in the modified worlds\"",
+        "at 75 degrees (`office-transfer-angle-75`)",
+        "descriptive rows",
+    ] {
+        assert!(report.contains(part), "REPORT.md lacks {part}:\n{report}");
+    }
+    assert!(
+        r.join("figures/table2_color-rlpr_seed-0_office-transfer-angle-75-best-noise0.png")
+            .is_file()
+    );
+}

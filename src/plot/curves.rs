@@ -71,13 +71,13 @@ pub fn mean_curve(curves: &[Curve], label: String) -> Curve {
     Curve { label, points }
 }
 
-const PALETTE: [&str; 10] = [
+pub(crate) const PALETTE: [&str; 10] = [
     "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
     "#bcbd22", "#17becf",
 ];
 
 /// "Nice" tick step for a range.
-fn tick_step(span: f64) -> f64 {
+pub(crate) fn tick_step(span: f64) -> f64 {
     let raw = span / 6.0;
     let mag = 10f64.powf(raw.log10().floor());
     [1.0, 2.0, 2.5, 5.0, 10.0]
@@ -137,7 +137,7 @@ pub struct Axes<'a> {
 }
 
 /// A tick label: whole numbers as such, others with at most three decimals.
-fn tick(v: f64) -> String {
+pub(crate) fn tick(v: f64) -> String {
     let s = format!("{v:.3}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
     if s == "-0" { "0".into() } else { s.into() }
@@ -179,57 +179,25 @@ pub fn render_xy(
     };
     let px = |x: f64| left + x / x_max * (w - left - right);
     let py = |y: f64| h - bottom - y / y_max * (h - top - bottom);
+    let frame = Frame {
+        w,
+        h,
+        left,
+        top,
+        plot_right: w - right,
+        bottom: h - bottom,
+    };
     let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r##"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="DejaVu Sans, Arial, sans-serif"><rect width="{w}" height="{h}" fill="#ffffff"/>"##
-    );
-    let _ = writeln!(
-        s,
-        r##"<text x="{}" y="24" font-size="16" text-anchor="middle" fill="#222">{}</text>"##,
-        (left + w - right) / 2.0,
-        xml(title)
-    );
+    frame.open(&mut s, (left + w - right) / 2.0, title);
     let step = tick_step(x_max);
     let mut x = 0.0;
     while x <= x_max + 1e-9 {
-        let _ = writeln!(
-            s,
-            r##"<line x1="{0:.1}" y1="{1}" x2="{0:.1}" y2="{2}" stroke="#e0e0e0"/><text x="{0:.1}" y="{3}" font-size="11" text-anchor="middle" fill="#444">{4}</text>"##,
-            px(x),
-            top,
-            h - bottom,
-            h - bottom + 16.0,
-            tick(x)
-        );
+        frame.x_tick(&mut s, px(x), x);
         x += step;
     }
     let ystep = tick_step(y_max).max(if axes.whole_numbers { 1.0 } else { 0.0 });
-    let mut y = 0.0;
-    while y <= y_max + 1e-9 {
-        let _ = writeln!(
-            s,
-            r##"<line x1="{left}" y1="{0:.1}" x2="{1}" y2="{0:.1}" stroke="#e0e0e0"/><text x="{2}" y="{3:.1}" font-size="11" text-anchor="end" fill="#444">{4}</text>"##,
-            py(y),
-            w - right,
-            left - 6.0,
-            py(y) + 4.0,
-            tick(y)
-        );
-        y += ystep;
-    }
-    let _ = writeln!(
-        s,
-        r##"<rect x="{left}" y="{top}" width="{}" height="{}" fill="none" stroke="#444"/><text x="{}" y="{}" font-size="13" text-anchor="middle" fill="#222">{}</text><text x="18" y="{}" font-size="13" text-anchor="middle" fill="#222" transform="rotate(-90 18 {})">{}</text>"##,
-        w - left - right,
-        h - top - bottom,
-        (left + w - right) / 2.0,
-        h - 16.0,
-        xml(axes.x),
-        (top + h - bottom) / 2.0,
-        (top + h - bottom) / 2.0,
-        xml(axes.y)
-    );
+    frame.y_ticks(&mut s, y_max, ystep, w - right, py);
+    frame.axes(&mut s, axes.x, axes.y);
     for (i, (c, band)) in curves.iter().zip(bands).enumerate() {
         let color = PALETTE[i % PALETTE.len()];
         let whole = |k: usize| {
@@ -280,6 +248,93 @@ pub fn render_xy(
     s
 }
 
+/// A chart's page and plot area, in SVG units: what every chart draws the same way.
+pub(crate) struct Frame {
+    /// Page width.
+    pub w: f64,
+    /// Page height.
+    pub h: f64,
+    /// The plot's left edge.
+    pub left: f64,
+    /// Its top edge.
+    pub top: f64,
+    /// Its right edge.
+    pub plot_right: f64,
+    /// Its bottom edge.
+    pub bottom: f64,
+}
+
+impl Frame {
+    /// The document's start on white, with `title` centred at `title_x`.
+    pub fn open(&self, s: &mut String, title_x: f64, title: &str) {
+        let (w, h) = (self.w, self.h);
+        let _ = writeln!(
+            s,
+            r##"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="DejaVu Sans, Arial, sans-serif"><rect width="{w}" height="{h}" fill="#ffffff"/>"##
+        );
+        let _ = writeln!(
+            s,
+            r##"<text x="{title_x}" y="24" font-size="16" text-anchor="middle" fill="#222">{}</text>"##,
+            xml(title)
+        );
+    }
+
+    /// A vertical grid line at `px` labelled with the value `x`.
+    pub fn x_tick(&self, s: &mut String, px: f64, x: f64) {
+        let _ = writeln!(
+            s,
+            r##"<line x1="{0:.1}" y1="{1}" x2="{0:.1}" y2="{2}" stroke="#e0e0e0"/><text x="{0:.1}" y="{3}" font-size="11" text-anchor="middle" fill="#444">{4}</text>"##,
+            px,
+            self.top,
+            self.bottom,
+            self.bottom + 16.0,
+            tick(x)
+        );
+    }
+
+    /// Horizontal grid lines with their labels from 0 to `y_max` by `step`, out to `right`.
+    pub fn y_ticks(
+        &self,
+        s: &mut String,
+        y_max: f64,
+        step: f64,
+        right: f64,
+        py: impl Fn(f64) -> f64,
+    ) {
+        let left = self.left;
+        let mut y = 0.0;
+        while y <= y_max + 1e-9 {
+            let _ = writeln!(
+                s,
+                r##"<line x1="{left}" y1="{0:.1}" x2="{1}" y2="{0:.1}" stroke="#e0e0e0"/><text x="{2}" y="{3:.1}" font-size="11" text-anchor="end" fill="#444">{4}</text>"##,
+                py(y),
+                right,
+                left - 6.0,
+                py(y) + 4.0,
+                tick(y)
+            );
+            y += step;
+        }
+    }
+
+    /// The plot's outline and the axes' labels.
+    pub fn axes(&self, s: &mut String, x_label: &str, y_label: &str) {
+        let (left, top) = (self.left, self.top);
+        let _ = writeln!(
+            s,
+            r##"<rect x="{left}" y="{top}" width="{}" height="{}" fill="none" stroke="#444"/><text x="{}" y="{}" font-size="13" text-anchor="middle" fill="#222">{}</text><text x="18" y="{}" font-size="13" text-anchor="middle" fill="#222" transform="rotate(-90 18 {})">{}</text>"##,
+            self.plot_right - left,
+            self.bottom - top,
+            (left + self.plot_right) / 2.0,
+            self.h - 16.0,
+            xml(x_label),
+            (top + self.bottom) / 2.0,
+            (top + self.bottom) / 2.0,
+            xml(y_label)
+        );
+    }
+}
+
 /// The runs of consecutive indices below `n` for which `keep` holds.
 fn runs(n: usize, keep: impl Fn(usize) -> bool) -> Vec<std::ops::Range<usize>> {
     let mut out = Vec::new();
@@ -297,7 +352,7 @@ fn runs(n: usize, keep: impl Fn(usize) -> bool) -> Vec<std::ops::Range<usize>> {
     out
 }
 
-fn xml(t: &str) -> String {
+pub(crate) fn xml(t: &str) -> String {
     t.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")

@@ -4,6 +4,7 @@
 
 pub mod curves;
 pub mod heatmap;
+pub mod intervals;
 pub mod map;
 pub mod png;
 pub mod rlpr_overlay;

@@ -94,6 +94,16 @@ pub(super) fn check_starts_on_map(world: &World, path: &Path) -> Result<()> {
     Ok(())
 }
 
+/// The checks a world file's world passes beyond its fields: the goal and starts on the map, the
+/// robot's clearance at every start, a reachable goal. A world made in code (the angle family)
+/// passes them too.
+pub fn check_world(world: &World, path: &Path) -> Result<()> {
+    check_goal_on_map(world, path)?;
+    check_starts_on_map(world, path)?;
+    check_clearance(world, world.robot_radius_m, path, "robot_radius_m")?;
+    check_goal_reachable(world, path)
+}
+
 /// Checks that every start pose is at least `radius_m` from every wall. `what` names where the
 /// radius came from, for the message (the world's `robot_radius_m`, or a robot file).
 pub fn check_clearance(world: &World, radius_m: f64, path: &Path, what: &str) -> Result<()> {

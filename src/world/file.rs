@@ -384,10 +384,7 @@ fn validate(file: WorldFile, path: &Path) -> Result<World> {
         starts,
         goal,
     };
-    check_goal_on_map(&world, path)?;
-    check_starts_on_map(&world, path)?;
-    check_clearance(&world, robot_radius_m, path, "robot_radius_m")?;
-    check_goal_reachable(&world, path)?;
+    check_world(&world, path)?;
     Ok(world)
 }
 
@@ -439,8 +436,6 @@ fn validate_goal(g: GoalFile, path: &Path) -> Result<Goal> {
     }
 }
 
-pub use super::checks::check_clearance;
-use super::checks::{
-    check_goal_on_map, check_goal_reachable, check_starts_on_map, check_text, is_hex_color,
-};
+pub use super::checks::{check_clearance, check_world};
+use super::checks::{check_text, is_hex_color};
 pub use super::save::{save, save_with_map, to_toml, to_toml_with_map};

@@ -1,6 +1,7 @@
 //! Worlds: wall segments (each wall may be a landmark), start poses and a goal region. Plain data;
 //! reading, writing and checking the `worlds/*.toml` files lives in [`file`](mod@file).
 
+pub mod angles;
 mod checks;
 pub mod file;
 pub mod free_space;

@@ -5,6 +5,8 @@
 //! line of REPORT.md, kept in `results.json` so that another block's reproduction (the
 //! calibration block beside the confirmation one) can be shown claim by claim.
 
+use super::curve::{AngleCurve, SeedShares};
+use super::plan::Which;
 use super::protocol::Protocol;
 pub use super::results::Claim;
 use super::results::{AblationRow, Pooled, RunFigures, RunSet, Table2Row, Wander};
@@ -276,71 +278,118 @@ pub fn seed_shares(p: &Pooled, cells: &[u64], noise_seeds: u64) -> Vec<f64> {
         .collect()
 }
 
-/// Table 2: success and collisions in the modified worlds, per seed.
-pub fn table2(rows: &[Table2Row], noise_seeds: u64, b: &Bars) -> Vec<Claim> {
-    let mut v = Vec::new();
-    let best = |k: ReprKind| {
+/// The per-seed shares Table 2's claims are judged on, of the best test's policies: in the
+/// squeezed world and in the family's world at the pre-registered angle.
+pub struct Table2Shares<'a> {
+    /// The squeezed world's name.
+    pub squeezed: &'a str,
+    /// The judging angle, degrees.
+    pub angle_deg: f64,
+    /// color-RLPR's: squeezed, then at the angle.
+    pub rlpr: [&'a SeedShares; 2],
+    /// color-GRLPR's: squeezed, then at the angle.
+    pub grlpr: [&'a SeedShares; 2],
+}
+
+/// Table 2's claims from the results: the squeezed world's cells and the angle family's curve
+/// at its judging angle (the two skewed worlds judge nothing: their numbers stay in the table).
+pub fn table2(
+    rows: &[Table2Row],
+    curve: Option<&AngleCurve>,
+    noise_seeds: u64,
+    b: &Bars,
+) -> Vec<Claim> {
+    let squeezed = super::plan::TABLE2_WORLDS[1];
+    let none = SeedShares::default();
+    let at_squeezed = |k: ReprKind| {
         rows.iter()
-            .find(|r| r.repr == k && r.which == super::plan::Which::Best)
+            .find(|r| r.repr == k && r.which == Which::Best)
+            .and_then(|r| r.worlds.iter().find(|x| x.0 == squeezed))
+            .map_or_else(SeedShares::default, |(_, p)| SeedShares::of(p, noise_seeds))
     };
-    let world = |r: &Table2Row, w: &str| r.worlds.iter().find(|x| x.0 == w).map(|x| x.1.clone());
-    let success = |r: &Table2Row, w: &str| {
-        world(r, w).map_or_else(Vec::new, |p| {
-            seed_shares(&p, &p.successes_per_cell, noise_seeds)
-        })
+    let at_angle = |k: ReprKind| {
+        curve
+            .and_then(|c| c.point(k, Which::Best, c.judged_deg))
+            .map(|p| &p.seeds)
+            .unwrap_or(&none)
     };
-    let collisions = |r: &Table2Row, w: &str| {
-        world(r, w).map_or_else(Vec::new, |p| {
-            seed_shares(&p, &p.collisions_per_cell, noise_seeds)
-        })
-    };
-    let modified = &super::plan::TABLE2_WORLDS[1..];
-    for k in super::plan::TABLE2 {
-        let Some(r) = best(k) else { continue };
-        for w in modified {
-            let i = t_interval(&success(r, w));
-            v.push(claim(
-                format!("table2.{}-succeeds-{w}", k.name()),
-                format!(
-                    "{} succeeds in `{w}`: per-seed share of runs reaching the goal {}, bar > {}",
-                    k.name(),
-                    show(i, 3),
-                    b.table2_success
-                ),
-                verdict(i, |i| i.against(b.table2_success, Side::Above)),
-            ));
+    let (rl, gr) = (
+        at_squeezed(ReprKind::ColorRlpr),
+        at_squeezed(ReprKind::ColorGrlpr),
+    );
+    table2_judged(
+        &Table2Shares {
+            squeezed,
+            angle_deg: curve.map_or(f64::NAN, |c| c.judged_deg),
+            rlpr: [&rl, at_angle(ReprKind::ColorRlpr)],
+            grlpr: [&gr, at_angle(ReprKind::ColorGrlpr)],
+        },
+        b,
+    )
+}
+
+/// Table 2's three claims (the pre-registration's table) from per-seed shares.
+pub fn table2_judged(s: &Table2Shares<'_>, b: &Bars) -> Vec<Claim> {
+    let angle = format!(
+        "at {} degrees (`{}`)",
+        s.angle_deg,
+        crate::world::angles::name(s.angle_deg)
+    );
+    let squeezed = format!("in `{}`", s.squeezed);
+    let wheres = [squeezed.as_str(), angle.as_str()];
+    let mut parts = Vec::new();
+    let mut verdicts = Vec::new();
+    for (k, shares) in [
+        (ReprKind::ColorRlpr, &s.rlpr),
+        (ReprKind::ColorGrlpr, &s.grlpr),
+    ] {
+        for (w, x) in wheres.iter().zip(shares.iter()) {
+            parts.push(format!("{} {w} {}", k.name(), show(x.success, 3)));
+            verdicts.push(verdict(x.success, |i| {
+                i.against(b.table2_success, Side::Above)
+            }));
         }
     }
-    let sharp = modified[modified.len() - 1];
-    if let (Some(rl), Some(gr)) = (best(ReprKind::ColorRlpr), best(ReprKind::ColorGrlpr)) {
-        let i = t_interval(&collisions(rl, sharp));
-        v.push(claim(
-            "table2.rlpr-collides-up-to-12-percent",
-            format!(
-                "color-RLPR: \"up to 12 % of the test runs end in a collision\" (at the sharpest angles, `{sharp}`): per-seed \
-                 colliding share {}, bar < {}",
-                show(i, 3),
-                b.rlpr_collisions
-            ),
-            verdict(i, |i| i.against(b.rlpr_collisions, Side::Below)),
-        ));
-        let i = t_interval(&collisions(gr, sharp));
-        let d = welch(&success(gr, sharp), &success(rl, sharp), 1.0);
-        v.push(claim(
-            "table2.grlpr-hardly-crashes",
-            format!(
-                "color-GRLPR \"hardly shows any crashes\" (`{sharp}`): per-seed colliding share {}, bar < {}; and succeeds at \
-                 least as often as color-RLPR: difference of per-seed success {} (Welch), bar >= 0",
-                show(i, 3),
-                b.grlpr_collisions,
-                show(d, 3)
-            ),
-            Verdict::all([
-                verdict(i, |i| i.against(b.grlpr_collisions, Side::Below)),
-                verdict(d, |d| d.within(0.0, f64::INFINITY)),
-            ]),
-        ));
-    }
+    let mut v = vec![claim(
+        "table2.both-succeed",
+        format!(
+            "color-RLPR and color-GRLPR \"both succeed in the modified worlds\" (best test's policies): per-seed share \
+             of runs reaching the goal, bar > {} each: {}",
+            b.table2_success,
+            parts.join("; ")
+        ),
+        Verdict::all(verdicts),
+    )];
+    let [rl_sq, rl_at] = s.rlpr;
+    v.push(claim(
+        "table2.rlpr-collides-up-to-12-percent",
+        format!(
+            "color-RLPR: \"up to 12 % of the test runs end in a collision\": per-seed colliding share {angle} {}, \
+             {squeezed} {}, bar < {} each",
+            show(rl_at.colliding, 3),
+            show(rl_sq.colliding, 3),
+            b.rlpr_collisions
+        ),
+        Verdict::all([rl_at, rl_sq].map(|x| {
+            verdict(x.colliding, |i| i.against(b.rlpr_collisions, Side::Below))
+        })),
+    ));
+    let gr_at = s.grlpr[1];
+    let d = welch(&gr_at.success_per_seed, &rl_at.success_per_seed, 1.0);
+    v.push(claim(
+        "table2.grlpr-hardly-crashes",
+        format!(
+            "color-GRLPR \"hardly shows any crashes\" {angle}: per-seed colliding share {}, bar < {}; and succeeds at \
+             least as often as color-RLPR: difference of per-seed success {} (Welch), bar >= 0",
+            show(gr_at.colliding, 3),
+            b.grlpr_collisions,
+            show(d, 3)
+        ),
+        Verdict::all([
+            verdict(gr_at.colliding, |i| i.against(b.grlpr_collisions, Side::Below)),
+            verdict(d, |d| d.within(0.0, f64::INFINITY)),
+        ]),
+    ));
     v
 }
 
@@ -441,7 +490,12 @@ pub fn all(r: &super::Results, b: &Bars) -> Vec<Claim> {
         v.extend(baselines(sets));
     }
     if let Some(rows) = &r.table2 {
-        v.extend(table2(rows, r.scale.table2_noise_seeds, b));
+        v.extend(table2(
+            rows,
+            r.table2_angles.as_ref(),
+            r.scale.table2_noise_seeds,
+            b,
+        ));
     }
     for (fig, w) in [("fig8", &r.fig8), ("fig9", &r.fig9)] {
         if let Some(w) = w {

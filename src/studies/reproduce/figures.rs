@@ -1,6 +1,9 @@
-//! The reproduction's figures: mean learning curves with 95 % bands over seeds (Fig. 5/6).
+//! The reproduction's figures: mean learning curves with 95 % bands over seeds (Fig. 5/6), and
+//! Table 2's success against the junction angle.
 
-use super::plan::{Plan, TABLE1};
+use super::curve::{AngleCurve, SeedShares};
+use super::plan::{Plan, TABLE1, Which};
+use super::results::Table2Row;
 use crate::error::Result;
 use crate::plot::curves::{Metric, mean_band, render_banded};
 use crate::plot::png::save_svg_png;
@@ -90,4 +93,81 @@ pub fn table1(out: &Path, plan: &Plan) -> Result<Vec<PathBuf>> {
             "Training collisions so far in office (mean, 95 % band)",
         )?,
     ])
+}
+
+/// Table 2 as a curve: success of the best test's policies against the junction angle (90
+/// degrees on the left), the mean per training seed with its 95 % t interval, the squeezed world
+/// in a column at the side, and the paper's deformed-world figures as bands (Wilson for
+/// `table2.paper_runs` runs; the paper gives no angle). Its path.
+pub fn table2_angles(
+    out: &Path,
+    curve: &AngleCurve,
+    rows: &[Table2Row],
+    noise_seeds: u64,
+) -> Result<PathBuf> {
+    use crate::plot::intervals::{Band, Chart, Estimate, Series, render};
+    // The mean of the per-seed shares in %, with its t interval where there are two seeds.
+    let pct = |x: &SeedShares| {
+        let seeds = &x.success_per_seed;
+        (!seeds.is_empty()).then(|| Estimate {
+            y: 100.0 * seeds.iter().sum::<f64>() / seeds.len() as f64,
+            interval: x.success.map(|i| (100.0 * i.lo, 100.0 * i.hi)),
+        })
+    };
+    let squeezed = super::plan::TABLE2_WORLDS[1];
+    let (mut series, mut bands) = (Vec::new(), Vec::new());
+    for (i, k) in super::plan::TABLE2.into_iter().enumerate() {
+        let Some(row) = curve
+            .rows
+            .iter()
+            .find(|r| r.repr == k && r.which == Which::Best)
+        else {
+            continue;
+        };
+        let seeds = row
+            .points
+            .first()
+            .map_or(0, |p| p.seeds.success_per_seed.len());
+        let side = rows
+            .iter()
+            .find(|r| r.repr == k && r.which == Which::Best)
+            .and_then(|r| r.worlds.iter().find(|w| w.0 == squeezed))
+            .and_then(|(_, p)| pct(&SeedShares::of(p, noise_seeds)));
+        series.push(Series {
+            label: format!("{} ({seeds} seeds)", k.name()),
+            points: row
+                .points
+                .iter()
+                .filter_map(|p| Some((p.angle_deg, pct(&p.seeds)?)))
+                .collect(),
+            side,
+        });
+        if let Some((_, angles_pct)) = super::results::paper_table2(k) {
+            let n = curve.paper_runs;
+            let w = crate::stats::wilson((angles_pct / 100.0 * n as f64).round() as u64, n);
+            bands.push(Band {
+                label: format!("{} paper, angle not given", k.name()),
+                series: i,
+                value: Estimate {
+                    y: angles_pct,
+                    interval: Some((100.0 * w.lo, 100.0 * w.hi)),
+                },
+            });
+        }
+    }
+    let angles = curve.worlds.iter().map(|w| w.angle_deg);
+    let (lo, hi) = angles.fold((f64::MAX, f64::MIN), |(a, b), x| (a.min(x), b.max(x)));
+    let chart = Chart {
+        title: "Table 2 over the junction angle: best test's policies (mean per seed, 95 % t)",
+        x_label: "junction angle of office-transfer-angle-DEG (degrees)",
+        y_label: "test runs reaching the goal (%)",
+        x_range: (hi + 2.0, lo - 2.0),
+        y_max: 100.0,
+        side_label: "squeezed",
+        series,
+        bands,
+    };
+    let path = out.join("figures").join("table2-angles.svg");
+    save_svg_png(&path, &render(&chart))?;
+    Ok(path)
 }

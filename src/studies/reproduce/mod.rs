@@ -13,6 +13,7 @@
 pub mod blocks;
 pub mod cells;
 pub mod claims;
+pub mod curve;
 pub mod evals;
 pub mod figures;
 pub mod plan;

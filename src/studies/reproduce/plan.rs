@@ -183,6 +183,40 @@ impl Planner {
         }
     }
 
+    /// Table 2's angle family: the world of each of `table2.angles_deg`, and that of the judging
+    /// angle `verdict.table2_angle_deg`, which must be one of them.
+    pub fn angle_family(&self) -> Result<(Vec<String>, String)> {
+        let angles = self.protocol.numbers(&[], "table2.angles_deg")?;
+        let mut names = Vec::with_capacity(angles.len());
+        for a in &angles {
+            let a = crate::world::angles::checked(*a, "table2.angles_deg", "table2.angles_deg")?;
+            let name = crate::world::angles::name(a);
+            if names.contains(&name) {
+                return Err(crate::error::Error::config(
+                    "table2.angles_deg",
+                    format!("{a} degrees is given twice; expected each angle once"),
+                ));
+            }
+            names.push(name);
+        }
+        let judged = self.protocol.number(&[], "verdict.table2_angle_deg")?;
+        if !angles.contains(&judged) {
+            return Err(crate::error::Error::config(
+                "verdict.table2_angle_deg",
+                format!(
+                    "{judged} degrees is not one of table2.angles_deg ({}); expected the judging \
+                     angle to be an angle of the family",
+                    angles
+                        .iter()
+                        .map(f64::to_string)
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            ));
+        }
+        Ok((names, crate::world::angles::name(judged)))
+    }
+
     /// The first `n` of the block's seeds.
     fn first(&self, n: u64) -> impl Iterator<Item = u64> + Clone + '_ {
         let n = usize::try_from(n).unwrap_or(usize::MAX);
@@ -223,12 +257,20 @@ impl Planner {
                     }
                 }
                 Part::Table2 => {
+                    let (family, judged) = self.angle_family()?;
+                    // Drawn: the modified worlds' and the judging angle's, not the whole family.
+                    let drawn = |w: &str| TABLE2_WORLDS[1..].contains(&w) || w == judged;
+                    let worlds: Vec<String> = TABLE2_WORLDS
+                        .iter()
+                        .map(|w| (*w).to_owned())
+                        .chain(family)
+                        .collect();
                     for kind in TABLE2 {
                         for s in seeds.clone() {
                             let key = format!("table2/{}/seed-{s}", kind.name());
                             let run = self.training(key, &["transfer"], kind, s)?;
                             for which in [Which::Best, Which::Last] {
-                                for world in TABLE2_WORLDS {
+                                for world in &worlds {
                                     for noise in 0..self.scale.table2_noise_seeds {
                                         plan.evals.push(EvalCell {
                                             key: format!(
@@ -238,7 +280,7 @@ impl Planner {
                                             ),
                                             run: run.key.clone(),
                                             which,
-                                            world: world.to_owned(),
+                                            world: world.clone(),
                                             landmarks: true,
                                             goal: true,
                                             max_basic_actions: None,
@@ -246,7 +288,7 @@ impl Planner {
                                             draw: noise == 0
                                                 && self.seeds.first() == Some(&s)
                                                 && which == Which::Best
-                                                && world != TABLE2_WORLDS[0],
+                                                && drawn(world),
                                         });
                                     }
                                 }

@@ -219,7 +219,7 @@ pub struct Pooled {
     pub metres_per_basic_action: f64,
 }
 
-fn pool(records: &[EvalRecord]) -> Pooled {
+pub(super) fn pool(records: &[EvalRecord]) -> Pooled {
     let all: Vec<_> = records.iter().flat_map(|r| &r.runs).collect();
     let n = all.len() as u64;
     let count = |o: Outcome| all.iter().filter(|r| r.outcome == o).count() as u64;
@@ -240,7 +240,7 @@ fn pool(records: &[EvalRecord]) -> Pooled {
     }
 }
 
-fn records(out: &Path, cells: &[&EvalCell]) -> Result<Vec<EvalRecord>> {
+pub(super) fn records(out: &Path, cells: &[&EvalCell]) -> Result<Vec<EvalRecord>> {
     cells
         .iter()
         .map(|c| {
@@ -252,7 +252,7 @@ fn records(out: &Path, cells: &[&EvalCell]) -> Result<Vec<EvalRecord>> {
 }
 
 /// The evaluations of `plan` of runs under `prefix`, of policy `which`, in `world`.
-fn evals_of<'a>(
+pub(super) fn evals_of<'a>(
     plan: &'a Plan,
     prefix: &str,
     which: Which,
@@ -347,6 +347,9 @@ pub struct Results {
     /// Table 2.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub table2: Option<Vec<Table2Row>>,
+    /// Table 2 over the angle family, the curve the Table 2 claims are judged on.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub table2_angles: Option<super::curve::AngleCurve>,
     /// Fig. 8.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub fig8: Option<Wander>,
@@ -409,6 +412,7 @@ pub fn collect(
         table1: None,
         baselines: None,
         table2: None,
+        table2_angles: None,
         fig8: None,
         fig9: None,
         ablation: None,
@@ -476,6 +480,12 @@ pub fn collect(
             }
         }
         r.table2 = Some(rows);
+        r.table2_angles = Some(super::curve::collect(
+            out,
+            plan,
+            protocol,
+            sc.table2_noise_seeds,
+        )?);
     }
     if has(Part::Fig8) {
         r.fig8 = Some(wander(out, plan, config, &sc, "corridors")?);

@@ -224,7 +224,15 @@ pub fn write(
             "## Table 2 and Fig. 7: other dimensions and angles\n\nTrained {} episodes in `office-transfer`, then greedy in each world.\n",
             sc.transfer_episodes
         );
-        table2(&mut s, rows, sc.table2_noise_seeds, &claims);
+        let figure = match &r.table2_angles {
+            Some(c) => {
+                let p = super::figures::table2_angles(out, c, rows, sc.table2_noise_seeds)?;
+                Some((c, p.strip_prefix(out).unwrap_or(&p).display().to_string()))
+            }
+            None => None,
+        };
+        let curve = figure.as_ref().map(|(c, p)| (*c, p.as_str()));
+        table2(&mut s, rows, curve, sc.table2_noise_seeds, &claims);
         s.push_str(&images(out, plan, "table2/"));
     }
     let first = c.seeds.first().copied().unwrap_or_default();

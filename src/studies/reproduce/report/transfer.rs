@@ -1,14 +1,14 @@
 //! The transfer sections: Table 2, the landmark-free runs of Fig. 8/9, and the ablation.
 
 use super::{Claims, ci, episodes};
+use crate::studies::reproduce::curve::{AngleCurve, SeedShares};
 use crate::studies::reproduce::plan::{TABLE2_WORLDS, Which};
 use crate::studies::reproduce::results::{AblationRow, Pooled, Table2Row, Wander};
 use std::fmt::Write as _;
 
-fn pooled_cell(p: &Pooled, noise_seeds: u64) -> String {
-    let seeds =
-        crate::studies::reproduce::claims::seed_shares(p, &p.successes_per_cell, noise_seeds);
-    let per_seed = crate::stats::t_interval(&seeds).map_or_else(
+/// A per-seed share in %, with its t interval over seeds where there are two seeds or more.
+fn per_seed_pct(seeds: &[f64], i: Option<crate::stats::Interval>) -> String {
+    i.map_or_else(
         || {
             format!(
                 "{:.1} %",
@@ -23,14 +23,26 @@ fn pooled_cell(p: &Pooled, noise_seeds: u64) -> String {
                 100.0 * i.hi
             )
         },
-    );
-    format!(
-        "{per_seed}; pooled {} ({} collisions)",
-        p.success, p.collision.k
     )
 }
 
-pub(super) fn table2(s: &mut String, rows: &[Table2Row], noise_seeds: u64, claims: &Claims<'_>) {
+fn pooled_cell(p: &Pooled, noise_seeds: u64) -> String {
+    let x = SeedShares::of(p, noise_seeds);
+    format!(
+        "{}; pooled {} ({} collisions)",
+        per_seed_pct(&x.success_per_seed, x.success),
+        p.success,
+        p.collision.k
+    )
+}
+
+pub(super) fn table2(
+    s: &mut String,
+    rows: &[Table2Row],
+    curve: Option<(&AngleCurve, &str)>,
+    noise_seeds: u64,
+    claims: &Claims<'_>,
+) {
     let _ = write!(s, "| representation | policy |");
     for w in TABLE2_WORLDS {
         let _ = write!(s, " {w} |");
@@ -40,16 +52,7 @@ pub(super) fn table2(s: &mut String, rows: &[Table2Row], noise_seeds: u64, claim
         " paper: dimensions / angles |\n|---|---|---|---|---|---|---|"
     );
     for r in rows {
-        let _ = write!(
-            s,
-            "| {} | {} |",
-            r.repr.name(),
-            if r.which == Which::Best {
-                "best test's"
-            } else {
-                "last test's"
-            }
-        );
+        let _ = write!(s, "| {} | {} |", r.repr.name(), policy(r.which));
         for (_, p) in &r.worlds {
             let _ = write!(s, " {} |", pooled_cell(p, noise_seeds));
         }
@@ -63,17 +66,98 @@ pub(super) fn table2(s: &mut String, rows: &[Table2Row], noise_seeds: u64, claim
     let _ = writeln!(
         s,
         "\nSuccess per training seed (its share over noise seeds x 18 starts), mean with the 95 % t interval over seeds; \
-         then pooled over every run of every seed with the 95 % Wilson interval (descriptive, never a verdict).\n"
+         then pooled over every run of every seed with the 95 % Wilson interval (descriptive, never a verdict). \
+         `office-transfer-skewed` (junctions of 63-71 degrees) and `office-transfer-skewed-mild` (76-80) are \
+         descriptive rows: their angles vary across the world, so they judge no claim; the claims are judged on the \
+         angle family below.\n"
     );
+    if let Some((c, figure)) = curve {
+        angle_family(s, c, figure);
+    }
     claims.write(s, "table2.");
     let _ = writeln!(
         s,
-        "\nThe paper's \"deformed corridor angles\" are not given in numbers. `office-transfer-skewed` has junctions of \
-         63-71 degrees, `office-transfer-skewed-mild` 76-80; the paper's color-RLPR figure (88 %) lies between them. \
-         color-RLPR is tabular: where a modified world shows it an observation never seen in training, every action is \
-         worth 0 and a random tie decides (`qnav inspect` counts those decisions); GRLPR shares what it learnt across \
-         landmarks and has no such gaps.\n"
+        "\nThe paper's \"deformed corridor angles\" are not given in numbers; its figures (color-RLPR 88 %, color-GRLPR \
+         98 %) are drawn across the curve as bands, with Wilson intervals for `table2.paper_runs` runs. color-RLPR is tabular: where a modified world shows it an observation never seen \
+         in training, every action is worth 0 and a random tie decides (`qnav inspect` counts those decisions); GRLPR \
+         shares what it learnt across landmarks and has no such gaps.\n"
     );
+}
+
+fn policy(w: Which) -> &'static str {
+    if w == Which::Best {
+        "best test's"
+    } else {
+        "last test's"
+    }
+}
+
+/// The curve over the angle family: the figure, then one table per policy.
+fn angle_family(s: &mut String, c: &AngleCurve, figure: &str) {
+    let _ = writeln!(
+        s,
+        "### Over the junction angle\n\nThe paper gives no angle for its deformed world, so Table 2 is measured over a \
+         family of worlds generated from `office-transfer` (`office-transfer-angle-DEG`: the shear x' = x + cot(DEG) y, \
+         so that its corridors along y meet those along x at DEG degrees). The claims are judged at **{} degrees**, an \
+         angle fixed in `docs/preregistration.md` (2026-12-23) before any run of the family; the whole curve is shown. \
+         The 90-degree world is `office-transfer` itself, evaluated with noise of its own.\n\n\
+         ![{figure}]({figure}) ([PNG]({}))\n",
+        c.judged_deg,
+        figure.replace(".svg", ".png")
+    );
+    let names: Vec<&str> = c
+        .rows
+        .iter()
+        .filter(|r| r.which == Which::Best)
+        .map(|r| r.repr.name())
+        .collect();
+    for which in [Which::Best, Which::Last] {
+        let _ = write!(
+            s,
+            "The {} policies, per training seed (mean, 95 % t interval) and pooled (Wilson, descriptive):\n\n\
+             | junction angle | narrowest corridor |",
+            policy(which)
+        );
+        for n in &names {
+            let _ = write!(
+                s,
+                " {n}: success per seed | {n}: colliding per seed | {n}: pooled success |"
+            );
+        }
+        let _ = writeln!(s, "\n|---|---|{}", "---|---|---|".repeat(names.len()));
+        for w in &c.worlds {
+            let mark = if w.angle_deg == c.judged_deg {
+                " (judged)"
+            } else {
+                ""
+            };
+            let _ = write!(
+                s,
+                "| {}{mark} | {} |",
+                w.angle_deg,
+                w.narrowest_corridor_m
+                    .map_or_else(|| "-".into(), |m| format!("{m:.3} m"))
+            );
+            for r in c.rows.iter().filter(|r| r.which == which) {
+                match r.points.iter().find(|p| p.angle_deg == w.angle_deg) {
+                    Some(p) => {
+                        let _ = write!(
+                            s,
+                            " {} | {} | {} |",
+                            per_seed_pct(&p.seeds.success_per_seed, p.seeds.success),
+                            per_seed_pct(&p.seeds.colliding_per_seed, p.seeds.colliding),
+                            p.pooled.success
+                        );
+                    }
+                    None => {
+                        let _ = write!(s, " - | - | - |");
+                    }
+                }
+            }
+            let _ = writeln!(s);
+        }
+        let _ = writeln!(s);
+    }
 }
 
 fn wander_row(s: &mut String, label: &str, p: &Pooled) {
