@@ -6,6 +6,7 @@ use crate::error::{Error, Result};
 use crate::robot::DiffDrive;
 use crate::robot::urdf::XacroArgs;
 use crate::world::World;
+use crate::world::regions::Region;
 use std::path::Path;
 
 /// Bundled worlds: (name, path in the repository, TOML text).
@@ -63,15 +64,20 @@ pub const ROBOTS: [(&str, &str, &str); 2] = [
 
 /// Loads a world from a file path, or a bundled world by name (`office`, `worlds/office.toml`).
 pub fn world(name_or_path: &str) -> Result<World> {
+    Ok(world_annotated(name_or_path)?.0)
+}
+
+/// [`world`] with the regions its file names (none for a world without `[[regions]]`).
+pub fn world_annotated(name_or_path: &str) -> Result<(World, Vec<Region>)> {
     let path = Path::new(name_or_path);
     if path.is_file() {
-        return crate::world::file::load(path);
+        return crate::world::file::load_annotated(path);
     }
     match WORLDS
         .iter()
         .find(|(name, p, _)| *name == name_or_path || *p == name_or_path)
     {
-        Some((_, p, text)) => crate::world::file::parse(text, Path::new(p)),
+        Some((_, p, text)) => crate::world::file::parse_annotated(text, Path::new(p)),
         None => Err(not_found(
             "world",
             name_or_path,

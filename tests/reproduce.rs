@@ -150,7 +150,12 @@ fn read(path: &std::path::Path) -> String {
 #[test]
 fn a_quick_reproduction_runs_end_to_end_and_an_interrupted_one_resumes_to_the_same_results() {
     let dir = tempfile::tempdir().unwrap();
-    let args = |out: &'static str| quick_fig8(&["--out", out]);
+    // The landmark-free parts together: their trajectory measures and claim lines.
+    let args = |out: &'static str| {
+        let mut a = quick_fig8(&["--out", out]);
+        a[5] = "fig8,fig9,ablation";
+        a
+    };
     let out = ok(dir.path(), &args("r"));
     assert!(out.contains("REPORT.md"), "{out}");
     let r = dir.path().join("r");
@@ -165,8 +170,38 @@ fn a_quick_reproduction_runs_end_to_end_and_an_interrupted_one_resumes_to_the_sa
     assert_eq!(sha.len(), 64);
     assert_eq!(v["fig8"]["trained"]["runs_per_cell"], 20);
     assert!(
-        v["table1"].is_null() && v["ablation"].is_null(),
+        v["table1"].is_null() && v["table2"].is_null(),
         "only what was asked for"
+    );
+    // Per-seed trajectory figures a reader can recompute the claims from, and the claim lines.
+    let seed = &v["fig8"]["paths"]["seeds"][0];
+    assert_eq!(seed["seed"], 0);
+    assert!(seed["corridor_coverage"].as_f64().is_some(), "{seed}");
+    assert_eq!(v["fig8"]["paths"]["corridor_regions"], 7);
+    assert_eq!(v["fig9"]["paths"]["corridor_regions"], 10);
+    let worlds: Vec<_> = (v["ablation"][0]["landmark_free"].as_array().unwrap().iter())
+        .map(|p| p["world"].as_str().unwrap())
+        .collect();
+    assert_eq!(worlds, ["corridors", "unknown"]);
+    let ids: Vec<&str> = (v["claims"].as_array().unwrap().iter())
+        .map(|c| c["id"].as_str().unwrap())
+        .collect();
+    for id in [
+        "fig8.explores-corridors",
+        "fig8.follows-walls",
+        "fig9.explores-corridors",
+        "ablation.near-rlpr-fails-without-landmarks",
+        "ablation.near-grlpr-fails-without-landmarks",
+        "ablation.near-grlpr-fails-without-landmarks-unknown",
+        "ablation.near-rlpr-longer-curves",
+        "ablation.near-grlpr-longer-curves-unknown",
+    ] {
+        assert!(ids.contains(&id), "no claim {id}: {ids:?}");
+    }
+    assert_eq!(
+        ids.len(),
+        ids.iter().collect::<std::collections::BTreeSet<_>>().len(),
+        "claim ids are unique"
     );
     let report = read(&r.join("REPORT.md"));
     assert!(
@@ -183,6 +218,10 @@ fn a_quick_reproduction_runs_end_to_end_and_an_interrupted_one_resumes_to_the_sa
         "## The protocol",
         "| `params.alpha` | 0.2 | paper |",
         "The robot turns 20.0 degrees",
+        "## How the trajectories are measured",
+        "corridor regions visited",
+        "Follows the wall \"most of the time\"",
+        "longer trajectories around curves",
     ] {
         assert!(report.contains(part), "REPORT.md lacks {part}");
     }
@@ -196,6 +235,18 @@ fn a_quick_reproduction_runs_end_to_end_and_an_interrupted_one_resumes_to_the_sa
     // Again: nothing is left to do, and the results are the same to the byte.
     ok(dir.path(), &args("r"));
     assert_eq!(read(&r.join("results.json")), results);
+    // A record from before the trajectory measures is refused, naming it, not read as zero.
+    let record = r.join("evals/corridors/color-grlpr/seed-0/corridors-off-nogoal-best-noise0.json");
+    let text = read(&record);
+    let mut old: serde_json::Value = serde_json::from_str(&text).unwrap();
+    old.as_object_mut().unwrap().remove("measures");
+    std::fs::write(&record, old.to_string()).unwrap();
+    let err = fails(dir.path(), &args("r"), 2);
+    assert!(
+        err.contains("corridors-off-nogoal-best-noise0.json") && err.contains("measures"),
+        "{err}"
+    );
+    std::fs::write(&record, text).unwrap();
 
     // Stopped by Ctrl-C in its first training run, then continued: the same results.
     let child = std::process::Command::new(env!("CARGO_BIN_EXE_qnav"))

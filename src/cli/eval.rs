@@ -53,17 +53,19 @@ impl PolicyRunArgs {
                 "0; expected at least 1",
             ));
         }
-        let world = crate::bundled::world(&world_name).map_err(|e| match (&self.world, e) {
-            // The policy's own world, by a path that does not lead there from here.
-            (None, crate::Error::Config { message, .. }) => crate::Error::invalid(
-                &self.policy,
-                "world",
-                format!("{message}; give the world with --world"),
-            ),
-            (_, e) => e,
-        })?;
+        let (world, regions) =
+            crate::bundled::world_annotated(&world_name).map_err(|e| match (&self.world, e) {
+                // The policy's own world, by a path that does not lead there from here.
+                (None, crate::Error::Config { message, .. }) => crate::Error::invalid(
+                    &self.policy,
+                    "world",
+                    format!("{message}; give the world with --world"),
+                ),
+                (_, e) => e,
+            })?;
         let config = EvalConfig {
             world,
+            regions,
             robot: self.robot.clone().unwrap_or_else(|| policy.robot.clone()),
             // A policy's robot is the one it was trained with, arguments and all; another
             // --robot or any --xacro-arg starts from the file's defaults instead.

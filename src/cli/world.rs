@@ -29,7 +29,8 @@ pub enum WorldCommand {
     /// Example: qnav world transform office --rotate-deg 90 --strip-landmarks -o office-rot.toml
     Transform(TransformArgs),
     /// Draw a world as SVG (and a PNG beside an .svg): walls in their landmark colours with ids,
-    /// starts, goal, over the occupancy-grid map an imported world came from; with --pose,
+    /// starts, goal, the world's named regions (light fills by kind, with their names), over the
+    /// occupancy-grid map an imported world came from; with --pose,
     /// the robot, its landmark rays, lidar hits, the RLPR regions R1..R13 shaded by their bits
     /// and the segments RLPR sees (with --segments extracted, the extracted lines and their ends
     /// in teal over the true walls).
@@ -676,15 +677,18 @@ fn render(
     segments: crate::repr::SegmentSource,
     map: &MapChoice,
 ) -> Result<()> {
-    let w = crate::bundled::world(name)?;
+    let (w, regions) = crate::bundled::world_annotated(name)?;
     let under = backdrop(name, &w, map)?;
-    let mut shapes = Vec::new();
+    let mut shapes = crate::plot::world::region_shapes(&regions);
     let mut caption = format!(
         "{}: {} walls, {} starts",
         w.name,
         w.walls.len(),
         w.starts.len()
     );
+    if !regions.is_empty() {
+        caption.push_str(&format!(", {} regions", regions.len()));
+    }
     if let Some(p) = pose {
         let pose = parse_pose("--pose", p)?;
         let robot = crate::bundled::robot_with_args(robot, &xacro.args()?)?;
@@ -701,12 +705,12 @@ fn render(
             encoder,
             ..
         } = observe_at(&w, &robot, pose, &config)?;
-        shapes = crate::plot::rlpr_overlay::region_shapes(
+        shapes.extend(crate::plot::rlpr_overlay::region_shapes(
             encoder.regions(),
             &pose,
             &enc,
             sensors.lidar_range_m(),
-        );
+        ));
         shapes.extend(crate::plot::sensor_overlay::robot_overlay(
             &robot, &sensors, &obs, &w, segments,
         ));

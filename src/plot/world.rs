@@ -318,3 +318,22 @@ fn xml_escape(t: &str) -> String {
         .replace('>', "&gt;")
         .replace('"', "&quot;")
 }
+
+/// A world's regions as light fills with their names, to draw under the other overlays.
+pub fn region_shapes(regions: &[crate::world::regions::Region]) -> Vec<Shape> {
+    let mut shapes = Vec::with_capacity(2 * regions.len());
+    for r in regions {
+        shapes.push(Shape::Polygon {
+            points: r.polygon.clone(),
+            fill: r.kind.fill().to_owned(),
+            fill_opacity: 0.3,
+            stroke: r.kind.fill().to_owned(),
+        });
+        shapes.push(Shape::Label {
+            at: crate::world::polygon_centroid(&r.polygon),
+            text: r.name.clone(),
+            color: "#444444".to_owned(),
+        });
+    }
+    shapes
+}

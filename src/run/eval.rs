@@ -11,12 +11,15 @@ use crate::geom::Pose2;
 use crate::learn::QLambda;
 use crate::sim::{BackendKind, DynamicsProfile};
 use crate::world::World;
+use crate::world::regions::Region;
 
 /// How to evaluate.
 #[derive(Debug, Clone)]
 pub struct EvalConfig {
     /// World to run in.
     pub world: World,
+    /// Its regions, for the measures of the runs' trajectories (the runs never see them).
+    pub regions: Vec<Region>,
     /// Robot (name or path).
     pub robot: String,
     /// Values for the robot description's `<xacro:arg>`s.
@@ -39,8 +42,10 @@ impl EvalConfig {
     /// A greedy test as the training run of `config` tested: its world, robot, backend and
     /// dynamics, landmarks on, the goal ending a run, the run's seed.
     pub fn for_run(config: &super::config::TrainConfig) -> Result<Self> {
+        let (world, regions) = crate::bundled::world_annotated(&config.world)?;
         Ok(Self {
-            world: crate::bundled::world(&config.world)?,
+            world,
+            regions,
             robot: config.robot.clone(),
             xacro_args: config.xacro_args.clone(),
             backend: config.backend,

@@ -3,10 +3,11 @@
 //! other processes may train it too. An evaluation cell is one record of greedy runs from every
 //! start: outcomes, path lengths and the share of the world explored.
 
+use super::measures::{MeasureSettings, PathMeasures, dense, measure_path};
 use crate::env::NullObserver;
 use crate::env::Outcome;
 use crate::error::{Error, Result, read_json, write_atomic};
-use crate::geom::{P2, Pose2};
+use crate::geom::P2;
 use crate::run::config::{CONFIG_FILE, POLICY_FILE, SUMMARY_FILE, TrainConfig};
 use crate::run::eval::{EvalConfig, EvalResult, Evaluation};
 use crate::run::policy_file::PolicyFile;
@@ -156,6 +157,9 @@ pub struct RunRecord {
     pub path_m: f64,
     /// Share of the world's free cells this run passed through.
     pub explored: f64,
+    /// What its trajectory shows against the world and its regions.
+    #[serde(flatten)]
+    pub path: PathMeasures,
 }
 
 /// What an evaluation cell found.
@@ -167,6 +171,8 @@ pub struct EvalRecord {
     pub runs: Vec<RunRecord>,
     /// Share of the world's free cells that all runs together passed through.
     pub explored_all: f64,
+    /// The settings its runs' trajectories were measured with.
+    pub measures: MeasureSettings,
 }
 
 impl EvalRecord {
@@ -182,9 +188,38 @@ pub fn load_record(path: &Path, key: &str, starts: Option<usize>) -> Result<Opti
     if !path.exists() {
         return Ok(None);
     }
+    refuse_unmeasured(path)?;
     let record: EvalRecord = read_json(path, "an evaluation record")?;
     record.check(path, key, starts)?;
     Ok(Some(record))
+}
+
+/// Refuses an evaluation record written before runs' trajectories were measured (without
+/// `measures` or a run's `wall_following`), instead of reading its missing figures as zero.
+fn refuse_unmeasured(path: &Path) -> Result<()> {
+    let Ok(v) = read_json::<serde_json::Value>(path, "an evaluation record") else {
+        // What is not JSON at all is named by the typed read.
+        return Ok(());
+    };
+    let old = |field: String| {
+        Err(Error::invalid(
+            path,
+            field,
+            "missing: an evaluation record from before qnav measured the runs' trajectories \
+             (regions, wall following, spins, curves); delete it (or the whole evals/) and \
+             resume to evaluate it again",
+        ))
+    };
+    if v.get("measures").is_none() {
+        return old("measures".into());
+    }
+    let runs = v.get("runs").and_then(|r| r.as_array());
+    for (i, r) in runs.into_iter().flatten().enumerate() {
+        if r.get("wall_following").is_none() {
+            return old(format!("runs[{i}].wall_following"));
+        }
+    }
+    Ok(())
 }
 
 impl EvalRecord {
@@ -218,6 +253,29 @@ impl EvalRecord {
                     ),
                 );
             }
+            let p = &r.path;
+            for (field, n) in [
+                ("wall_following", p.wall_following),
+                ("spin_actions", p.spin_actions),
+            ] {
+                if n > r.basic_actions {
+                    return bad(
+                        format!("runs[{i}].{field}"),
+                        format!("{n}, more than the run's {} basic actions", r.basic_actions),
+                    );
+                }
+            }
+            for (k, c) in p.curve_passes.iter().enumerate() {
+                if !(c.path_m.is_finite() && c.path_m >= 0.0 && c.path_m <= r.path_m + 1e-9) {
+                    return bad(
+                        format!("runs[{i}].curve_passes[{k}].path_m"),
+                        format!(
+                            "{}; expected metres, 0 up to the run's path",
+                            crate::error::num(c.path_m)
+                        ),
+                    );
+                }
+            }
             if !(r.path_m.is_finite() && r.path_m >= 0.0) {
                 return bad(
                     format!("runs[{i}].path_m"),
@@ -244,28 +302,14 @@ impl EvalRecord {
     }
 }
 
-/// Points along a path at most half a coverage cell apart.
-fn dense(path: &[Pose2]) -> Vec<P2> {
-    let mut pts = Vec::with_capacity(path.len());
-    for w in path.windows(2) {
-        let (a, b) = (w[0].position(), w[1].position());
-        let steps = ((b - a).norm() / (0.5 * COVERAGE_CELL_M)).ceil().max(1.0) as usize;
-        for k in 0..steps {
-            pts.push(a + (b - a) * (k as f64 / steps as f64));
-        }
-    }
-    if let Some(p) = path.last() {
-        pts.push(p.position());
-    }
-    pts
-}
-
-/// Runs `policy` greedily under `config` from every start and measures the runs as `key`, with
-/// the runs' trajectories; `None` if `stop` cut it short.
+/// Runs `policy` greedily under `config` from every start and measures the runs as `key` (their
+/// trajectories against the world's regions with `settings`), with the runs' trajectories;
+/// `None` if `stop` cut it short.
 pub fn measure(
     key: &str,
     policy: &PolicyFile,
     config: &EvalConfig,
+    settings: &MeasureSettings,
     stop: &StopToken,
 ) -> Result<Option<(EvalRecord, EvalResult)>> {
     let result = Evaluation::new(policy, config)?
@@ -276,7 +320,9 @@ pub fn measure(
     }
     let robot = crate::bundled::robot_with_args(&config.robot, &config.xacro_args)?;
     let free = FreeSpace::new(&config.world, robot.radius_m(), COVERAGE_CELL_M);
-    let points: Vec<Vec<P2>> = result.trajectories.iter().map(|t| dense(t)).collect();
+    let points: Vec<Vec<P2>> = (result.trajectories.iter())
+        .map(|t| dense(t, 0.5 * COVERAGE_CELL_M))
+        .collect();
     let runs = result
         .test
         .per_run
@@ -291,12 +337,14 @@ pub fn measure(
                 .map(|w| (w[1].position() - w[0].position()).norm())
                 .sum(),
             explored: free.visited_share(p),
+            path: measure_path(t, &config.world, &config.regions, robot.size_m(), settings),
         })
         .collect();
     let record = EvalRecord {
         key: key.to_owned(),
         runs,
         explored_all: free.visited_share(points.iter().flatten()),
+        measures: *settings,
     };
     Ok(Some((record, result)))
 }

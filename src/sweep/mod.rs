@@ -1,6 +1,7 @@
 //! Sweeps: many cells of runs on disk, split into shards, merged from what is on disk.
 
 pub mod cells;
+pub mod measures;
 pub mod pool;
 pub mod record;
 pub mod shard;

@@ -25,6 +25,11 @@
 //!
 //! [map]                      # optional: the occupancy-grid map an imported world came from,
 //! yaml = "maps/room.yaml"    # relative to this file (`qnav world render` draws it underneath)
+//!
+//! [[regions]]                # optional: named parts for the evaluation measures and pictures
+//! name = "bottom-left"       # unique in the world
+//! kind = "corridor"          # corridor, curve, junction or room
+//! polygon = [[1.0, 0.0], [5.5, 0.0], [5.5, 1.0], [1.0, 1.0]]   # simple, on the map
 //! ```
 //!
 //! Points are exactly `[x_m, y_m]`; every number in metres lies within [`MAX_COORDINATE_M`];
@@ -32,6 +37,7 @@
 //! starts outside the goal; the name and description hold no control characters (the
 //! description may span lines).
 
+use super::regions::Region;
 use super::{Goal, LandmarkId, Wall, World};
 use crate::error::{Error, Result};
 use crate::geom::{P2, Pose2, Segment2, polygon_area};
@@ -75,6 +81,8 @@ struct WorldFile {
     #[serde(default)]
     starts: Vec<StartFile>,
     map: Option<MapFile>,
+    #[serde(default)]
+    regions: Vec<super::regions::RegionFile>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -139,6 +147,18 @@ pub fn recorded_map(path: &Path) -> Result<Option<std::path::PathBuf>> {
 
 /// Parses and validates a world from TOML text; `path` is used in messages only.
 pub fn parse(text: &str, path: &Path) -> Result<World> {
+    Ok(parse_annotated(text, path)?.0)
+}
+
+/// Reads and validates a world file with its regions.
+pub fn load_annotated(path: &Path) -> Result<(World, Vec<Region>)> {
+    let text = crate::error::read_to_string(path)?;
+    parse_annotated(&text, path)
+}
+
+/// [`parse`], with the world's regions (validated against it), which the world itself does not
+/// carry.
+pub fn parse_annotated(text: &str, path: &Path) -> Result<(World, Vec<Region>)> {
     let file: WorldFile = toml::from_str(text).map_err(|e| {
         let (location, hint) = match e.span() {
             Some(span) => locate(text, span.start),
@@ -177,7 +197,7 @@ fn locate(text: &str, offset: usize) -> (String, String) {
 
 /// A point written as `[x_m, y_m]`: exactly two finite numbers within [`MAX_COORDINATE_M`].
 /// (Read as a list, not a `[f64; 2]`: serde would silently drop a third number.)
-fn point(v: &[f64], path: &Path, location: &str) -> Result<P2> {
+pub(super) fn point(v: &[f64], path: &Path, location: &str) -> Result<P2> {
     let &[x, y] = v else {
         return Err(Error::invalid(
             path,
@@ -250,7 +270,7 @@ fn positive(v: f64, path: &Path, location: &str, what: &str) -> Result<f64> {
     }
 }
 
-fn validate(file: WorldFile, path: &Path) -> Result<World> {
+fn validate(file: WorldFile, path: &Path) -> Result<(World, Vec<Region>)> {
     let wall_height_m = positive(
         file.wall_height_m,
         path,
@@ -388,7 +408,8 @@ fn validate(file: WorldFile, path: &Path) -> Result<World> {
     check_starts_on_map(&world, path)?;
     check_clearance(&world, robot_radius_m, path, "robot_radius_m")?;
     check_goal_reachable(&world, path)?;
-    Ok(world)
+    let regions = super::regions::validate(&file.regions, &world, path)?;
+    Ok((world, regions))
 }
 
 fn validate_goal(g: GoalFile, path: &Path) -> Result<Goal> {
@@ -443,4 +464,6 @@ pub use super::checks::check_clearance;
 use super::checks::{
     check_goal_on_map, check_goal_reachable, check_starts_on_map, check_text, is_hex_color,
 };
-pub use super::save::{save, save_with_map, to_toml, to_toml_with_map};
+pub use super::save::{
+    save, save_annotated, save_with_map, to_toml, to_toml_annotated, to_toml_with_map,
+};

@@ -75,6 +75,14 @@ impl FreeSpace {
         self.cells.len()
     }
 
+    /// The centres of the reachable cells, row by row.
+    pub fn centres(&self) -> Vec<P2> {
+        let c = |k: usize| (k as f64 + 0.5) * self.cell_m;
+        (self.cells.iter())
+            .map(|&(i, j)| P2::new(self.origin.x + c(i), self.origin.y + c(j)))
+            .collect()
+    }
+
     /// Area of the reachable region, square metres.
     pub fn area_m2(&self) -> f64 {
         self.cells.len() as f64 * self.cell_m * self.cell_m

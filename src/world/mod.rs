@@ -7,6 +7,7 @@ pub mod free_space;
 pub mod map_image;
 pub mod map_yaml;
 pub mod occupancy;
+pub mod regions;
 mod save;
 pub mod transform;
 

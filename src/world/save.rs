@@ -1,6 +1,7 @@
 //! A world written back as the TOML `file` reads.
 
-use super::file::parse;
+use super::file::{parse, parse_annotated};
+use super::regions::Region;
 use super::{Goal, World};
 use crate::error::Result;
 use std::fmt::Write as _;
@@ -94,9 +95,31 @@ pub fn save_with_map(world: &World, map_yaml: Option<&str>, path: &Path) -> Resu
 
 /// [`to_toml`] with a `[map]` table naming the map's YAML file, if any.
 pub fn to_toml_with_map(world: &World, map_yaml: Option<&str>) -> String {
+    to_toml_annotated(world, &[], map_yaml)
+}
+
+/// [`to_toml_with_map`] with the world's regions.
+pub fn to_toml_annotated(world: &World, regions: &[Region], map_yaml: Option<&str>) -> String {
     let mut s = to_toml(world);
     if let Some(yaml) = map_yaml {
         let _ = writeln!(s, "\n[map]\nyaml = {}", toml_string(yaml));
     }
+    for r in regions {
+        s.push_str("\n[[regions]]\n");
+        let _ = writeln!(s, "name = {}", toml_string(&r.name));
+        let _ = writeln!(s, "kind = {}", toml_string(r.kind.name()));
+        let pts: Vec<String> = (r.polygon.iter())
+            .map(|p| format!("[{:?}, {:?}]", p.x, p.y))
+            .collect();
+        let _ = writeln!(s, "polygon = [{}]", pts.join(", "));
+    }
     s
+}
+
+/// [`save`] with the world's regions: the file is re-parsed first, so it is only written if it
+/// would load again with the same regions.
+pub fn save_annotated(world: &World, regions: &[Region], path: &Path) -> Result<()> {
+    let text = to_toml_annotated(world, regions, None);
+    parse_annotated(&text, path)?;
+    crate::error::write_atomic(path, text.as_bytes())
 }

@@ -21,20 +21,45 @@ fn claim(id: impl Into<String>, text: impl Into<String>, verdict: Verdict) -> Cl
 }
 
 /// The interval as a report states it, or why there is none.
-fn show(i: Option<Interval>, digits: usize) -> String {
+pub(super) fn show(i: Option<Interval>, digits: usize) -> String {
     i.map_or_else(
         || "no interval (fewer than 2 seeds)".to_owned(),
         |i| format!("{i:.digits$}"),
     )
 }
 
-fn verdict(i: Option<Interval>, f: impl FnOnce(&Interval) -> Verdict) -> Verdict {
+pub(super) fn verdict(i: Option<Interval>, f: impl FnOnce(&Interval) -> Verdict) -> Verdict {
     i.as_ref().map_or(Verdict::Inconclusive, f)
+}
+
+/// A two-representation claim: Welch's interval of mean(a) - k mean(b) (`samples` is (a, b, k),
+/// one number per training seed each) against 0 on `side`; `text` states it around the
+/// interval as shown with `digits`.
+pub(super) fn welch_claim(
+    id: String,
+    text: impl FnOnce(&str) -> String,
+    samples: (&[f64], &[f64], f64),
+    digits: usize,
+    side: Side,
+) -> Claim {
+    let (a, b, k) = samples;
+    let i = welch(a, b, k);
+    claim(
+        id,
+        text(&show(i, digits)),
+        verdict(i, |i| i.against(0.0, side)),
+    )
 }
 
 /// The bars of the pre-registration, from the protocol's `verdict.` entries.
 pub struct Bars {
-    collision_free: f64,
+    pub(super) collision_free: f64,
+    /// Fig. 8/9's corridor coverage: the interval's lower end at or above it.
+    pub(super) coverage: f64,
+    /// Wall following: the nearer wall closer than this share of the corridor width ...
+    pub(super) wall_width_frac: f64,
+    /// ... in more than this share of basic actions.
+    pub(super) wall_follow: f64,
     early_starts: (f64, f64),
     training_factor: f64,
     test_factor: f64,
@@ -52,6 +77,9 @@ impl Bars {
         let x = |k: &str| p.number(&[], &format!("verdict.{k}"));
         Ok(Self {
             collision_free: x("collision_free_share")?,
+            coverage: x("coverage_share")?,
+            wall_width_frac: x("wall_follow_width_frac")?,
+            wall_follow: x("wall_follow_share")?,
             early_starts: (
                 x("early_colliding_starts_min")?,
                 x("early_colliding_starts_max")?,
@@ -391,7 +419,7 @@ pub fn first_full(r: &AblationRow) -> Vec<f64> {
 }
 
 /// The ablation, in both pairings the paper names: near- against color-, tabular and generalising.
-pub fn ablation(rows: &[AblationRow], noise_seeds: u64, b: &Bars) -> Vec<Claim> {
+pub fn ablation(rows: &[AblationRow]) -> Vec<Claim> {
     let get = |k: ReprKind| rows.iter().find(|r| r.repr == k);
     let mut v = Vec::new();
     for (near, full) in [
@@ -401,31 +429,19 @@ pub fn ablation(rows: &[AblationRow], noise_seeds: u64, b: &Bars) -> Vec<Claim> 
         let (Some(n), Some(f)) = (get(near), get(full)) else {
             continue;
         };
-        let i = welch(&first_full(n), &first_full(f), 1.0);
-        v.push(claim(
+        v.push(welch_claim(
             format!("ablation.{}-faster", near.name()),
-            format!(
-                "With only the immediate surroundings the goal task is learnt faster ({} against {}): difference of the \
-                 episode of the first 20/20 per seed (never: the run's end) {} (Welch), bar < 0",
-                near.name(),
-                full.name(),
-                show(i, 0)
-            ),
-            verdict(i, |i| i.against(0.0, Side::Below)),
-        ));
-    }
-    if let Some(n) = get(ReprKind::NearGrlpr) {
-        let p = &n.landmarks_off;
-        let i = t_interval(&seed_shares(p, &p.collisions_per_cell, noise_seeds));
-        v.push(claim(
-            "ablation.near-grlpr-fails-without-landmarks",
-            format!(
-                "Without landmarks the near-only policy fails (near-grlpr, the generalising form): per-seed colliding share {}, \
-                 bar > {}",
-                show(i, 3),
-                b.collision_free
-            ),
-            verdict(i, |i| i.against(b.collision_free, Side::Above)),
+            |shown| {
+                format!(
+                    "With only the immediate surroundings the goal task is learnt faster ({} against {}): difference of \
+                     the episode of the first 20/20 per seed (never: the run's end) {shown} (Welch), bar < 0",
+                    near.name(),
+                    full.name(),
+                )
+            },
+            (&first_full(n), &first_full(f), 1.0),
+            0,
+            Side::Below,
         ));
     }
     v
@@ -452,10 +468,12 @@ pub fn all(r: &super::Results, b: &Bars) -> Vec<Claim> {
                 r.scale.corridors_episodes,
                 b,
             ));
+            v.extend(super::paths::wander_claims(fig, w, b));
         }
     }
     if let Some(rows) = &r.ablation {
-        v.extend(ablation(rows, r.scale.wander_noise_seeds, b));
+        v.extend(ablation(rows));
+        v.extend(super::paths::ablation_claims(rows, b));
     }
     v
 }

@@ -28,7 +28,21 @@ pub fn load(out: &Path, cell: &EvalCell) -> Result<Option<EvalRecord>> {
         return Ok(None);
     }
     let starts = crate::bundled::world(&cell.world)?.starts.len();
-    load_record(&path, &cell.key, Some(starts))
+    let record = load_record(&path, &cell.key, Some(starts))?;
+    if let Some(r) = &record
+        && r.measures != cell.measures
+    {
+        return Err(crate::Error::invalid(
+            &path,
+            "measures",
+            format!(
+                "{:?}; this reproduction measures with {:?} (its protocol's): delete the record \
+                 and resume to evaluate it again",
+                r.measures, cell.measures
+            ),
+        ));
+    }
+    Ok(record)
 }
 
 /// Runs `cell` (its run must be trained) and writes its record, and its figure when drawn. An
@@ -43,14 +57,14 @@ pub fn run(
     let policy_path = runs_dir.join(&training.key).join(cell.which.file());
     let policy = PolicyFile::load(&policy_path)?;
     let mut config = EvalConfig::for_run(&training.config)?;
-    config.world = crate::bundled::world(&cell.world)?;
+    (config.world, config.regions) = crate::bundled::world_annotated(&cell.world)?;
     config.landmarks = cell.landmarks;
     config.goal = cell.goal;
     config.max_basic_actions = cell.max_basic_actions;
     // Noise of its own per policy and world (docs/preregistration.md), never a training stream.
     config.seed =
         crate::rng::evaluation_seed(&cell.run, cell.which.file(), &cell.world, cell.noise_seed);
-    let Some((record, result)) = measure(&cell.key, &policy, &config, stop)? else {
+    let Some((record, result)) = measure(&cell.key, &policy, &config, &cell.measures, stop)? else {
         return Ok(None);
     };
     if cell.draw {

@@ -15,6 +15,7 @@ pub mod cells;
 pub mod claims;
 pub mod evals;
 pub mod figures;
+pub mod paths;
 pub mod plan;
 pub mod protocol;
 pub mod report;

@@ -7,6 +7,7 @@ use super::{Part, Scale};
 use crate::error::Result;
 use crate::repr::ReprKind;
 use crate::run::config::TrainConfig;
+use crate::sweep::measures::MeasureSettings;
 
 /// One training run.
 #[derive(Debug, Clone, PartialEq)]
@@ -65,6 +66,8 @@ pub struct EvalCell {
     pub noise_seed: u64,
     /// Whether its trajectories are drawn for the report.
     pub draw: bool,
+    /// The settings its runs' trajectories are measured with (the protocol's).
+    pub measures: MeasureSettings,
 }
 
 /// Every cell of a reproduction, in canonical order.
@@ -74,6 +77,8 @@ pub struct Plan {
     pub trainings: Vec<Training>,
     /// Evaluations (each of a training run in `trainings`).
     pub evals: Vec<EvalCell>,
+    /// The settings every evaluation's trajectories are measured with.
+    pub measures: MeasureSettings,
 }
 
 /// Table 1's representations, in the paper's order.
@@ -164,6 +169,7 @@ impl Planner {
     /// The landmark-free, goal-free runs of Fig. 8/9 of a policy in `world`; with `draw`, those
     /// of the first noise seed of the first two training seeds are drawn.
     fn wander(&self, run: &Training, which: Which, world: &str, draw: bool, plan: &mut Plan) {
+        let measures = plan.measures;
         for noise in 0..self.scale.wander_noise_seeds {
             plan.evals.push(EvalCell {
                 key: format!(
@@ -179,6 +185,7 @@ impl Planner {
                 max_basic_actions: Some(self.scale.wander_actions),
                 noise_seed: noise,
                 draw: draw && noise == 0 && self.drawn(run.config.seed),
+                measures,
             });
         }
     }
@@ -192,7 +199,10 @@ impl Planner {
     /// Every cell of `parts`, in canonical order: parts in their order, then representation,
     /// then seed; a training run that several parts need appears once, where first needed.
     pub fn plan(&self, parts: &[Part]) -> Result<Plan> {
-        let mut plan = Plan::default();
+        let mut plan = Plan {
+            measures: self.protocol.measures()?,
+            ..Plan::default()
+        };
         let seeds = self.seeds.iter().copied();
         let sweep_seeds = self.first(self.scale.sweep_seeds);
         for part in parts {
@@ -247,6 +257,7 @@ impl Planner {
                                                 && self.seeds.first() == Some(&s)
                                                 && which == Which::Best
                                                 && world != TABLE2_WORLDS[0],
+                                            measures: plan.measures,
                                         });
                                     }
                                 }

@@ -713,6 +713,17 @@ impl Protocol {
         })
     }
 
+    /// The settings of the evaluations' trajectory measures (`verdict.wall_follow_width_frac`,
+    /// `verdict.spin_basic_actions`, `verdict.spin_displacement_d`).
+    pub fn measures(&self) -> Result<crate::sweep::measures::MeasureSettings> {
+        Ok(crate::sweep::measures::MeasureSettings {
+            wall_width_frac: self.number(&[], "verdict.wall_follow_width_frac")?,
+            spin_basic_actions: usize::try_from(self.count(&[], "verdict.spin_basic_actions")?)
+                .unwrap_or(usize::MAX),
+            spin_displacement_d: self.number(&[], "verdict.spin_displacement_d")?,
+        })
+    }
+
     /// The entries of a variant of the baselines' sweep (`variant.NAME.`), applied over `config`.
     pub fn apply_variant(&self, config: &mut TrainConfig, variant: &str) -> Result<()> {
         self.apply(config, &[&format!("variant.{variant}"), "office"])

@@ -3,6 +3,7 @@
 //! so that the same cells always give the same file.
 
 use super::evals;
+use super::paths::{Paths, paths};
 use super::plan::{
     ABLATION, EvalCell, Plan, TABLE1, TABLE2, TABLE2_WORLDS, Training, VARIANTS, Which,
 };
@@ -240,7 +241,8 @@ fn pool(records: &[EvalRecord]) -> Pooled {
     }
 }
 
-fn records(out: &Path, cells: &[&EvalCell]) -> Result<Vec<EvalRecord>> {
+/// The records of `cells`, each required.
+pub(super) fn records(out: &Path, cells: &[&EvalCell]) -> Result<Vec<EvalRecord>> {
     cells
         .iter()
         .map(|c| {
@@ -301,6 +303,10 @@ pub struct Wander {
     /// Whether every (training seed, noise seed) has at most one colliding start (the issue's
     /// bar for "collision-free"; the paper shows 0 of 20).
     pub at_most_one_per_cell: bool,
+    /// The trajectory measures per training seed, the best test's policy.
+    pub paths: Paths,
+    /// The same of the last test's policy.
+    pub paths_last: Paths,
 }
 
 /// The ablation in `corridors`: the goal task and the landmark-free runs per representation.
@@ -314,6 +320,8 @@ pub struct AblationRow {
     pub training_episodes: u64,
     /// Its landmark-free, goal-free runs.
     pub landmarks_off: Pooled,
+    /// Their trajectory measures per training seed, in each of the ablation's worlds.
+    pub landmark_free: Vec<Paths>,
 }
 
 /// One claim of the paper as measured.
@@ -368,14 +376,10 @@ fn wander(
     sc: &Scale,
     world: &str,
 ) -> Result<Wander> {
-    let trained = records(
-        out,
-        &evals_of(plan, "corridors/color-grlpr/", Which::Best, world, false),
-    )?;
-    let last = records(
-        out,
-        &evals_of(plan, "corridors/color-grlpr/", Which::Last, world, false),
-    )?;
+    let best_cells = evals_of(plan, "corridors/color-grlpr/", Which::Best, world, false);
+    let last_cells = evals_of(plan, "corridors/color-grlpr/", Which::Last, world, false);
+    let trained = records(out, &best_cells)?;
+    let last = records(out, &last_cells)?;
     let early = records(
         out,
         &evals_of(plan, "corridors-early/", Which::Last, world, false),
@@ -389,6 +393,8 @@ fn wander(
         early: pool(&early),
         seeds: config.seeds.clone(),
         noise_seeds: sc.wander_noise_seeds,
+        paths: paths(out, plan, world, &best_cells)?,
+        paths_last: paths(out, plan, world, &last_cells)?,
     })
 }
 
@@ -485,6 +491,7 @@ pub fn collect(
     }
     if has(Part::Ablation) {
         let sweep = config.first_seeds(sc.ablation_seeds);
+        let worlds = protocol.texts(&[], "ablation.worlds")?;
         let mut rows = Vec::new();
         for k in ABLATION {
             let prefix = format!("corridors/{}/", k.name());
@@ -492,18 +499,25 @@ pub fn collect(
                 .into_iter()
                 .filter(|t| sweep.contains(&t.config.seed))
                 .collect();
-            let cells: Vec<_> = evals_of(plan, &prefix, Which::Best, "corridors", false)
-                .into_iter()
-                .filter(|e| {
-                    plan.training(&e.run)
-                        .is_some_and(|t| sweep.contains(&t.config.seed))
-                })
-                .collect();
+            let cells = |world: &str| -> Vec<&EvalCell> {
+                evals_of(plan, &prefix, Which::Best, world, false)
+                    .into_iter()
+                    .filter(|e| {
+                        plan.training(&e.run)
+                            .is_some_and(|t| sweep.contains(&t.config.seed))
+                    })
+                    .collect()
+            };
+            let landmark_free = worlds
+                .iter()
+                .map(|w| paths(out, plan, w, &cells(w)))
+                .collect::<Result<_>>()?;
             rows.push(AblationRow {
                 repr: k,
                 training: run_set(out, k.name(), k, &runs)?,
                 training_episodes: sc.corridors_episodes,
-                landmarks_off: pool(&records(out, &cells)?),
+                landmarks_off: pool(&records(out, &cells("corridors"))?),
+                landmark_free,
             });
         }
         r.ablation = Some(rows);

@@ -382,8 +382,10 @@ impl TransferConfig {
     /// The evaluation of `cell` with `policy`.
     pub fn eval_config(&self, cell: &Cell, policy: &PolicyFile) -> Result<EvalConfig> {
         let world_name = cell.world.clone().unwrap_or_else(|| policy.world.clone());
+        let (world, regions) = crate::bundled::world_annotated(&world_name)?;
         Ok(EvalConfig {
-            world: crate::bundled::world(&world_name)?,
+            world,
+            regions,
             robot: cell.robot.clone().unwrap_or_else(|| policy.robot.clone()),
             xacro_args: if cell.robot.is_none() {
                 policy.xacro_args.clone()

@@ -161,7 +161,13 @@ impl Study for TransferConfig {
                 return Ok(());
             };
             let eval = units.config.eval_config(cell, policy)?;
-            if let Some((record, _)) = sweep::cells::measure(&keys[i], policy, &eval, stop)? {
+            if let Some((record, _)) = sweep::cells::measure(
+                &keys[i],
+                policy,
+                &eval,
+                &sweep::measures::MeasureSettings::PRE_REGISTERED,
+                stop,
+            )? {
                 sweep::cells::save(&record_path(out, &keys[i]), &record)?;
                 options.report(work(done.fetch_add(1, Ordering::Relaxed) + 1));
             }

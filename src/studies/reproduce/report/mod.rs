@@ -2,6 +2,7 @@
 //! for each experiment what matches and what does not, decided from the numbers themselves.
 
 mod office;
+mod paths;
 mod protocol;
 mod transfer;
 
@@ -270,6 +271,9 @@ pub fn write(
             plan,
             &format!("corridors/near-grlpr/seed-{first}/"),
         ));
+    }
+    if r.fig8.is_some() || r.fig9.is_some() || r.ablation.is_some() {
+        paths::definitions(&mut s, &plan.measures);
     }
     protocol_table(&mut s, protocol);
     let _ = writeln!(

@@ -115,6 +115,13 @@ pub(super) fn wander(
         &w.early,
     );
     let _ = writeln!(s);
+    super::paths::table(
+        s,
+        &[
+            (format!("{episodes} episodes, best test's"), &w.paths),
+            (format!("{episodes} episodes, last test's"), &w.paths_last),
+        ],
+    );
     claims.write(s, &format!("{fig}."));
     // Not a claim of the paper: which of the two policies fails the bar, if one does.
     let cells = |p: &Pooled| p.collisions_per_cell.iter().filter(|c| **c > 1).count();
@@ -158,6 +165,17 @@ pub(super) fn ablation(s: &mut String, rows: &[AblationRow], claims: &Claims<'_>
         );
     }
     let _ = writeln!(s);
+    // World by world, so that each near- row stands beside its color- one.
+    let worlds = rows.first().map_or(0, |r| r.landmark_free.len());
+    let rows: Vec<(String, &crate::studies::reproduce::paths::Paths)> = (0..worlds)
+        .flat_map(|i| {
+            (rows.iter()).filter_map(move |r| {
+                let p = r.landmark_free.get(i)?;
+                Some((format!("{}, best test's", r.repr.name()), p))
+            })
+        })
+        .collect();
+    super::paths::table(s, &rows);
     claims.write(s, "ablation.");
     let _ = writeln!(s);
     let _ = writeln!(
