@@ -6,6 +6,7 @@ use crate::error::{Error, Result};
 use crate::robot::DiffDrive;
 use crate::robot::urdf::XacroArgs;
 use crate::world::World;
+use crate::world::regions::Region;
 use std::path::Path;
 
 /// Bundled worlds: (name, path in the repository, TOML text).
@@ -65,9 +66,14 @@ pub const ROBOTS: [(&str, &str, &str); 2] = [
 /// or a world of Table 2's angle family by name (`office-transfer-angle-75`: generated from
 /// `office-transfer`, [`crate::world::angles`]).
 pub fn world(name_or_path: &str) -> Result<World> {
+    Ok(world_annotated(name_or_path)?.0)
+}
+
+/// [`world`] with the regions its file names (none for a world without `[[regions]]`).
+pub fn world_annotated(name_or_path: &str) -> Result<(World, Vec<Region>)> {
     let path = Path::new(name_or_path);
     if path.is_file() {
-        return crate::world::file::load(path);
+        return crate::world::file::load_annotated(path);
     }
     if let Some(theta_deg) = crate::world::angles::parse(name_or_path) {
         let theta_deg = theta_deg?;
@@ -77,7 +83,7 @@ pub fn world(name_or_path: &str) -> Result<World> {
         .iter()
         .find(|(name, p, _)| *name == name_or_path || *p == name_or_path)
     {
-        Some((_, p, text)) => crate::world::file::parse(text, Path::new(p)),
+        Some((_, p, text)) => crate::world::file::parse_annotated(text, Path::new(p)),
         None => {
             let family = format!("{}DEG (DEG in (0, 90])", crate::world::angles::PREFIX);
             let mut names = WORLDS.map(|w| w.0).to_vec();

@@ -16,6 +16,7 @@ pub mod claims;
 pub mod curve;
 pub mod evals;
 pub mod figures;
+pub mod paths;
 pub mod plan;
 pub mod protocol;
 pub mod report;

@@ -69,8 +69,13 @@ pub fn name(kind: Kind, seed: u64) -> String {
 /// A world file, a bundled world, or a generated one by [`name`] (`generated-corridors-17`):
 /// what a study over generated worlds loads its worlds with.
 pub fn world(name_or_path: &str) -> Result<World> {
+    Ok(world_annotated(name_or_path)?.0)
+}
+
+/// [`world`] with the regions its file names (a generated world names none).
+pub fn world_annotated(name_or_path: &str) -> Result<(World, Vec<crate::world::Region>)> {
     if std::path::Path::new(name_or_path).is_file() || !name_or_path.starts_with(NAME_PREFIX) {
-        return crate::bundled::world(name_or_path);
+        return crate::bundled::world_annotated(name_or_path);
     }
     let parsed = (name_or_path.strip_prefix(NAME_PREFIX))
         .and_then(|rest| rest.rsplit_once('-'))
@@ -88,7 +93,7 @@ pub fn world(name_or_path: &str) -> Result<World> {
             ),
         ));
     };
-    generate(&GenerateConfig::new(kind), seed)
+    Ok((generate(&GenerateConfig::new(kind), seed)?, Vec::new()))
 }
 
 /// The default narrowest corridor, robot sizes: the paper's office has its narrowest dead end at
