@@ -232,6 +232,114 @@ fn a_quick_reproduction_runs_end_to_end_and_an_interrupted_one_resumes_to_the_sa
     }
 }
 
+/// The learning-curve and value-table measures end to end: Table 1, the ablation and the long
+/// runs at tiny episode counts, their claim lines, the long runs' figure and the per-seed curves.
+#[test]
+fn a_quick_reproduction_measures_curves_and_value_tables_and_writes_every_curve() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = [
+        "reproduce",
+        "--quick",
+        "--seeds",
+        "2",
+        "--only",
+        "table1,ablation,long",
+        "--set",
+        "quick.office.episodes=100",
+        "--set",
+        "quick.corridors.episodes=100",
+        "--set",
+        "quick.long.episodes=200",
+        "--out",
+        "l",
+    ];
+    ok(dir.path(), &args);
+    let l = dir.path().join("l");
+    let v: serde_json::Value = serde_json::from_str(&read(&l.join("results.json"))).unwrap();
+    let tables = v["value_tables"].as_array().unwrap();
+    assert_eq!(tables.len(), 2, "one per color-RLPR seed");
+    for t in tables {
+        let p = &t["pairs"];
+        let (states, actions, updated) = (
+            p["states"].as_u64().unwrap(),
+            p["actions"].as_u64().unwrap(),
+            p["updated"].as_u64().unwrap(),
+        );
+        assert!(updated > 0 && updated <= states * actions, "{t}");
+        assert_eq!(t["episodes"], 100);
+    }
+    assert_eq!(v["long"].as_array().unwrap().len(), 2);
+    let ids: Vec<&str> = v["claims"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["id"].as_str().unwrap())
+        .collect();
+    for id in [
+        "table1.rlpr-state-action-pairs",
+        "table1.coordinates-unstable-or-unsuccessful",
+        "table1.color-distance-unstable-or-unsuccessful",
+        "ablation.near-rlpr-faster-first-full",
+        "ablation.near-rlpr-faster-sustained",
+        "ablation.near-grlpr-faster-early",
+        "ablation.near-grlpr-learns-faster",
+        "long.color-rlpr-actions-decrease",
+        "long.color-grlpr-actions-decrease",
+    ] {
+        assert!(ids.contains(&id), "no claim {id} in {ids:?}");
+    }
+    let report = read(&l.join("REPORT.md"));
+    for part in [
+        "stable, but unsuccessful |",
+        "| seed | episodes | distinct states |",
+        "## Sec. 5.1: 200 episodes in `office`",
+        "figures/long-office-basic-actions.svg",
+        "## Per-seed learning curves",
+        "[`curves/table1.csv`](curves/table1.csv): table1, 10 runs, 10 tests",
+    ] {
+        assert!(report.contains(part), "REPORT.md lacks {part}");
+    }
+    assert!(read_bytes(&l.join("figures/long-office-basic-actions.png")).starts_with(b"\x89PNG"));
+    // Every run's curve, with its key and seed, in the plan's order.
+    let long = read(&l.join("curves/long.csv"));
+    let lines: Vec<&str> = long.lines().collect();
+    assert_eq!(
+        lines[0],
+        format!("key,seed,{}", qnav::run::curve::CurveRow::HEADER)
+    );
+    assert_eq!(lines.len(), 1 + 2 * 2, "two runs of two tests");
+    let own = read(&l.join("runs/long/color-grlpr/seed-0/curve.csv"));
+    assert_eq!(
+        lines[4],
+        format!("long/color-grlpr/seed-0,0,{}", own.lines().nth(2).unwrap())
+    );
+}
+
+/// What a tabular policy file lets one count: its states, and the pairs whose value moved from 0,
+/// read here from the file's own rows.
+#[test]
+fn a_trained_policy_s_state_action_pairs_are_counted_from_its_file() {
+    let dir = crate::common::tiny_dir();
+    ok(dir.path(), &crate::common::tiny_train("t", "30", &[]));
+    let path = dir.path().join("t/policy.qnav");
+    let policy = qnav::run::policy_file::PolicyFile::load(&path).unwrap();
+    let pairs = qnav::studies::reproduce::learning::PairCount::of(&policy.value).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&read(&path)).unwrap();
+    let q = v["value"]["q"].as_array().unwrap();
+    let nonzero = q
+        .iter()
+        .flat_map(|row| row.as_array().unwrap())
+        .filter(|x| x.as_f64().unwrap() != 0.0)
+        .count();
+    assert_eq!(pairs.states, q.len());
+    assert_eq!(pairs.actions, q[0].as_array().unwrap().len());
+    assert_eq!(pairs.updated, nonzero);
+    assert!(
+        pairs.updated > 0 && pairs.updated < pairs.table(),
+        "{pairs:?}"
+    );
+}
+
 fn read_bytes(path: &std::path::Path) -> Vec<u8> {
     std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }

@@ -121,6 +121,7 @@ pub fn render_banded(
         x: "training episodes",
         y: metric.axis(),
         whole_numbers: metric == Metric::Successes,
+        log_x: false,
     };
     render_xy(curves, bands, &axes, title)
 }
@@ -134,6 +135,9 @@ pub struct Axes<'a> {
     pub y: &'a str,
     /// Whether y counts whole things (its top and ticks are whole numbers).
     pub whole_numbers: bool,
+    /// Whether x is drawn on a logarithmic scale (from the smallest positive x, ticks at powers
+    /// of 10; points at x <= 0 are left out).
+    pub log_x: bool,
 }
 
 /// A tick label: whole numbers as such, others with at most three decimals.
@@ -155,7 +159,7 @@ pub fn render_xy(
     // A point that is not a number (a NaN or infinite value in a curve file) is left out, the
     // line broken there: it would put `NaN` in the SVG, and an infinite one would make the axis
     // endless.
-    let finite = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite();
+    let finite = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite() && (!axes.log_x || p.0 > 0.0);
     let xs = curves
         .iter()
         .flat_map(|c| c.points.iter().filter(|p| finite(p)).map(|p| p.0));
@@ -169,15 +173,27 @@ pub fn render_xy(
                 .map(|b| b.1)
                 .filter(|y| y.is_finite()),
         );
-    let x_max = xs.fold(f64::MIN, f64::max);
+    let (x_min, x_max) = xs.fold((f64::MAX, f64::MIN), |(a, b), x| (a.min(x), b.max(x)));
     let x_max = if x_max > 0.0 { x_max } else { 1.0 };
+    // A log axis spans the decades around its points; a linear one starts at 0.
+    let (x_lo, x_hi) = if axes.log_x {
+        let lo = if x_min > 0.0 && x_min < x_max {
+            10f64.powf(x_min.log10().floor())
+        } else {
+            x_max / 10.0
+        };
+        (lo.log10(), 10f64.powf(x_max.log10().ceil()).log10())
+    } else {
+        (0.0, x_max)
+    };
+    let xt = |x: f64| if axes.log_x { x.log10() } else { x };
     let y_max = ys.fold(1.0f64, f64::max);
     let y_max = if axes.whole_numbers {
         y_max.ceil()
     } else {
         y_max * 1.05
     };
-    let px = |x: f64| left + x / x_max * (w - left - right);
+    let px = |x: f64| left + (xt(x) - x_lo) / (x_hi - x_lo) * (w - left - right);
     let py = |y: f64| h - bottom - y / y_max * (h - top - bottom);
     let mut s = String::new();
     let _ = writeln!(
@@ -190,9 +206,18 @@ pub fn render_xy(
         (left + w - right) / 2.0,
         xml(title)
     );
-    let step = tick_step(x_max);
-    let mut x = 0.0;
-    while x <= x_max + 1e-9 {
+    let ticks: Vec<f64> = if axes.log_x {
+        // x_lo and x_hi are whole decades.
+        (x_lo.round() as i32..=x_hi.round() as i32)
+            .map(|k| 10f64.powi(k))
+            .collect()
+    } else {
+        let step = tick_step(x_max);
+        std::iter::successors(Some(0.0), |x| Some(x + step))
+            .take_while(|x| *x <= x_max + 1e-9)
+            .collect()
+    };
+    for x in ticks {
         let _ = writeln!(
             s,
             r##"<line x1="{0:.1}" y1="{1}" x2="{0:.1}" y2="{2}" stroke="#e0e0e0"/><text x="{0:.1}" y="{3}" font-size="11" text-anchor="middle" fill="#444">{4}</text>"##,
@@ -202,7 +227,6 @@ pub fn render_xy(
             h - bottom + 16.0,
             tick(x)
         );
-        x += step;
     }
     let ystep = tick_step(y_max).max(if axes.whole_numbers { 1.0 } else { 0.0 });
     let mut y = 0.0;

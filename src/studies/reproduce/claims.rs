@@ -5,9 +5,10 @@
 //! line of REPORT.md, kept in `results.json` so that another block's reproduction (the
 //! calibration block beside the confirmation one) can be shown claim by claim.
 
+use super::learning::{PairCount, SUCCESSFUL_SHARE, Stability, censored};
 use super::protocol::Protocol;
 pub use super::results::Claim;
-use super::results::{AblationRow, Pooled, RunFigures, RunSet, Table2Row, Wander};
+use super::results::{AblationRow, Pooled, RunFigures, RunSet, Table2Row, ValueTable, Wander};
 use crate::error::Result;
 use crate::repr::ReprKind;
 use crate::stats::{Interval, Side, Verdict, t_interval, welch};
@@ -34,12 +35,15 @@ fn verdict(i: Option<Interval>, f: impl FnOnce(&Interval) -> Verdict) -> Verdict
 
 /// The bars of the pre-registration, from the protocol's `verdict.` entries.
 pub struct Bars {
+    state_action_pairs: f64,
+    state_action_factor: f64,
+    pub(super) sustained: super::learning::Sustained,
     collision_free: f64,
     early_starts: (f64, f64),
     training_factor: f64,
     test_factor: f64,
     stable_share: f64,
-    instability: f64,
+    pub(super) instability: f64,
     auc_margin: f64,
     table2_success: f64,
     rlpr_collisions: f64,
@@ -51,6 +55,9 @@ impl Bars {
     pub fn of(p: &Protocol) -> Result<Self> {
         let x = |k: &str| p.number(&[], &format!("verdict.{k}"));
         Ok(Self {
+            state_action_pairs: x("state_action_pairs")?,
+            state_action_factor: x("state_action_factor")?,
+            sustained: super::learning::Sustained::of(p)?,
             collision_free: x("collision_free_share")?,
             early_starts: (
                 x("early_colliding_starts_min")?,
@@ -164,7 +171,11 @@ pub fn table1(sets: &[RunSet], b: &Bars) -> Vec<Claim> {
         (Coordinates, "Fig. 5: \"extremely unstable\""),
         (ColorOnly, "Fig. 6: \"comparably unstable\""),
     ] {
-        let i = t_interval(&per_seed(sets, k, |r| r.instability.unwrap_or(f64::NAN)));
+        // A seed with fewer than two tests after episode 2,000 has no instability: left out.
+        let inst: Vec<f64> = find(sets, k).map_or_else(Vec::new, |x| {
+            x.runs.iter().filter_map(|r| r.instability).collect()
+        });
+        let i = t_interval(&inst);
         v.push(claim(
             format!("table1.{}-unstable", k.name()),
             format!(
@@ -382,38 +393,10 @@ pub fn wander(fig: &str, w: &Wander, early_episodes: u64, episodes: u64, b: &Bar
     v
 }
 
-/// The first 20/20 of each seed, a seed that never reached it counted at the run's end (a lower
-/// bound on its episode).
-pub fn first_full(r: &AblationRow) -> Vec<f64> {
-    (r.training.runs.iter())
-        .map(|x| x.first_full_success.unwrap_or(r.training_episodes) as f64)
-        .collect()
-}
-
 /// The ablation, in both pairings the paper names: near- against color-, tabular and generalising.
 pub fn ablation(rows: &[AblationRow], noise_seeds: u64, b: &Bars) -> Vec<Claim> {
     let get = |k: ReprKind| rows.iter().find(|r| r.repr == k);
-    let mut v = Vec::new();
-    for (near, full) in [
-        (ReprKind::NearRlpr, ReprKind::ColorRlpr),
-        (ReprKind::NearGrlpr, ReprKind::ColorGrlpr),
-    ] {
-        let (Some(n), Some(f)) = (get(near), get(full)) else {
-            continue;
-        };
-        let i = welch(&first_full(n), &first_full(f), 1.0);
-        v.push(claim(
-            format!("ablation.{}-faster", near.name()),
-            format!(
-                "With only the immediate surroundings the goal task is learnt faster ({} against {}): difference of the \
-                 episode of the first 20/20 per seed (never: the run's end) {} (Welch), bar < 0",
-                near.name(),
-                full.name(),
-                show(i, 0)
-            ),
-            verdict(i, |i| i.against(0.0, Side::Below)),
-        ));
-    }
+    let mut v = ablation_speed(rows, b);
     if let Some(n) = get(ReprKind::NearGrlpr) {
         let p = &n.landmarks_off;
         let i = t_interval(&seed_shares(p, &p.collisions_per_cell, noise_seeds));
@@ -436,6 +419,10 @@ pub fn all(r: &super::Results, b: &Bars) -> Vec<Claim> {
     let mut v = Vec::new();
     if let Some(sets) = &r.table1 {
         v.extend(table1(sets, b));
+        v.extend(stability_claims(sets, b));
+    }
+    if let Some(tables) = &r.value_tables {
+        v.extend(state_action_claims(tables, b));
     }
     if let Some(sets) = &r.baselines {
         v.extend(baselines(sets));
@@ -457,10 +444,216 @@ pub fn all(r: &super::Results, b: &Bars) -> Vec<Claim> {
     if let Some(rows) = &r.ablation {
         v.extend(ablation(rows, r.scale.wander_noise_seeds, b));
     }
+    if let Some(sets) = &r.long {
+        v.extend(long_claims(sets, r.scale.long_episodes));
+    }
     v
 }
 
 /// Colliding starts per evaluation cell of `p`, on average.
 pub fn early_per_cell(p: &Pooled) -> f64 {
     p.collision.k as f64 / p.collisions_per_cell.len().max(1) as f64
+}
+
+/// The ablation's "learned even faster than with full RLPR", in both pairings: the episode of
+/// the first 20/20, of the first sustained success (a seed that never got there counted at the
+/// run's end, a lower bound on its episode), and the mean test successes over the first 2,000
+/// episodes, each by Welch's interval of near- minus color-; the claim holds when all three hold.
+pub fn ablation_speed(rows: &[AblationRow], b: &Bars) -> Vec<Claim> {
+    let get = |k: ReprKind| rows.iter().find(|r| r.repr == k);
+    let mut v = Vec::new();
+    let sus = b.sustained;
+    for (near, full) in [
+        (ReprKind::NearRlpr, ReprKind::ColorRlpr),
+        (ReprKind::NearGrlpr, ReprKind::ColorGrlpr),
+    ] {
+        let (Some(n), Some(f)) = (get(near), get(full)) else {
+            continue;
+        };
+        let (nn, fname) = (near.name(), full.name());
+        let end = n.training_episodes;
+        let runs = |r: &AblationRow| r.training.runs.len();
+        let mut parts = Vec::new();
+        for (what, pick, id) in [
+            (
+                "the first 20/20".to_owned(),
+                (|x: &RunFigures| x.first_full_success) as fn(&RunFigures) -> Option<u64>,
+                "first-full",
+            ),
+            (
+                format!(
+                    "the first of {} consecutive tests with at least {} of 20",
+                    sus.tests, sus.successes
+                ),
+                |x: &RunFigures| x.sustained_since,
+                "sustained",
+            ),
+        ] {
+            let (a, na) = censored(n.training.runs.iter().map(pick), end);
+            let (c, nc) = censored(f.training.runs.iter().map(pick), f.training_episodes);
+            let i = welch(&a, &c, 1.0);
+            let verdict = verdict(i, |i| i.against(0.0, Side::Below));
+            parts.push(verdict);
+            v.push(claim(
+                format!("ablation.{nn}-faster-{id}"),
+                format!(
+                    "With only the immediate surroundings the goal task is learnt faster ({nn} against {fname}): \
+                     difference of the episode of {what} per seed {} (Welch), bar < 0; never got there, counted at the \
+                     run's end ({end} episodes, a lower bound): {na} of {} {nn} seeds, {nc} of {} {fname} seeds",
+                    show(i, 0),
+                    runs(n),
+                    runs(f)
+                ),
+                verdict,
+            ));
+        }
+        let early = |r: &AblationRow| {
+            r.training
+                .runs
+                .iter()
+                .map(|x| x.early_auc)
+                .collect::<Vec<_>>()
+        };
+        let i = welch(&early(n), &early(f), 1.0);
+        let verdict = verdict(i, |i| i.against(0.0, Side::Above));
+        parts.push(verdict);
+        v.push(claim(
+            format!("ablation.{nn}-faster-early"),
+            format!(
+                "With only the immediate surroundings the goal task is learnt faster ({nn} against {fname}): \
+                 difference of the mean test successes over the first 2,000 episodes (the area under the test curve) \
+                 per seed {} (Welch), bar > 0",
+                show(i, 2)
+            ),
+            verdict,
+        ));
+        v.push(claim(
+            format!("ablation.{nn}-learns-faster"),
+            format!(
+                "\"The given goal-seeking task can be learned even faster than with full RLPR\" ({nn} against \
+                 {fname}), on all three measures above: {}",
+                parts.iter().map(|v| v.name()).collect::<Vec<_>>().join(", ")
+            ),
+            Verdict::all(parts),
+        ));
+    }
+    v
+}
+
+/// Fig. 5 and Sec. 5.1: "for both metrical approaches, depending on the choice of parameters,
+/// the results are either unstable, or stable, but unsuccessful". It holds for a representation
+/// when its instability's interval is above the bar (unstable) or its last tests' interval below
+/// [`SUCCESSFUL_SHARE`] of the starts (unsuccessful, stable or not), fails when the instability's
+/// interval is below the bar and the last tests' at or above the share (stable and successful).
+pub fn stability_claims(sets: &[RunSet], b: &Bars) -> Vec<Claim> {
+    let mut v = Vec::new();
+    for k in [ReprKind::Coordinates, ReprKind::ColorDistance] {
+        let Some(set) = sets.iter().find(|x| x.name == k.name()) else {
+            continue;
+        };
+        let starts = set.runs.first().map_or(20, |r| r.test_starts);
+        let share = SUCCESSFUL_SHARE * starts as f64;
+        let inst: Vec<f64> = set.runs.iter().filter_map(|r| r.instability).collect();
+        let plateau: Vec<f64> = set.runs.iter().map(|r| r.plateau).collect();
+        let (iu, ip) = (t_interval(&inst), t_interval(&plateau));
+        let unstable = verdict(iu, |i| i.against(b.instability, Side::Above));
+        let stable = verdict(iu, |i| i.against(b.instability, Side::Below));
+        let unsuccessful = verdict(ip, |i| i.against(share, Side::Below));
+        let verdict = if unstable == Verdict::Holds || unsuccessful == Verdict::Holds {
+            Verdict::Holds
+        } else if stable == Verdict::Holds && unsuccessful == Verdict::Fails {
+            Verdict::Fails
+        } else {
+            Verdict::Inconclusive
+        };
+        let counts: Vec<String> = Stability::ALL
+            .iter()
+            .map(|c| {
+                let n = set
+                    .runs
+                    .iter()
+                    .filter(|r| {
+                        Stability::of(r.instability, r.plateau, r.test_starts, b.instability) == *c
+                    })
+                    .count();
+                format!("{n} {}", c.name())
+            })
+            .collect();
+        v.push(claim(
+            format!("table1.{}-unstable-or-unsuccessful", k.name()),
+            format!(
+                "{} is \"either unstable, or stable, but unsuccessful\" (Fig. 5): instability per seed {} (unstable: \
+                 > {}), mean of the last 10 tests per seed {} (unsuccessful: < {share} of {starts}); holds when either \
+                 interval is on its side, fails when stable (instability interval below the bar) and successful; seeds: {}",
+                k.name(),
+                show(iu, 2),
+                b.instability,
+                show(ip, 2),
+                counts.join(", ")
+            ),
+            verdict,
+        ));
+    }
+    v
+}
+
+/// Sec. 4.2: "the agent encountered only about 550,000 different state-action pairs" with
+/// color-RLPR: the pairs whose value moved from 0 (a lower bound on those taken, [`PairCount`])
+/// per seed, within a factor `verdict.state_action_factor` of `verdict.state_action_pairs`.
+pub fn state_action_claims(tables: &[ValueTable], b: &Bars) -> Vec<Claim> {
+    let per = |f: fn(&PairCount) -> usize| {
+        tables
+            .iter()
+            .map(|t| f(&t.pairs) as f64)
+            .collect::<Vec<_>>()
+    };
+    let i = t_interval(&per(|p| p.updated));
+    let (lo, hi) = (
+        b.state_action_pairs / b.state_action_factor,
+        b.state_action_pairs * b.state_action_factor,
+    );
+    let episodes = tables.first().map_or(0, |t| t.episodes);
+    vec![claim(
+        "table1.rlpr-state-action-pairs",
+        format!(
+            "Sec. 4.2: color-RLPR meets \"about {:.0} different state-action pairs\": pairs of its value table whose \
+             value moved from 0 (taken and updated) after {episodes} episodes, per seed {}, bar within [{lo:.0}, {hi:.0}] \
+             (a factor {}); distinct states in the table {}; every pair the table holds (states x actions) {}",
+            b.state_action_pairs,
+            show(i, 0),
+            b.state_action_factor,
+            show(t_interval(&per(|p| p.states)), 0),
+            show(t_interval(&per(PairCount::table)), 0)
+        ),
+        verdict(i, |i| i.within(lo, hi)),
+    )]
+}
+
+/// Sec. 5.1: "the actions needed to reach the goal continuously decrease over 250,000 runs when
+/// using color-RLPR or color-GRLPR": per seed the slope of [`super::learning::actions_slope`], holds when the t
+/// interval of the slopes is below 0. A seed with fewer than two fully successful tests has no
+/// slope and is left out (the line counts them).
+pub fn long_claims(sets: &[RunSet], episodes: u64) -> Vec<Claim> {
+    sets.iter()
+        .map(|set| {
+            let slopes: Vec<f64> = (set.runs.iter())
+                .filter_map(|r| r.actions_slope.and_then(|s| s.per_ln_episode))
+                .collect();
+            let i = t_interval(&slopes);
+            claim(
+                format!("long.{}-actions-decrease", set.name),
+                format!(
+                    "Sec. 5.1: with {} the basic actions needed to reach the goal decrease over {episodes} episodes: \
+                     least-squares slope of the mean basic actions per test run at the tests where every start reached \
+                     the goal against ln(episode), per seed {} basic actions per factor e of episodes, bar < 0 ({} of {} \
+                     seeds without two such tests, left out)",
+                    set.name,
+                    show(i, 1),
+                    set.runs.len() - slopes.len(),
+                    set.runs.len()
+                ),
+                verdict(i, |i| i.against(0.0, Side::Below)),
+            )
+        })
+        .collect()
 }

@@ -1,4 +1,5 @@
-//! The reproduction's figures: mean learning curves with 95 % bands over seeds (Fig. 5/6).
+//! The reproduction's figures: mean learning curves with 95 % bands over seeds (Fig. 5/6), and
+//! the actions to the goal of Sec. 5.1's long runs, per seed.
 
 use super::plan::{Plan, TABLE1};
 use crate::error::Result;
@@ -90,4 +91,41 @@ pub fn table1(out: &Path, plan: &Plan) -> Result<Vec<PathBuf>> {
             "Training collisions so far in office (mean, 95 % band)",
         )?,
     ])
+}
+
+/// Sec. 5.1: the mean basic actions per test run at every test where all starts reached the goal,
+/// against training episodes on a log axis, one line per long run (representation and seed);
+/// its path, or `None` without long runs.
+pub fn long(out: &Path, plan: &Plan) -> Result<Option<PathBuf>> {
+    let mut curves = Vec::new();
+    for t in plan.trainings.iter().filter(|t| t.key.starts_with("long/")) {
+        let rows = crate::run::curve::read_rows(&t.dir(out).join(crate::run::curve::CURVE_FILE))?;
+        curves.push(crate::plot::curves::Curve {
+            label: format!("{} seed {}", t.config.spec.repr.kind.name(), t.config.seed),
+            points: super::learning::full_success_actions(&rows)
+                .into_iter()
+                .map(|(episode, actions)| (episode as f64, actions))
+                .collect(),
+        });
+    }
+    if curves.is_empty() {
+        return Ok(None);
+    }
+    let axes = crate::plot::curves::Axes {
+        x: "training episodes (log scale)",
+        y: "mean basic actions per test run, tests at 20/20",
+        whole_numbers: false,
+        log_x: true,
+    };
+    let path = out.join("figures").join("long-office-basic-actions.svg");
+    save_svg_png(
+        &path,
+        &crate::plot::curves::render_xy(
+            &curves,
+            &[],
+            &axes,
+            "Sec. 5.1: basic actions to the goal at fully successful tests, per seed",
+        ),
+    )?;
+    Ok(Some(path))
 }

@@ -13,8 +13,10 @@
 pub mod blocks;
 pub mod cells;
 pub mod claims;
+pub mod curves;
 pub mod evals;
 pub mod figures;
+pub mod learning;
 pub mod plan;
 pub mod protocol;
 pub mod report;

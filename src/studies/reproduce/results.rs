@@ -3,6 +3,7 @@
 //! so that the same cells always give the same file.
 
 use super::evals;
+use super::learning::{ActionsSlope, PairCount, Sustained, actions_slope};
 use super::plan::{
     ABLATION, EvalCell, Plan, TABLE1, TABLE2, TABLE2_WORLDS, Training, VARIANTS, Which,
 };
@@ -66,6 +67,12 @@ pub struct RunFigures {
     /// Mean successes of the tests up to episode 2,000 (Fig. 6's "in the beginning": the area
     /// under the test curve over the first 2,000 episodes, per test).
     pub early_auc: f64,
+    /// Episode of the first test of the first sustained success ([`Sustained`]).
+    #[serde(default)]
+    pub sustained_since: Option<u64>,
+    /// The slope of mean basic actions at fully successful tests against ln(episode).
+    #[serde(default)]
+    pub actions_slope: Option<ActionsSlope>,
 }
 
 /// Episodes after which a run's tests count for its instability, and up to which for its early
@@ -75,7 +82,7 @@ const EARLY_EPISODES: u64 = 2_000;
 /// Tests at the end of a run whose mean is its plateau (the pre-registration's 10).
 const PLATEAU_TESTS: usize = 10;
 
-fn run_figures(out: &Path, t: &Training) -> Result<RunFigures> {
+fn run_figures(out: &Path, t: &Training, sustained: Sustained) -> Result<RunFigures> {
     let dir = t.dir(out);
     let s = finished(&dir, &t.config)?.ok_or_else(|| {
         Error::config(
@@ -114,6 +121,8 @@ fn run_figures(out: &Path, t: &Training) -> Result<RunFigures> {
         instability,
         plateau,
         early_auc: mean(&successes(&early)),
+        sustained_since: sustained.since(&rows),
+        actions_slope: Some(actions_slope(&rows)),
         key: t.key.clone(),
         seed: t.config.seed,
         first_full_success: s.first_full_success,
@@ -159,10 +168,16 @@ pub struct TwoSeeds {
     pub test_collisions: u64,
 }
 
-fn run_set(out: &Path, name: &str, repr: ReprKind, runs: &[&Training]) -> Result<RunSet> {
+fn run_set(
+    out: &Path,
+    name: &str,
+    repr: ReprKind,
+    runs: &[&Training],
+    sustained: Sustained,
+) -> Result<RunSet> {
     let runs: Vec<RunFigures> = runs
         .iter()
-        .map(|t| run_figures(out, t))
+        .map(|t| run_figures(out, t, sustained))
         .collect::<Result<_>>()?;
     let f = |g: fn(&RunFigures) -> f64| mean_ci(&runs.iter().map(g).collect::<Vec<_>>());
     let first_two = match runs.as_slice() {
@@ -316,6 +331,43 @@ pub struct AblationRow {
     pub landmarks_off: Pooled,
 }
 
+/// A tabular policy's value table at the end of its training run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ValueTable {
+    /// The run's key.
+    pub key: String,
+    /// Its seed.
+    pub seed: u64,
+    /// Training episodes done when the policy was saved.
+    pub episodes: u64,
+    /// What it holds.
+    pub pairs: PairCount,
+}
+
+/// The value tables of the tabular runs under `prefix`, from each run's last policy.
+fn value_tables(out: &Path, plan: &Plan, prefix: &str) -> Result<Vec<ValueTable>> {
+    runs_under(plan, prefix)
+        .into_iter()
+        .map(|t| {
+            let path = t.dir(out).join(crate::run::config::POLICY_FILE);
+            let policy = crate::run::policy_file::PolicyFile::load(&path)?;
+            let pairs = PairCount::of(&policy.value).ok_or_else(|| {
+                Error::invalid(
+                    &path,
+                    "value",
+                    "a tile-coded value function; expected a table of states",
+                )
+            })?;
+            Ok(ValueTable {
+                key: t.key.clone(),
+                seed: t.config.seed,
+                episodes: policy.counters.episodes,
+                pairs,
+            })
+        })
+        .collect()
+}
+
 /// One claim of the paper as measured.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Claim {
@@ -356,6 +408,13 @@ pub struct Results {
     /// The ablation.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub ablation: Option<Vec<AblationRow>>,
+    /// The value tables of Table 1's color-RLPR runs after their episodes (Sec. 4.2's
+    /// state-action pairs), in seed order.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub value_tables: Option<Vec<ValueTable>>,
+    /// Sec. 5.1's long runs, one set per representation.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub long: Option<Vec<RunSet>>,
     /// Every claim of the parts run, decided from the figures above, in report order.
     #[serde(default)]
     pub claims: Vec<Claim>,
@@ -412,8 +471,11 @@ pub fn collect(
         fig8: None,
         fig9: None,
         ablation: None,
+        value_tables: None,
+        long: None,
         claims: Vec::new(),
     };
+    let sustained = Sustained::of(protocol)?;
     if has(Part::Table1) {
         r.table1 = Some(
             TABLE1
@@ -424,10 +486,16 @@ pub fn collect(
                         k.name(),
                         *k,
                         &runs_under(plan, &format!("table1/{}/", k.name())),
+                        sustained,
                     )
                 })
                 .collect::<Result<_>>()?,
         );
+        r.value_tables = Some(value_tables(
+            out,
+            plan,
+            &format!("table1/{}/", ReprKind::ColorRlpr.name()),
+        )?);
     }
     if has(Part::Baselines) {
         let sweep = config.first_seeds(sc.sweep_seeds);
@@ -441,7 +509,7 @@ pub fn collect(
                 .into_iter()
                 .filter(|t| sweep.contains(&t.config.seed))
                 .collect();
-            sets.push(run_set(out, k.name(), k, &runs)?);
+            sets.push(run_set(out, k.name(), k, &runs, sustained)?);
         }
         for v in VARIANTS {
             sets.push(run_set(
@@ -449,6 +517,7 @@ pub fn collect(
                 v.name,
                 v.kind,
                 &runs_under(plan, &format!("baselines/{}/", v.name)),
+                sustained,
             )?);
         }
         r.baselines = Some(sets);
@@ -501,12 +570,23 @@ pub fn collect(
                 .collect();
             rows.push(AblationRow {
                 repr: k,
-                training: run_set(out, k.name(), k, &runs)?,
+                training: run_set(out, k.name(), k, &runs, sustained)?,
                 training_episodes: sc.corridors_episodes,
                 landmarks_off: pool(&records(out, &cells)?),
             });
         }
         r.ablation = Some(rows);
+    }
+    if has(Part::Long) {
+        r.long = Some(
+            super::plan::LONG
+                .iter()
+                .map(|k| {
+                    let runs = runs_under(plan, &format!("long/{}/", k.name()));
+                    run_set(out, k.name(), *k, &runs, sustained)
+                })
+                .collect::<Result<_>>()?,
+        );
     }
     Ok(r)
 }

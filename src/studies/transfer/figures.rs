@@ -96,6 +96,7 @@ pub fn draw(out: &Path, c: &TransferConfig, summary: &Summary) -> Result<()> {
             x: &sweep.field,
             y: "runs reaching the goal, %",
             whole_numbers: false,
+            log_x: false,
         };
         let name = format!("success-vs-{}.svg", sweep.field.replace('.', "-"));
         save_svg_png(

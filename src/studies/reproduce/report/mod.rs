@@ -1,6 +1,7 @@
 //! `REPORT.md`: every table of a reproduction beside the paper's numbers, the figures inline, and
 //! for each experiment what matches and what does not, decided from the numbers themselves.
 
+mod learning;
 mod office;
 mod protocol;
 mod transfer;
@@ -182,6 +183,7 @@ pub fn write(
         );
     }
     let sc = &r.scale;
+    let bars = super::claims::Bars::of(protocol)?;
     protocol_summary(&mut s, protocol);
     let _ = writeln!(
         s,
@@ -209,6 +211,10 @@ pub fn write(
         }
         table1(&mut s, sets);
         let _ = writeln!(s);
+        learning::stability(&mut s, sets, bars.instability);
+        if let Some(tables) = &r.value_tables {
+            learning::value_tables(&mut s, tables);
+        }
         table1_claims(&mut s, sets, &claims);
     }
     if let Some(sets) = &r.baselines {
@@ -264,6 +270,14 @@ pub fn write(
             "## Ablation: only the immediate surroundings (R9..R13)\n\nTrained in `corridors` ({} episodes); landmark-free runs as in Fig. 8.\n",
             sc.corridors_episodes
         );
+        learning::ablation_speed(
+            &mut s,
+            rows,
+            &format!(
+                "{} consecutive tests with at least {} of 20",
+                bars.sustained.tests, bars.sustained.successes
+            ),
+        );
         ablation(&mut s, rows, &claims);
         s.push_str(&images(
             out,
@@ -271,10 +285,24 @@ pub fn write(
             &format!("corridors/near-grlpr/seed-{first}/"),
         ));
     }
+    if let Some(sets) = &r.long {
+        let _ = writeln!(
+            s,
+            "## Sec. 5.1: {} episodes in `office`\n\ncolor-RLPR and color-GRLPR as in Table 1, trained {} episodes; the \
+             basic actions of a test are its mean over the 20 starts, taken only at tests where every start reached the \
+             goal (a mean over successful runs).\n",
+            sc.long_episodes, sc.long_episodes
+        );
+        let figure = super::figures::long(out, plan)?
+            .map(|p| p.strip_prefix(out).unwrap_or(&p).display().to_string());
+        learning::long(&mut s, sets, figure.as_deref(), &claims);
+    }
+    let tables = super::curves::write(out, plan)?;
+    learning::curves(&mut s, out, &tables);
     protocol_table(&mut s, protocol);
     let _ = writeln!(
         s,
-        "Every number above is in `results.json`; each run's directory under `runs/` has its `curve.csv`, `summary.json` and policies, and each evaluation's record is under `evals/`."
+        "Every number above is in `results.json`; each run's directory under `runs/` has its `curve.csv`, `summary.json` and policies, every run's curve is also in `curves/`, and each evaluation's record is under `evals/`."
     );
     write_atomic(&out.join("REPORT.md"), s.as_bytes())
 }
