@@ -77,7 +77,10 @@ pub fn world_annotated(name_or_path: &str) -> Result<(World, Vec<Region>)> {
     }
     if let Some(theta_deg) = crate::world::angles::parse(name_or_path) {
         let theta_deg = theta_deg?;
-        return crate::world::angles::sheared(&world(crate::world::angles::BASE)?, theta_deg);
+        return Ok((
+            crate::world::angles::sheared(&world(crate::world::angles::BASE)?, theta_deg)?,
+            Vec::new(),
+        ));
     }
     match WORLDS
         .iter()

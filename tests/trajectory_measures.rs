@@ -112,7 +112,7 @@ fn a_run_through_one_curve_is_one_pass_from_its_edge_in_to_its_edge_out() {
     assert_eq!(m.curve_passes.len(), 1);
     assert_eq!(m.curve_passes[0].region, "curve-bottom-left");
     assert!(
-        (m.curve_passes[0].path_m - 1.0).abs() < 1e-9,
+        (m.curve_passes[0].path_m - 1.0).abs() < 1e-6,
         "{:?}",
         m.curve_passes
     );

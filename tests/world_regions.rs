@@ -167,7 +167,8 @@ fn world_render_draws_the_regions_with_their_names() {
 #[test]
 fn a_world_trains_to_the_same_policy_bit_for_bit_with_and_without_its_regions() {
     // The same file with and without its [[regions]], at the same relative path in two
-    // directories, so that every field of the runs' configurations is the same.
+    // directories, so that every field of the runs' configurations but the world's absolute
+    // path is the same.
     let text = std::fs::read_to_string(repo_path("worlds/corridors.toml")).unwrap();
     let bare = text[..text.find("[[regions]]").unwrap()].to_owned();
     assert_ne!(bare, text);
@@ -193,10 +194,12 @@ fn a_world_trains_to_the_same_policy_bit_for_bit_with_and_without_its_regions() 
             ],
         );
         let run = dir.path().join("run");
-        policies.push((
-            std::fs::read(run.join("policy.qnav")).unwrap(),
-            std::fs::read(run.join("curve.csv")).unwrap(),
-        ));
+        // The policy names its world by absolute path, which differs between the directories.
+        let mut policy: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(run.join("policy.qnav")).unwrap()).unwrap();
+        let world = policy.as_object_mut().unwrap().remove("world").unwrap();
+        assert!(world.as_str().unwrap().ends_with("w.toml"), "{world}");
+        policies.push((policy, std::fs::read(run.join("curve.csv")).unwrap()));
     }
     assert!(
         policies[0] == policies[1],

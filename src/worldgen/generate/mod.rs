@@ -73,7 +73,7 @@ pub fn world(name_or_path: &str) -> Result<World> {
 }
 
 /// [`world`] with the regions its file names (a generated world names none).
-pub fn world_annotated(name_or_path: &str) -> Result<(World, Vec<crate::world::Region>)> {
+pub fn world_annotated(name_or_path: &str) -> Result<(World, Vec<crate::world::regions::Region>)> {
     if std::path::Path::new(name_or_path).is_file() || !name_or_path.starts_with(NAME_PREFIX) {
         return crate::bundled::world_annotated(name_or_path);
     }
