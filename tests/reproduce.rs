@@ -241,7 +241,7 @@ fn a_quick_reproduction_runs_end_to_end_and_an_interrupted_one_resumes_to_the_sa
     let mut old: serde_json::Value = serde_json::from_str(&text).unwrap();
     old.as_object_mut().unwrap().remove("measures");
     std::fs::write(&record, old.to_string()).unwrap();
-    let err = fails(dir.path(), &args("r"), 2);
+    let err = fails(dir.path(), &args("r"), 1);
     assert!(
         err.contains("corridors-off-nogoal-best-noise0.json") && err.contains("measures"),
         "{err}"

@@ -67,7 +67,7 @@ fn a_spin_in_place_is_a_spin_at_every_basic_action_and_ends_the_run() {
     // 36 turns of 10 degrees on one spot in the middle of the 1 x 1 m bottom-left curve: every
     // window of 18 actions has displacement 0.
     let spin: Vec<Pose2> = (0..=36)
-        .map(|k| Pose2::new(0.5, 0.5, (10.0 * k as f64).to_radians()))
+        .map(|k| Pose2::new(0.5, 0.5, (10.0 * f64::from(k)).to_radians()))
         .collect();
     let m = measure_path(&spin, &w, &regions, 0.2, &S);
     assert_eq!((m.spin_actions, m.ends_in_spin), (36, true));
@@ -76,7 +76,7 @@ fn a_spin_in_place_is_a_spin_at_every_basic_action_and_ends_the_run() {
     // near a wall.
     let room = crate::common::room(2.0, 2.0);
     let centre: Vec<Pose2> = (0..=36)
-        .map(|k| Pose2::new(1.0, 1.0, (10.0 * k as f64).to_radians()))
+        .map(|k| Pose2::new(1.0, 1.0, (10.0 * f64::from(k)).to_radians()))
         .collect();
     let m = measure_path(&centre, &room, &[], 0.2, &S);
     assert_eq!((m.wall_following, m.spin_actions), (0, 36));
@@ -86,7 +86,7 @@ fn a_spin_in_place_is_a_spin_at_every_basic_action_and_ends_the_run() {
     // 0.1 m, then 0), and they hold actions 9..30: 22 of the 30.
     let mut path = along_x(1.5, 0.5, 0.1, 10, 0.0);
     let end = *path.last().unwrap();
-    path.extend((1..=20).map(|k| Pose2::new(end.x_m, end.y_m, (15.0 * k as f64).to_radians())));
+    path.extend((1..=20).map(|k| Pose2::new(end.x_m, end.y_m, (15.0 * f64::from(k)).to_radians())));
     assert_eq!(path.len(), 31);
     let m = measure_path(&path, &w, &regions, 0.25, &S);
     assert_eq!((m.spin_actions, m.ends_in_spin), (22, true));
@@ -102,11 +102,11 @@ fn a_run_through_one_curve_is_one_pass_from_its_edge_in_to_its_edge_out() {
     // north out of it: inside from (1.0, 0.5) to (0.5, 0.5) to (0.5, 1.0), 1.0 m, whatever the
     // steps (here 0.1 m, not landing on the region's edges).
     let mut path: Vec<Pose2> = (0..16)
-        .map(|k| Pose2::new(2.05 - 0.1 * k as f64, 0.5, std::f64::consts::PI))
+        .map(|k| Pose2::new(2.05 - 0.1 * f64::from(k), 0.5, std::f64::consts::PI))
         .collect();
     path.push(Pose2::new(0.5, 0.5, std::f64::consts::FRAC_PI_2));
     path.extend(
-        (0..16).map(|k| Pose2::new(0.5, 0.55 + 0.1 * k as f64, std::f64::consts::FRAC_PI_2)),
+        (0..16).map(|k| Pose2::new(0.5, 0.55 + 0.1 * f64::from(k), std::f64::consts::FRAC_PI_2)),
     );
     let m = measure_path(&path, &w, &regions, 0.2, &S);
     assert_eq!(m.curve_passes.len(), 1);
@@ -121,8 +121,8 @@ fn a_run_through_one_curve_is_one_pass_from_its_edge_in_to_its_edge_out() {
     assert!(curve_passes(&path[15..], &regions).is_empty());
     // Through it and back through another: two passes, in the order entered.
     let mut both = path.clone();
-    both.extend((1..=55).map(|k| Pose2::new(0.5, 2.05 + 0.1 * k as f64, 0.0)));
-    both.extend((1..=20).map(|k| Pose2::new(0.5 + 0.1 * k as f64, 7.55, 0.0)));
+    both.extend((1..=55).map(|k| Pose2::new(0.5, 2.05 + 0.1 * f64::from(k), 0.0)));
+    both.extend((1..=20).map(|k| Pose2::new(0.5 + 0.1 * f64::from(k), 7.55, 0.0)));
     let passes = curve_passes(&both, &regions);
     let names: Vec<&str> = passes.iter().map(|p| p.region.as_str()).collect();
     assert_eq!(names, ["curve-bottom-left", "curve-top-left"]);

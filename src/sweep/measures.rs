@@ -190,7 +190,7 @@ pub fn curve_passes(path: &[Pose2], regions: &[Region]) -> Vec<CurvePass> {
         let inside: Vec<bool> = pos.iter().map(|p| r.contains(p)).collect();
         let mut j = 1;
         while j < pos.len() {
-            if !(inside[j] && !inside[j - 1]) {
+            if !inside[j] || inside[j - 1] {
                 j += 1;
                 continue;
             }

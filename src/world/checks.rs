@@ -146,3 +146,44 @@ pub(super) fn check_goal_reachable(world: &World, path: &Path) -> Result<()> {
 pub(super) fn is_hex_color(c: &str) -> bool {
     c.len() == 7 && c.starts_with('#') && c[1..].chars().all(|ch| ch.is_ascii_hexdigit())
 }
+
+/// The largest coordinate or length a world may have, metres: every number in metres must satisfy
+/// |v| <= this. The `full` backend simulates in rapier3d's `f32`, whose spacing at 1e4 m is
+/// already about a millimetre; far beyond it, positions lose the resolution a drive needs (one
+/// wall at 1e6 m moves a 20-step drive's end from (2.19, 0.60) to (1.92, 0.27), because the
+/// scene's extent coarsens rapier's broad phase and contact tolerances). A world of 10 km on a
+/// side is far larger than any room or building the simulator is meant for.
+pub const MAX_COORDINATE_M: f64 = 1e4;
+
+/// A point written as `[x_m, y_m]`: exactly two finite numbers within [`MAX_COORDINATE_M`].
+/// (Read as a list, not a `[f64; 2]`: serde would silently drop a third number.)
+pub(super) fn point(v: &[f64], path: &Path, location: &str) -> Result<P2> {
+    let &[x, y] = v else {
+        return Err(Error::invalid(
+            path,
+            location,
+            format!(
+                "{v:?} has {} numbers; expected [x_m, y_m], two numbers in metres",
+                v.len()
+            ),
+        ));
+    };
+    if !(x.is_finite() && y.is_finite()) {
+        return Err(Error::invalid(
+            path,
+            location,
+            format!("{v:?} is not a finite point; expected [x_m, y_m] in metres"),
+        ));
+    }
+    if x.abs() > MAX_COORDINATE_M || y.abs() > MAX_COORDINATE_M {
+        return Err(Error::invalid(
+            path,
+            location,
+            format!(
+                "{v:?} is too far out; expected [x_m, y_m] with both within +-{MAX_COORDINATE_M:e} m \
+                 (the full backend's f32 physics loses precision beyond)"
+            ),
+        ));
+    }
+    Ok(P2::new(x, y))
+}

@@ -40,7 +40,7 @@
 use super::regions::Region;
 use super::{Goal, LandmarkId, Wall, World};
 use crate::error::{Error, Result};
-use crate::geom::{P2, Pose2, Segment2, polygon_area};
+use crate::geom::{Pose2, Segment2, polygon_area};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -53,13 +53,7 @@ pub const DEFAULT_WALL_THICKNESS_M: f64 = 0.05;
 pub const DEFAULT_ROBOT_RADIUS_M: f64 = 0.1;
 /// Walls shorter than this are rejected as zero-length, metres.
 pub const MIN_WALL_LENGTH_M: f64 = 1e-6;
-/// The largest coordinate or length a world may have, metres: every number in metres must satisfy
-/// |v| <= this. The `full` backend simulates in rapier3d's `f32`, whose spacing at 1e4 m is
-/// already about a millimetre; far beyond it, positions lose the resolution a drive needs (one
-/// wall at 1e6 m moves a 20-step drive's end from (2.19, 0.60) to (1.92, 0.27), because the
-/// scene's extent coarsens rapier's broad phase and contact tolerances). A world of 10 km on a
-/// side is far larger than any room or building the simulator is meant for.
-pub const MAX_COORDINATE_M: f64 = 1e4;
+pub use super::checks::MAX_COORDINATE_M;
 /// The largest start heading, degrees: |heading_deg| <= this (a full turn either way).
 pub const MAX_HEADING_DEG: f64 = 360.0;
 
@@ -193,39 +187,6 @@ fn locate(text: &str, offset: usize) -> (String, String) {
         }
     }
     (item, format!(" (line {line}, column {column})"))
-}
-
-/// A point written as `[x_m, y_m]`: exactly two finite numbers within [`MAX_COORDINATE_M`].
-/// (Read as a list, not a `[f64; 2]`: serde would silently drop a third number.)
-pub(super) fn point(v: &[f64], path: &Path, location: &str) -> Result<P2> {
-    let &[x, y] = v else {
-        return Err(Error::invalid(
-            path,
-            location,
-            format!(
-                "{v:?} has {} numbers; expected [x_m, y_m], two numbers in metres",
-                v.len()
-            ),
-        ));
-    };
-    if !(x.is_finite() && y.is_finite()) {
-        return Err(Error::invalid(
-            path,
-            location,
-            format!("{v:?} is not a finite point; expected [x_m, y_m] in metres"),
-        ));
-    }
-    if x.abs() > MAX_COORDINATE_M || y.abs() > MAX_COORDINATE_M {
-        return Err(Error::invalid(
-            path,
-            location,
-            format!(
-                "{v:?} is too far out; expected [x_m, y_m] with both within +-{MAX_COORDINATE_M:e} m \
-                 (the full backend's f32 physics loses precision beyond)"
-            ),
-        ));
-    }
-    Ok(P2::new(x, y))
 }
 
 fn finite(v: f64, path: &Path, location: &str, what: &str) -> Result<f64> {
@@ -458,7 +419,7 @@ fn validate_goal(g: GoalFile, path: &Path) -> Result<Goal> {
 }
 
 pub use super::checks::{check_clearance, check_world};
-use super::checks::{check_text, is_hex_color};
+use super::checks::{check_text, is_hex_color, point};
 pub use super::save::{
     save, save_annotated, save_with_map, to_toml, to_toml_annotated, to_toml_with_map,
 };

@@ -117,7 +117,7 @@ pub(super) fn validate(files: &[RegionFile], world: &World, path: &Path) -> Resu
         let mut polygon = Vec::with_capacity(f.polygon.len());
         for (k, p) in f.polygon.iter().enumerate() {
             let location = at(&format!("polygon[{k}]"));
-            let p = super::file::point(p, path, &location)?;
+            let p = super::checks::point(p, path, &location)?;
             if !world.on_map(&p) {
                 let (lo, hi) = world.wall_bounds().unwrap_or((p, p));
                 return Err(Error::invalid(

@@ -7,7 +7,9 @@
 
 use super::curve::{AngleCurve, SeedShares};
 use super::learning::{PairCount, SUCCESSFUL_SHARE, Stability, censored};
+use super::paths::{Paths, SeedPaths};
 use super::plan::Which;
+use super::pooled::seed_shares;
 use super::protocol::Protocol;
 pub use super::results::Claim;
 use super::results::{AblationRow, Pooled, RunFigures, RunSet, Table2Row, ValueTable, Wander};
@@ -307,16 +309,6 @@ pub fn baselines(sets: &[RunSet]) -> Vec<Claim> {
     v
 }
 
-/// Per training seed, the share of `p`'s runs counted in `cells` (one count per training seed
-/// and noise seed, seed-major).
-pub fn seed_shares(p: &Pooled, cells: &[u64], noise_seeds: u64) -> Vec<f64> {
-    let per = usize::try_from(noise_seeds).unwrap_or(1).max(1);
-    cells
-        .chunks(per)
-        .map(|c| c.iter().sum::<u64>() as f64 / (c.len() * p.runs_per_cell).max(1) as f64)
-        .collect()
-}
-
 /// The per-seed shares Table 2's claims are judged on, of the best test's policies: in the
 /// squeezed world and in the family's world at the pre-registered angle.
 pub struct Table2Shares<'a> {
@@ -349,8 +341,7 @@ pub fn table2(
     let at_angle = |k: ReprKind| {
         curve
             .and_then(|c| c.point(k, Which::Best, c.judged_deg))
-            .map(|p| &p.seeds)
-            .unwrap_or(&none)
+            .map_or(&none, |p| &p.seeds)
     };
     let (rl, gr) = (
         at_squeezed(ReprKind::ColorRlpr),
@@ -471,7 +462,7 @@ pub fn wander(fig: &str, w: &Wander, early_episodes: u64, episodes: u64, b: &Bar
 }
 
 /// The ablation, in both pairings the paper names: near- against color-, tabular and generalising
-/// (its landmark-free runs' claims are [`super::paths::ablation_claims`]).
+/// (its landmark-free runs' claims are [`ablation_paths`]).
 pub fn ablation(rows: &[AblationRow], b: &Bars) -> Vec<Claim> {
     ablation_speed(rows, b)
 }
@@ -506,12 +497,12 @@ pub fn all(r: &super::Results, b: &Bars) -> Vec<Claim> {
                 r.scale.corridors_episodes,
                 b,
             ));
-            v.extend(super::paths::wander_claims(fig, w, b));
+            v.extend(wander_paths(fig, w, b));
         }
     }
     if let Some(rows) = &r.ablation {
         v.extend(ablation(rows, b));
-        v.extend(super::paths::ablation_claims(rows, b));
+        v.extend(ablation_paths(rows, b));
     }
     if let Some(sets) = &r.long {
         v.extend(long_claims(sets, r.scale.long_episodes));
@@ -725,4 +716,118 @@ pub fn long_claims(sets: &[RunSet], episodes: u64) -> Vec<Claim> {
             )
         })
         .collect()
+}
+
+// The trajectory claims of the landmark-free runs (the measures are paths.rs's).
+
+fn coverage_of(s: &SeedPaths) -> Option<f64> {
+    s.corridor_coverage
+}
+
+/// Fig. 8/9's trajectory claims: the corridors explored (both figures), the wall followed (the
+/// training world's, as the paper says it of Fig. 8), both with the best test's policy.
+pub fn wander_paths(fig: &str, w: &Wander, b: &Bars) -> Vec<Claim> {
+    let p = &w.paths;
+    let mut v = Vec::new();
+    let i = p.interval(coverage_of);
+    v.push(Claim {
+        id: format!("{fig}.explores-corridors"),
+        text: format!(
+            "\"Fully exploring the world\" (`{}`, best test's policy): per-seed share of its {} corridor regions visited \
+             by the union of a policy's {} runs (mean over noise seeds) {}, bar: interval's lower end >= {}",
+            p.world,
+            p.corridor_regions,
+            w.trained.runs_per_cell,
+            show(i, 3),
+            b.coverage
+        ),
+        verdict: verdict(i, |i| i.within(b.coverage, f64::INFINITY)),
+    });
+    if w.world == "corridors" {
+        let i = p.interval(|s| Some(s.wall_following_share()));
+        v.push(Claim {
+            id: format!("{fig}.follows-walls"),
+            text: format!(
+                "Follows the wall \"most of the time\" (best test's policy): per-seed share of basic actions with the \
+                 nearer wall closer than {} of the corridor width, on the same side as before the action, {}, bar > {}",
+                b.wall_width_frac,
+                show(i, 3),
+                b.wall_follow
+            ),
+            verdict: verdict(i, |i| i.against(b.wall_follow, Side::Above)),
+        });
+    }
+    v
+}
+
+fn in_world<'a>(r: &'a AblationRow, world: &str) -> Option<&'a Paths> {
+    r.landmark_free.iter().find(|p| p.world == world)
+}
+
+/// The world's suffix of an ablation claim's id: none for the training world.
+fn suffix(world: &str) -> String {
+    if world == "corridors" {
+        String::new()
+    } else {
+        format!("-{world}")
+    }
+}
+
+/// The ablation's trajectory claims in each of its worlds: the near-only policies fail without
+/// landmarks (with the corridors they cover beside), and they take longer paths around curves
+/// than the full representation, in both pairings.
+pub fn ablation_paths(rows: &[AblationRow], b: &Bars) -> Vec<Claim> {
+    let get = |k: ReprKind| rows.iter().find(|r| r.repr == k);
+    let mut v = Vec::new();
+    let worlds: Vec<&str> = rows.first().map_or_else(Vec::new, |r| {
+        r.landmark_free.iter().map(|p| p.world.as_str()).collect()
+    });
+    for world in worlds {
+        for (near, full) in [
+            (ReprKind::NearRlpr, ReprKind::ColorRlpr),
+            (ReprKind::NearGrlpr, ReprKind::ColorGrlpr),
+        ] {
+            let Some(n) = get(near).and_then(|r| in_world(r, world)) else {
+                continue;
+            };
+            let i = n.interval(|s| Some(s.colliding_share()));
+            v.push(Claim {
+                id: format!("ablation.{}-fails-without-landmarks{}", near.name(), suffix(world)),
+                text: format!(
+                    "Without landmarks the near-only policy fails ({}, landmark-free and goal-free in `{world}`): per-seed \
+                     colliding share {}, bar > {}; beside it, the share of the {} corridor regions its runs visit {}",
+                    near.name(),
+                    show(i, 3),
+                    b.collision_free,
+                    n.corridor_regions,
+                    show(n.interval(coverage_of), 3)
+                ),
+                verdict: verdict(i, |i| i.against(b.collision_free, Side::Above)),
+            });
+            let Some(f) = get(full).and_then(|r| in_world(r, world)) else {
+                continue;
+            };
+            let curve = |s: &SeedPaths| s.curve_path_m;
+            let (a, c) = (n.per_seed(curve), f.per_seed(curve));
+            let seeds = |x: &[f64], p: &Paths| format!("{} of {}", x.len(), p.seeds.len());
+            v.push(welch_claim(
+                format!("ablation.{}-longer-curves{}", near.name(), suffix(world)),
+                |shown| {
+                    format!(
+                        "Without landmarks the near-only policy takes longer trajectories around curves ({} against {} in \
+                         `{world}`): mean path from entering to leaving a curve region per seed (seeds with a pass: {} and \
+                         {}), difference {shown} m (Welch), bar > 0",
+                        near.name(),
+                        full.name(),
+                        seeds(&a, n),
+                        seeds(&c, f)
+                    )
+                },
+                (&a, &c, 1.0),
+                3,
+                Side::Above,
+            ));
+        }
+    }
+    v
 }

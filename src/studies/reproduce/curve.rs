@@ -2,9 +2,8 @@
 //! ([`crate::world::angles`]), success and colliding shares per training seed with the 95 % t
 //! interval over seeds at each junction angle, the pooled Wilson beside them (labelled pooled).
 
-use super::claims::seed_shares;
 use super::plan::{Plan, TABLE2, Which};
-use super::results::{Pooled, evals_of, pool, records};
+use super::pooled::{Pooled, evals_of, pool, records, seed_shares};
 use crate::error::Result;
 use crate::repr::ReprKind;
 use crate::stats::{Interval, t_interval};

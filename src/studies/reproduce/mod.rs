@@ -20,6 +20,7 @@ pub mod figures;
 pub mod learning;
 pub mod paths;
 pub mod plan;
+pub mod pooled;
 pub mod protocol;
 pub mod report;
 pub mod results;

@@ -2,13 +2,11 @@
 //! seed: the share of the world's corridor regions a policy's runs visit, the basic actions that
 //! follow a wall, the spins, and the paths through curves; and the claims decided from them.
 
-use super::claims::{Bars, show, verdict, welch_claim};
 use super::plan::{EvalCell, Plan};
-use super::results::{AblationRow, Claim, Wander, records};
+use super::pooled::records;
 use crate::env::Outcome;
 use crate::error::Result;
-use crate::repr::ReprKind;
-use crate::stats::{Interval, Side, t_interval};
+use crate::stats::{Interval, t_interval};
 use crate::sweep::cells::EvalRecord;
 use crate::world::regions::RegionKind;
 use serde::{Deserialize, Serialize};
@@ -177,116 +175,4 @@ fn empty(seed: u64) -> SeedPaths {
         curve_passes: 0,
         curve_path_m: None,
     }
-}
-
-fn coverage_of(s: &SeedPaths) -> Option<f64> {
-    s.corridor_coverage
-}
-
-/// Fig. 8/9's trajectory claims: the corridors explored (both figures), the wall followed (the
-/// training world's, as the paper says it of Fig. 8), both with the best test's policy.
-pub fn wander_claims(fig: &str, w: &Wander, b: &Bars) -> Vec<Claim> {
-    let p = &w.paths;
-    let mut v = Vec::new();
-    let i = p.interval(coverage_of);
-    v.push(Claim {
-        id: format!("{fig}.explores-corridors"),
-        text: format!(
-            "\"Fully exploring the world\" (`{}`, best test's policy): per-seed share of its {} corridor regions visited \
-             by the union of a policy's {} runs (mean over noise seeds) {}, bar: interval's lower end >= {}",
-            p.world,
-            p.corridor_regions,
-            w.trained.runs_per_cell,
-            show(i, 3),
-            b.coverage
-        ),
-        verdict: verdict(i, |i| i.within(b.coverage, f64::INFINITY)),
-    });
-    if w.world == "corridors" {
-        let i = p.interval(|s| Some(s.wall_following_share()));
-        v.push(Claim {
-            id: format!("{fig}.follows-walls"),
-            text: format!(
-                "Follows the wall \"most of the time\" (best test's policy): per-seed share of basic actions with the \
-                 nearer wall closer than {} of the corridor width, on the same side as before the action, {}, bar > {}",
-                b.wall_width_frac,
-                show(i, 3),
-                b.wall_follow
-            ),
-            verdict: verdict(i, |i| i.against(b.wall_follow, Side::Above)),
-        });
-    }
-    v
-}
-
-fn in_world<'a>(r: &'a AblationRow, world: &str) -> Option<&'a Paths> {
-    r.landmark_free.iter().find(|p| p.world == world)
-}
-
-/// The world's suffix of an ablation claim's id: none for the training world.
-fn suffix(world: &str) -> String {
-    if world == "corridors" {
-        String::new()
-    } else {
-        format!("-{world}")
-    }
-}
-
-/// The ablation's trajectory claims in each of its worlds: the near-only policies fail without
-/// landmarks (with the corridors they cover beside), and they take longer paths around curves
-/// than the full representation, in both pairings.
-pub fn ablation_claims(rows: &[AblationRow], b: &Bars) -> Vec<Claim> {
-    let get = |k: ReprKind| rows.iter().find(|r| r.repr == k);
-    let mut v = Vec::new();
-    let worlds: Vec<&str> = rows.first().map_or_else(Vec::new, |r| {
-        r.landmark_free.iter().map(|p| p.world.as_str()).collect()
-    });
-    for world in worlds {
-        for (near, full) in [
-            (ReprKind::NearRlpr, ReprKind::ColorRlpr),
-            (ReprKind::NearGrlpr, ReprKind::ColorGrlpr),
-        ] {
-            let Some(n) = get(near).and_then(|r| in_world(r, world)) else {
-                continue;
-            };
-            let i = n.interval(|s| Some(s.colliding_share()));
-            v.push(Claim {
-                id: format!("ablation.{}-fails-without-landmarks{}", near.name(), suffix(world)),
-                text: format!(
-                    "Without landmarks the near-only policy fails ({}, landmark-free and goal-free in `{world}`): per-seed \
-                     colliding share {}, bar > {}; beside it, the share of the {} corridor regions its runs visit {}",
-                    near.name(),
-                    show(i, 3),
-                    b.collision_free,
-                    n.corridor_regions,
-                    show(n.interval(coverage_of), 3)
-                ),
-                verdict: verdict(i, |i| i.against(b.collision_free, Side::Above)),
-            });
-            let Some(f) = get(full).and_then(|r| in_world(r, world)) else {
-                continue;
-            };
-            let curve = |s: &SeedPaths| s.curve_path_m;
-            let (a, c) = (n.per_seed(curve), f.per_seed(curve));
-            let seeds = |x: &[f64], p: &Paths| format!("{} of {}", x.len(), p.seeds.len());
-            v.push(welch_claim(
-                format!("ablation.{}-longer-curves{}", near.name(), suffix(world)),
-                |shown| {
-                    format!(
-                        "Without landmarks the near-only policy takes longer trajectories around curves ({} against {} in \
-                         `{world}`): mean path from entering to leaving a curve region per seed (seeds with a pass: {} and \
-                         {}), difference {shown} m (Welch), bar > 0",
-                        near.name(),
-                        full.name(),
-                        seeds(&a, n),
-                        seeds(&c, f)
-                    )
-                },
-                (&a, &c, 1.0),
-                3,
-                Side::Above,
-            ));
-        }
-    }
-    v
 }
