@@ -157,6 +157,7 @@ fn grlpr_train<'a>(
     train_as("color-grlpr", world, out, episodes, extra)
 }
 
+/// A run of `repr` in `world`, tested every 20 episodes, seed 2.
 fn train_as<'a>(
     repr: &'a str,
     world: &'a str,
@@ -164,22 +165,13 @@ fn train_as<'a>(
     episodes: &'a str,
     extra: &[&'a str],
 ) -> Vec<&'a str> {
-    let mut a = vec![
-        "train",
-        "--quiet",
-        "--world",
+    let mut a = common::train_in(
         world,
-        "--repr",
         repr,
-        "--episodes",
-        episodes,
-        "--test-every",
-        "20",
-        "--seed",
-        "2",
-        "--out",
         out,
-    ];
+        episodes,
+        &["--test-every", "20", "--seed", "2"],
+    );
     a.extend_from_slice(extra);
     a
 }

@@ -761,6 +761,21 @@ fn a_calibration_directory_must_be_the_calibration_block_with_the_same_settings(
         .unwrap_err()
         .to_string();
     assert!(err.contains("other settings"), "{err}");
+    // A calibration block may leave experiments out (their claims read "not measured"), never
+    // run one this reproduction does not.
+    let more = ReproduceConfig {
+        parts: vec![Part::Fig8, Part::Long],
+        ..confirm.clone()
+    };
+    assert!(Calibration::load(&d.join("cal"), &more).is_ok());
+    let fewer = ReproduceConfig {
+        parts: vec![Part::Fig9],
+        ..confirm.clone()
+    };
+    let err = Calibration::load(&d.join("cal"), &fewer)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("ran the experiment fig8"), "{err}");
     let err = fails(
         d,
         &quick_fig8(&["--out", "x", "--calibration", "nowhere"]),

@@ -10,20 +10,7 @@ use std::path::Path;
 /// Trains `repr` in `world` for `episodes` episodes with seeds 0..3 into `out/seed-K`, plus `extra`.
 fn train_seeds(world: &str, repr: &str, episodes: u64, out: &Path, extra: &[&str]) {
     let (out_s, episodes) = (out.to_string_lossy(), episodes.to_string());
-    let mut args = vec![
-        "train",
-        "--quiet",
-        "--world",
-        world,
-        "--repr",
-        repr,
-        "--episodes",
-        &episodes,
-        "--seeds",
-        "0..3",
-        "--out",
-        &out_s,
-    ];
+    let mut args = common::train_in(world, repr, &out_s, &episodes, &["--seeds", "0..3"]);
     args.extend_from_slice(extra);
     println!("{}", common::ok(Path::new("."), &args));
 }

@@ -182,11 +182,23 @@ pub fn tiny_train_as<'a>(
     episodes: &'a str,
     extra: &[&'a str],
 ) -> Vec<&'a str> {
+    train_in("tiny.toml", repr, out, episodes, extra)
+}
+
+/// The arguments of a quiet `qnav train` of `repr` in `world` for `episodes` episodes into `out`,
+/// then `extra`.
+pub fn train_in<'a>(
+    world: &'a str,
+    repr: &'a str,
+    out: &'a str,
+    episodes: &'a str,
+    extra: &[&'a str],
+) -> Vec<&'a str> {
     let mut a = vec![
         "train",
         "--quiet",
         "--world",
-        "tiny.toml",
+        world,
         "--repr",
         repr,
         "--episodes",

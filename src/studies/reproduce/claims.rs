@@ -149,32 +149,36 @@ pub fn table1(sets: &[RunSet], b: &Bars) -> Vec<Claim> {
         ("test", test, b.test_factor, "about 50 % less"),
     ] {
         for k in [Coordinates, ColorDistance] {
-            let i = welch(&per_seed(sets, ColorRlpr, f), &per_seed(sets, k, f), factor);
-            v.push(claim(
+            v.push(welch_claim(
                 format!("table1.rlpr-below-{}-{what}", k.name()),
-                format!(
-                    "color-RLPR collides {label} than {} in {what}: mean(color-RLPR) - {factor} mean({}) = {} collisions \
-                     per seed (Welch), bar < 0",
-                    k.name(),
-                    k.name(),
-                    show(i, 0)
-                ),
-                verdict(i, |i| i.against(0.0, Side::Below)),
+                |i| {
+                    format!(
+                        "color-RLPR collides {label} than {} in {what}: mean(color-RLPR) - {factor} mean({}) = {i} \
+                         collisions per seed (Welch), bar < 0",
+                        k.name(),
+                        k.name(),
+                    )
+                },
+                (&per_seed(sets, ColorRlpr, f), &per_seed(sets, k, f), factor),
+                0,
+                Side::Below,
             ));
         }
-        let i = welch(
-            &per_seed(sets, ColorGrlpr, f),
-            &per_seed(sets, ColorRlpr, f),
-            1.0,
-        );
-        v.push(claim(
+        v.push(welch_claim(
             format!("table1.grlpr-below-rlpr-{what}"),
-            format!(
-                "color-GRLPR collides less than color-RLPR in {what}: mean difference {} collisions per seed (Welch), \
-                 bar < 0",
-                show(i, 0)
+            |i| {
+                format!(
+                    "color-GRLPR collides less than color-RLPR in {what}: mean difference {i} collisions per seed \
+                     (Welch), bar < 0"
+                )
+            },
+            (
+                &per_seed(sets, ColorGrlpr, f),
+                &per_seed(sets, ColorRlpr, f),
+                1.0,
             ),
-            verdict(i, |i| i.against(0.0, Side::Below)),
+            0,
+            Side::Below,
         ));
         let only = per_seed(sets, ColorOnly, f);
         let others = [Coordinates, ColorDistance, ColorRlpr, ColorGrlpr];
@@ -226,17 +230,19 @@ pub fn table1(sets: &[RunSet], b: &Bars) -> Vec<Claim> {
         (ColorGrlpr, ColorOnly, "grlpr-faster-than-color-only"),
         (ColorOnly, ColorRlpr, "color-only-faster-than-rlpr"),
     ] {
-        let i = welch(&per_seed(sets, a, auc), &per_seed(sets, other, auc), 1.0);
-        v.push(claim(
+        v.push(welch_claim(
             format!("table1.{id}-early"),
-            format!(
-                "Fig. 6: {} learns faster than {} in the beginning: mean test successes over the first 2,000 episodes, \
-                 difference {} (Welch), bar > 0",
-                a.name(),
-                other.name(),
-                show(i, 2)
-            ),
-            verdict(i, |i| i.against(0.0, Side::Above)),
+            |i| {
+                format!(
+                    "Fig. 6: {} learns faster than {} in the beginning: mean test successes over the first 2,000 \
+                     episodes, difference {i} (Welch), bar > 0",
+                    a.name(),
+                    other.name(),
+                )
+            },
+            (&per_seed(sets, a, auc), &per_seed(sets, other, auc), 1.0),
+            2,
+            Side::Above,
         ));
     }
     let i = welch(
@@ -275,17 +281,19 @@ pub fn baselines(sets: &[RunSet]) -> Vec<Claim> {
         let Some(best) = fixed(k).min_by(|a, b| mean(a).total_cmp(&mean(b))) else {
             continue;
         };
-        let i = welch(&rlpr, &runs(&best.name), 1.0);
-        v.push(claim(
+        v.push(welch_claim(
             format!("baselines.rlpr-below-best-{}", k.name()),
-            format!(
-                "color-RLPR collides less in training than {}'s best set-up with fixed starts ({}, chosen by its mean, which \
-                 favours it): difference {} collisions per seed (Welch), bar < 0",
-                k.name(),
-                best.name,
-                show(i, 0)
-            ),
-            verdict(i, |i| i.against(0.0, Side::Below)),
+            |i| {
+                format!(
+                    "color-RLPR collides less in training than {}'s best set-up with fixed starts ({}, chosen by its \
+                     mean, which favours it): difference {i} collisions per seed (Welch), bar < 0",
+                    k.name(),
+                    best.name,
+                )
+            },
+            (&rlpr, &runs(&best.name), 1.0),
+            0,
+            Side::Below,
         ));
     }
     let rr = runs("color-rlpr-random-starts");

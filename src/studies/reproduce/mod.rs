@@ -296,15 +296,32 @@ impl Calibration {
                 ),
             ));
         }
+        // Fewer experiments are allowed (their claims then read "not measured" beside this
+        // run's): the 250,000-episode runs alone cost more than the rest of a reproduction, and
+        // no calibration ever used them.
+        let theirs = &results.settings.parts;
+        if let Some(extra) = theirs.iter().find(|p| !config.parts.contains(p)) {
+            return Err(Error::config(
+                FIELD,
+                format!(
+                    "{} ran the experiment {}, which this reproduction does not; a calibration \
+                     block may run fewer experiments, never others",
+                    dir.display(),
+                    extra.name()
+                ),
+            ));
+        }
         let as_mine = ReproduceConfig {
             seeds: config.seeds.clone(),
+            parts: config.parts.clone(),
             ..results.settings.clone()
         };
         if &as_mine != config {
             return Err(Error::config(
                 FIELD,
                 format!(
-                    "{} ran other settings than this reproduction (only the seeds may differ)",
+                    "{} ran other settings than this reproduction (only the seeds and the \
+                     experiments left out may differ)",
                     dir.display()
                 ),
             ));

@@ -162,10 +162,11 @@ pub fn write(
     if let Some(cal) = calibration {
         let _ = writeln!(
             s,
-            "The calibration block's verdicts come from the reproduction in `{}` (seeds {}, the same settings): \
+            "The calibration block's verdicts come from the reproduction in `{}` (seeds {}, the same settings{}): \
              they are shown beside each claim and in the table below, labelled, and never counted as evidence.\n",
             cal.dir.display(),
-            super::blocks::describe(&cal.results.settings.seeds)
+            super::blocks::describe(&cal.results.settings.seeds),
+            left_out(&c.parts, &cal.results.settings.parts)
         );
         claims.by_block(
             &mut s,
@@ -317,4 +318,21 @@ pub fn write(
         "Every number above is in `results.json`; each run's directory under `runs/` has its `curve.csv`, `summary.json` and policies, every run's curve is also in `curves/`, and each evaluation's record is under `evals/`."
     );
     write_atomic(&out.join("REPORT.md"), s.as_bytes())
+}
+
+/// What a calibration block left out of this run's experiments, as a clause of the report.
+fn left_out(mine: &[super::Part], theirs: &[super::Part]) -> String {
+    let missing: Vec<&str> = mine
+        .iter()
+        .filter(|p| !theirs.contains(p))
+        .map(|p| p.name())
+        .collect();
+    if missing.is_empty() {
+        String::new()
+    } else {
+        format!(
+            "; it did not run {}, whose claims read \"not measured\" there",
+            missing.join(", ")
+        )
+    }
 }
