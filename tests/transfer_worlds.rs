@@ -131,6 +131,16 @@ fn a_goal_free_study_over_generated_worlds_pools_every_world_per_policy() {
         .as_f64()
         .unwrap();
     assert!(explored > 0.0 && explored <= 1.0, "{explored}");
+    // The distributions over the worlds, one figure per goal-free measure, a curve per family.
+    for name in ["collide", "explored"] {
+        let svg = std::fs::read_to_string(d.join(format!("t/figures/worlds-{name}.svg"))).unwrap();
+        assert!(svg.contains("generated-corridors (2)"), "{svg}");
+        assert!(d.join(format!("t/figures/worlds-{name}.png")).exists());
+    }
+    assert!(
+        !d.join("t/figures/worlds-success.svg").exists(),
+        "no goal, no success"
+    );
     // The same command continues the study to the same tables.
     let again = ok(d, &args);
     assert_eq!(again, out);

@@ -1,6 +1,7 @@
 //! A transfer study's figures (SVG with PNG beside): success against each swept field with 95 %
 //! bands over policies, one curve per representation (and backend and profile where several); a
-//! heat map per representation for two-field grids; and success by training and test profile.
+//! heat map per representation for two-field grids; success by training and test profile; and,
+//! over many worlds, how each measure is distributed over the worlds of each family.
 
 use super::TransferConfig;
 use super::table::{Group, Summary};
@@ -144,6 +145,9 @@ pub fn draw(out: &Path, c: &TransferConfig, summary: &Summary) -> Result<()> {
             )?;
         }
     }
+    if c.worlds.len() >= WORLDS_FIGURE_MIN {
+        draw_worlds(out, c, summary, trained)?;
+    }
     if c.profiles.len() > 1 || trained > 1 || c.backends.len() > 1 || c.train.is_some() {
         for repr in distinct(groups.iter().map(|g| g.setting.repr)) {
             let mine: Vec<&Group> = groups.iter().filter(|g| g.setting.repr == repr).collect();
@@ -191,4 +195,103 @@ pub fn draw(out: &Path, c: &TransferConfig, summary: &Summary) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// From this many test worlds on (as for `over_worlds`) a study draws its measures' distributions
+/// over the worlds.
+const WORLDS_FIGURE_MIN: usize = 2;
+
+/// The family of a world in the figures over many worlds: a generated world's kind
+/// (`generated-maze-17` is `generated-maze`); every world without a trailing number is one
+/// family, "named worlds" (the bundled and imported ones).
+fn family(world: &str) -> &str {
+    match world.rsplit_once('-') {
+        Some((head, n)) if !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()) => head,
+        _ => "named worlds",
+    }
+}
+
+/// One figure per measure over many worlds: for each curve label and world family, every
+/// world's value (its mean over policies) sorted ascending against the share of the family's
+/// worlds at or below it, an empirical quantile function. A flat line at 0 % collisions is a
+/// family in which no world made any policy collide; the value at 50 % is the median world.
+fn draw_worlds(out: &Path, c: &TransferConfig, summary: &Summary, trained: usize) -> Result<()> {
+    type Measure = fn(&Group) -> Option<f64>;
+    let success: Measure = |g| Some(g.success_over_policies.map_or(g.success.rate, |m| m.mean));
+    let collide: Measure = |g| {
+        Some(
+            g.collision_over_policies
+                .map_or(g.collision.rate, |m| m.mean),
+        )
+    };
+    let explored: Measure = |g| g.explored_over_policies.map(|m| m.mean);
+    let mut measures: Vec<(&str, &str, Measure)> = Vec::new();
+    if c.goal {
+        measures.push(("success", "runs reaching the goal, %", success));
+    }
+    measures.push(("collide", "runs that collide, %", collide));
+    if !c.goal {
+        measures.push(("explored", "free cells explored per run, %", explored));
+    }
+    let groups = &summary.groups;
+    let labels = distinct(groups.iter().map(|g| label(g, c, trained)));
+    let families = distinct(groups.iter().map(|g| family(&g.setting.world).to_owned()));
+    for (name, y, measure) in measures {
+        let mut curves = Vec::new();
+        for l in &labels {
+            for f in &families {
+                let mut values: Vec<f64> = groups
+                    .iter()
+                    .filter(|g| &label(g, c, trained) == l && family(&g.setting.world) == f)
+                    .filter_map(measure)
+                    .map(|v| v * 100.0)
+                    .collect();
+                if values.is_empty() {
+                    continue;
+                }
+                values.sort_by(f64::total_cmp);
+                let n = values.len() as f64;
+                let points = values
+                    .iter()
+                    .enumerate()
+                    .map(|(i, v)| ((i as f64 + 1.0) / n * 100.0, *v))
+                    .collect();
+                let label = if labels.len() > 1 {
+                    format!("{l}, {f} ({})", values.len())
+                } else {
+                    format!("{f} ({})", values.len())
+                };
+                curves.push(Curve { label, points });
+            }
+        }
+        let title = format!(
+            "{y} in each of {} worlds (mean over policies), sorted",
+            c.worlds.len()
+        );
+        let axes = Axes {
+            x: "share of the family's worlds, %",
+            y,
+            whole_numbers: false,
+            log_x: false,
+        };
+        save_svg_png(
+            &out.join("figures").join(format!("worlds-{name}.svg")),
+            &render_xy(&curves, &[], &axes, &title),
+        )?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::family;
+
+    #[test]
+    fn a_world_belongs_to_its_generated_kind_or_to_the_named_worlds() {
+        assert_eq!(family("generated-maze-17"), "generated-maze");
+        assert_eq!(family("generated-office-0"), "generated-office");
+        assert_eq!(family("tb3_world"), "named worlds");
+        assert_eq!(family("office-transfer-skewed"), "named worlds");
+        assert_eq!(family("corridors-"), "named worlds");
+    }
 }
