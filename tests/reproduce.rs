@@ -807,7 +807,24 @@ fn a_calibration_directory_must_be_the_calibration_block_with_the_same_settings(
         "--calibration",
         "cal",
     ];
-    ok(d, &args);
+    // A sensitivity variant: the calibration block with one calibrated parameter set otherwise.
+    ok(
+        d,
+        &quick_fig8(&["--set", "spec.actions.turn_deg=10", "--out", "turn10"]),
+    );
+    let v = Calibration::load_variant(&d.join("turn10"), &confirm).unwrap();
+    assert_eq!(v.variant, ["spec.actions.turn_deg=10"]);
+    let err = Calibration::load_variant(&d.join("cal"), &confirm)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("not a variant"), "{err}");
+    let err = Calibration::load(&d.join("turn10"), &confirm)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("other settings"), "{err}");
+    let mut with_variant = args.to_vec();
+    with_variant.extend(["--sensitivity", "turn10"]);
+    ok(d, &with_variant);
     let report = read(&d.join("conf/REPORT.md"));
     for part in [
         "Training seeds 1000..1001",
@@ -815,9 +832,16 @@ fn a_calibration_directory_must_be_the_calibration_block_with_the_same_settings(
         "Verdicts by block",
         "(calibration block, not evidence: ",
         "`fig8.collision-free`",
+        "## Sensitivity of the calibrated parameters",
+        "| claim | this run | calibration block | calibration block, spec.actions.turn_deg=10 |",
     ] {
         assert!(report.contains(part), "REPORT.md lacks {part}:\n{report}");
     }
+    let row = report
+        .lines()
+        .find(|l| l.starts_with("| `fig8.collision-free` |") && l.matches('|').count() == 5)
+        .unwrap_or_else(|| panic!("no sensitivity row:\n{report}"));
+    assert!(!row.contains("not measured"), "{row}");
 }
 
 #[test]

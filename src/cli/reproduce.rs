@@ -51,6 +51,11 @@ pub struct ReproduceArgs {
     /// evidence.
     #[arg(long, value_name = "DIR")]
     pub calibration: Option<PathBuf>,
+    /// A finished reproduction of the calibration block with one calibrated parameter at another
+    /// value (--seeds 0..10 and --set KEY=VALUE, every other setting this one's), repeatable: the
+    /// report's sensitivity table gives every claim's verdict under each, never as evidence.
+    #[arg(long, value_name = "DIR")]
+    pub sensitivity: Vec<PathBuf>,
     /// Runs at once (default: one per core).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
@@ -112,8 +117,15 @@ pub(crate) fn report_command(config: &ReproduceConfig, out: &std::path::Path) ->
     let sets: String = (config.overrides.iter())
         .map(|o| format!(" --set {}", o.text()))
         .collect();
+    // A reproduction of some experiments names them: run again without, it would run them all.
+    let only = if config.parts == crate::studies::reproduce::Part::ALL {
+        String::new()
+    } else {
+        let names: Vec<&str> = config.parts.iter().map(|p| p.name()).collect();
+        format!(" --only {}", names.join(","))
+    };
     format!(
-        "qnav reproduce --out {} --seeds {}{} --protocol {}{sets}",
+        "qnav reproduce --out {} --seeds {}{}{only} --protocol {}{sets}",
         out.display(),
         crate::studies::reproduce::blocks::describe(&config.seeds),
         if config.quick { " --quick" } else { "" },
@@ -223,8 +235,18 @@ pub fn run(a: ReproduceArgs) -> Result<()> {
         ),
         None => None,
     };
+    let sensitivity = a
+        .sensitivity
+        .iter()
+        .map(|dir| {
+            crate::studies::reproduce::Calibration::load_variant(dir, &config)
+                .map_err(|e| super::as_error_of("--sensitivity", "reproduce.sensitivity", e))
+        })
+        .collect::<Result<Vec<_>>>()?;
     let study = |config: &ReproduceConfig| -> Result<Reproduction> {
-        let study = Reproduction::new(config)?.with_command(report_command(config, &a.out));
+        let study = Reproduction::new(config)?
+            .with_command(report_command(config, &a.out))
+            .with_sensitivity(sensitivity.clone());
         Ok(match &calibration {
             Some(c) => study.with_calibration(c.clone()),
             None => study,

@@ -257,25 +257,56 @@ fn claim_dir(out: &Path, config: &ReproduceConfig, p: &protocol::Protocol) -> Re
     })
 }
 
-/// A finished reproduction of the calibration block with the same settings but the seeds, whose
-/// verdicts a report shows beside its own, labelled and never counted as evidence.
+/// A finished reproduction of the calibration block with the same settings but the seeds (or,
+/// as a sensitivity variant, but the seeds and some protocol entries), whose verdicts a report
+/// shows beside its own, labelled and never counted as evidence.
 #[derive(Debug, Clone)]
 pub struct Calibration {
     /// Its directory.
     pub dir: std::path::PathBuf,
     /// Its `results.json`.
     pub results: Results,
+    /// The protocol entries it set that this reproduction does not, as `KEY=VALUE` (empty for
+    /// the calibration block itself).
+    pub variant: Vec<String>,
 }
 
 impl Calibration {
     /// Reads the reproduction in `dir` as the calibration block of `config`: refused unless its
     /// seeds are the calibration block's and its settings, but the seeds, are `config`'s.
     pub fn load(dir: &Path, config: &ReproduceConfig) -> Result<Self> {
-        const FIELD: &str = "reproduce.calibration";
+        Self::read(dir, config, "reproduce.calibration", false)
+    }
+
+    /// Reads the reproduction in `dir` as a sensitivity variant of `config` on the calibration
+    /// block: as [`Self::load`], but its `--set` entries may differ from `config`'s (one
+    /// calibrated parameter at another value); the entries it differs in are its label.
+    pub fn load_variant(dir: &Path, config: &ReproduceConfig) -> Result<Self> {
+        let mut me = Self::read(dir, config, "reproduce.sensitivity", true)?;
+        if me.variant.is_empty() {
+            return Err(Error::config(
+                "reproduce.sensitivity",
+                format!(
+                    "{} ran this reproduction's own settings: it is the calibration block \
+                     itself, not a variant of it",
+                    dir.display()
+                ),
+            ));
+        }
+        me.variant.sort();
+        Ok(me)
+    }
+
+    fn read(
+        dir: &Path,
+        config: &ReproduceConfig,
+        field: &'static str,
+        variant: bool,
+    ) -> Result<Self> {
         let path = dir.join("results.json");
         if !path.exists() {
             return Err(Error::config(
-                FIELD,
+                field,
                 format!(
                     "{} holds no finished reproduction (results.json is missing)",
                     dir.display()
@@ -287,7 +318,7 @@ impl Calibration {
         let seeds = &results.settings.seeds;
         if blocks::Block::of(seeds) != blocks::Block::Calibration {
             return Err(Error::config(
-                FIELD,
+                field,
                 format!(
                     "{} ran seeds {}; expected seeds of the calibration block {}",
                     dir.display(),
@@ -302,7 +333,7 @@ impl Calibration {
         let theirs = &results.settings.parts;
         if let Some(extra) = theirs.iter().find(|p| !config.parts.contains(p)) {
             return Err(Error::config(
-                FIELD,
+                field,
                 format!(
                     "{} ran the experiment {}, which this reproduction does not; a calibration \
                      block may run fewer experiments, never others",
@@ -314,24 +345,59 @@ impl Calibration {
         let as_mine = ReproduceConfig {
             seeds: config.seeds.clone(),
             parts: config.parts.clone(),
+            overrides: if variant {
+                config.overrides.clone()
+            } else {
+                results.settings.overrides.clone()
+            },
             ..results.settings.clone()
         };
         if &as_mine != config {
             return Err(Error::config(
-                FIELD,
+                field,
                 format!(
-                    "{} ran other settings than this reproduction (only the seeds and the \
-                     experiments left out may differ)",
-                    dir.display()
+                    "{} ran other settings than this reproduction (only the seeds{}, and the \
+                     experiments left out, may differ)",
+                    dir.display(),
+                    if variant {
+                        ", the protocol entries set"
+                    } else {
+                        ""
+                    }
                 ),
             ));
         }
+        if let Some(lost) = config.overrides.iter().find(|o| {
+            !results
+                .settings
+                .overrides
+                .iter()
+                .any(|theirs| theirs.key == o.key)
+        }) {
+            return Err(Error::config(
+                field,
+                format!(
+                    "{} does not set {}, which this reproduction sets: a variant sets every entry \
+                     this reproduction does, some of them to other values",
+                    dir.display(),
+                    lost.text()
+                ),
+            ));
+        }
+        let extra: Vec<String> = results
+            .settings
+            .overrides
+            .iter()
+            .filter(|o| !config.overrides.contains(o))
+            .map(protocol::Override::text)
+            .collect();
         let mine = config.protocol()?.record;
         if results.protocol.sha256 != mine.sha256 {
             return Err(Error::config(
-                FIELD,
+                field,
                 format!(
-                    "{} ran the protocol of sha256 {}, this reproduction {}; only the seeds may differ",
+                    "{} ran the protocol of sha256 {}, this reproduction {}; a calibration block \
+                     runs the same protocol file",
                     dir.display(),
                     results.protocol.sha256,
                     mine.sha256
@@ -341,6 +407,7 @@ impl Calibration {
         Ok(Self {
             dir: dir.to_owned(),
             results,
+            variant: extra,
         })
     }
 }
@@ -353,6 +420,7 @@ pub struct Reproduction {
     plan: plan::Plan,
     command: Option<String>,
     calibration: Option<Calibration>,
+    sensitivity: Vec<Calibration>,
     started: std::time::Instant,
 }
 
@@ -373,6 +441,7 @@ impl Reproduction {
             config: config.clone(),
             command: None,
             calibration: None,
+            sensitivity: Vec::new(),
             started: std::time::Instant::now(),
         })
     }
@@ -386,6 +455,13 @@ impl Reproduction {
     /// With the calibration block's verdicts beside its own in REPORT.md.
     pub fn with_calibration(mut self, calibration: Calibration) -> Self {
         self.calibration = Some(calibration);
+        self
+    }
+
+    /// With the verdicts of `variants` (the calibration block run with one calibrated parameter
+    /// at another value each, [`Calibration::load_variant`]) in REPORT.md's sensitivity table.
+    pub fn with_sensitivity(mut self, variants: Vec<Calibration>) -> Self {
+        self.sensitivity = variants;
         self
     }
 }
@@ -438,7 +514,10 @@ impl Study for Reproduction {
             out,
             self.started.elapsed().as_secs_f64(),
             self.command.as_deref(),
-            self.calibration.as_ref(),
+            report::Beside {
+                calibration: self.calibration.as_ref(),
+                sensitivity: &self.sensitivity,
+            },
         )?;
         Ok(Box::new(results))
     }

@@ -106,9 +106,18 @@ pub(super) fn images(out: &Path, plan: &Plan, prefix: &str) -> String {
     s
 }
 
+/// Other reproductions whose verdicts a report shows beside its own, never as evidence.
+#[derive(Clone, Copy)]
+pub struct Beside<'a> {
+    /// The calibration block with this run's settings.
+    pub calibration: Option<&'a super::Calibration>,
+    /// The calibration block with one calibrated parameter at another value each.
+    pub sensitivity: &'a [super::Calibration],
+}
+
 /// Writes `out/REPORT.md` (and the learning-curve figures it shows); `seconds` is this
 /// invocation's run time, `command` how to run the reproduction again (the report's first line),
-/// `calibration` the calibration block's reproduction whose verdicts are shown beside.
+/// `beside` the reproductions whose verdicts are shown beside.
 pub fn write(
     r: &Results,
     protocol: &Protocol,
@@ -116,8 +125,12 @@ pub fn write(
     out: &Path,
     seconds: f64,
     command: Option<&str>,
-    calibration: Option<&super::Calibration>,
+    beside: Beside<'_>,
 ) -> Result<()> {
+    let Beside {
+        calibration,
+        sensitivity,
+    } = beside;
     let mut s = String::new();
     let c = &r.settings;
     let claims = Claims {
@@ -178,6 +191,7 @@ pub fn write(
             &cal.results,
         );
     }
+    sensitivity_table(&mut s, &r.claims, calibration, sensitivity);
     if c.quick {
         let _ = writeln!(
             s,
@@ -335,4 +349,56 @@ fn left_out(mine: &[super::Part], theirs: &[super::Part]) -> String {
             missing.join(", ")
         )
     }
+}
+
+/// The sensitivity table: every claim's verdict on the calibration block with this run's
+/// settings and with each variant's (one calibrated parameter at another value), beside this
+/// run's; nothing when there are no variants.
+fn sensitivity_table(
+    s: &mut String,
+    mine: &[Claim],
+    calibration: Option<&super::Calibration>,
+    variants: &[super::Calibration],
+) {
+    if variants.is_empty() {
+        return;
+    }
+    let verdict = |of: &super::Calibration, id: &str| {
+        of.results
+            .claims
+            .iter()
+            .find(|x| x.id == id)
+            .map_or("not measured", |x| x.verdict.name())
+    };
+    let _ = writeln!(
+        s,
+        "## Sensitivity of the calibrated parameters\n\nThe calibration block run again with one of qnav's \
+         calibrated parameters at another value (the pre-registration's sensitivity section); like the calibration \
+         block, never counted as evidence. Each column's directory:\n"
+    );
+    for v in variants {
+        let _ = writeln!(s, "- `{}`: `{}`", v.variant.join(", "), v.dir.display());
+    }
+    let mut head = String::from("\n| claim | this run |");
+    let mut rule = String::from("|---|---|");
+    if calibration.is_some() {
+        head += " calibration block |";
+        rule += "---|";
+    }
+    for v in variants {
+        let _ = write!(head, " calibration block, {} |", v.variant.join(", "));
+        rule += "---|";
+    }
+    let _ = writeln!(s, "{head}\n{rule}");
+    for c in mine {
+        let mut row = format!("| `{}` | {} |", c.id, c.verdict.name());
+        if let Some(cal) = calibration {
+            let _ = write!(row, " {} |", verdict(cal, &c.id));
+        }
+        for v in variants {
+            let _ = write!(row, " {} |", verdict(v, &c.id));
+        }
+        let _ = writeln!(s, "{row}");
+    }
+    let _ = writeln!(s);
 }
