@@ -559,21 +559,24 @@ pub fn ablation_speed(rows: &[AblationRow], b: &Bars) -> Vec<Claim> {
         ] {
             let (a, na) = censored(n.training.runs.iter().map(pick), end);
             let (c, nc) = censored(f.training.runs.iter().map(pick), f.training_episodes);
-            let i = welch(&a, &c, 1.0);
-            let verdict = verdict(i, |i| i.against(0.0, Side::Below));
-            parts.push(verdict);
-            v.push(claim(
+            let line = welch_claim(
                 format!("ablation.{nn}-faster-{id}"),
-                format!(
-                    "With only the immediate surroundings the goal task is learnt faster ({nn} against {fname}): \
-                     difference of the episode of {what} per seed {} (Welch), bar < 0; never got there, counted at the \
-                     run's end ({end} episodes, a lower bound): {na} of {} {nn} seeds, {nc} of {} {fname} seeds",
-                    show(i, 0),
-                    runs(n),
-                    runs(f)
-                ),
-                verdict,
-            ));
+                |i| {
+                    format!(
+                        "With only the immediate surroundings the goal task is learnt faster ({nn} against {fname}): \
+                         difference of the episode of {what} per seed {i} (Welch), bar < 0; never got there, counted \
+                         at the run's end ({end} episodes, a lower bound): {na} of {} {nn} seeds, {nc} of {} {fname} \
+                         seeds",
+                        runs(n),
+                        runs(f)
+                    )
+                },
+                (&a, &c, 1.0),
+                0,
+                Side::Below,
+            );
+            parts.push(line.verdict);
+            v.push(line);
         }
         let early = |r: &AblationRow| {
             r.training
@@ -582,19 +585,21 @@ pub fn ablation_speed(rows: &[AblationRow], b: &Bars) -> Vec<Claim> {
                 .map(|x| x.early_auc)
                 .collect::<Vec<_>>()
         };
-        let i = welch(&early(n), &early(f), 1.0);
-        let verdict = verdict(i, |i| i.against(0.0, Side::Above));
-        parts.push(verdict);
-        v.push(claim(
+        let line = welch_claim(
             format!("ablation.{nn}-faster-early"),
-            format!(
-                "With only the immediate surroundings the goal task is learnt faster ({nn} against {fname}): \
-                 difference of the mean test successes over the first 2,000 episodes (the area under the test curve) \
-                 per seed {} (Welch), bar > 0",
-                show(i, 2)
-            ),
-            verdict,
-        ));
+            |i| {
+                format!(
+                    "With only the immediate surroundings the goal task is learnt faster ({nn} against {fname}): \
+                     difference of the mean test successes over the first 2,000 episodes (the area under the test \
+                     curve) per seed {i} (Welch), bar > 0"
+                )
+            },
+            (&early(n), &early(f), 1.0),
+            2,
+            Side::Above,
+        );
+        parts.push(line.verdict);
+        v.push(line);
         v.push(claim(
             format!("ablation.{nn}-learns-faster"),
             format!(
