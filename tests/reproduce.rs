@@ -218,6 +218,8 @@ fn a_quick_reproduction_runs_end_to_end_and_an_interrupted_one_resumes_to_the_sa
         "## The protocol",
         "| `params.alpha` | 0.2 | paper |",
         "The robot turns 20.0 degrees",
+        // Uniform, as DynamicsProfile draws it: not a standard deviation.
+        "each translation scaled by a factor drawn uniformly in 1 +- 0.1",
         "## How the trajectories are measured",
         "corridor regions visited",
         "Follows the wall \"most of the time\"",

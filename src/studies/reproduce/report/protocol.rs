@@ -48,8 +48,8 @@ pub(super) fn protocol_summary(s: &mut String, p: &Protocol) {
         s,
         "The robot turns {} degrees a basic turn, moving {} robot sizes forward with it, and {} robot sizes a \
          basic forward action (qnav's: the paper turns \"a few degrees\"). Its actions run with the `{}` \
-         dynamics' noise: {} of a translation and {} of a rotation (standard deviations as fractions) and {} \
-         degrees of heading jitter. That noise is qnav's: the paper says \"a small amount of noise is added to \
+         dynamics' noise: each translation scaled by a factor drawn uniformly in 1 +- {}, each rotation in 1 +- {}, \
+         and a heading jitter drawn uniformly in +- {} degrees. That noise is qnav's: the paper says \"a small amount of noise is added to \
          all actions\" and gives no amount.\n",
         value_of(p, "spec.actions.turn_deg"),
         value_of(p, "spec.actions.turn_forward_d"),
