@@ -4,10 +4,13 @@
 # Q overrides the binary; SEEDS and REPRS narrow the set (study-full.sh takes 5 seeds of 3).
 q=${Q:-qnav}
 R="$PWD/repro/runs/table1"
-P=()
-for r in ${REPRS:-color-rlpr color-grlpr coordinates color-distance color-only}; do
-  for s in ${SEEDS:-1000 1001 1002 1003 1004 1005 1006 1007 1008 1009}; do
-    P+=("$R/$r/seed-$s/best-policy.qnav")
+SEEDS=${SEEDS:-1000 1001 1002 1003 1004 1005 1006 1007 1008 1009}
+# policies REPRS: the best-policy files of those representations for $SEEDS, into the array P.
+policies() {
+  P=()
+  for r in $1; do
+    for s in $SEEDS; do P+=("$R/$r/seed-$s/best-policy.qnav"); done
   done
-done
+}
+policies "${REPRS:-color-rlpr color-grlpr coordinates color-distance color-only}"
 mkdir -p "${STUDY:-confirm}" && cd "${STUDY:-confirm}"

@@ -14,9 +14,6 @@ for sweep in translation_noise_frac=0,0.2,0.4,0.6,0.8,1 heading_jitter_deg=0,5,1
   /usr/bin/time -f "$name %e s" $q transfer --quiet --policy "${P[@]}" --backend full --sweep "$sweep" --seeds 1 --out "sweep-$name" > "sweep-$name.txt"
 done
 # The six named profiles on both backends, for 4 representations of the same 5 seeds.
-P4=()
-for r in color-rlpr color-grlpr coordinates color-distance; do
-  for s in $SEEDS; do P4+=("$R/$r/seed-$s/best-policy.qnav"); done
-done
-/usr/bin/time -f "profiles %e s" $q transfer --quiet --policy "${P4[@]}" \
+policies "color-rlpr color-grlpr coordinates color-distance"
+/usr/bin/time -f "profiles %e s" $q transfer --quiet --policy "${P[@]}" \
   --dynamics ideal,paper,noisy,slippery,heavy,worn-motors --backend planar,full --seeds 1 --out profiles > profiles.txt
