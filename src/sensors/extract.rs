@@ -27,7 +27,7 @@ use super::LidarScan;
 use super::line_extraction::Extractor;
 use super::lines::Line;
 use super::split_merge::{
-    Pieces, Run, length, merge, refine, split_and_merge, split_and_merge_cut,
+    Pieces, Run, length, merge, refine, split_and_merge_cut, split_and_merge_into,
 };
 use crate::geom::{P2, Segment2, V2};
 use serde::Serialize;
@@ -76,6 +76,9 @@ struct Scratch {
     /// The line fitted to each extracted line, and the line owning each ray.
     fitted: Vec<Line>,
     owner: Vec<usize>,
+    /// The current run's pieces, and the pieces still to be split.
+    pieces: Pieces,
+    stack: Vec<(usize, usize)>,
 }
 
 thread_local! {
@@ -140,8 +143,8 @@ fn extract_with(scan: &LidarScan, ex: &Extractor, s: &mut Scratch, lines: &mut V
             &s.pts[..]
         };
         let run = Run::reusing(pts, std::mem::take(&mut s.sums));
-        let pieces = split_and_merge(&run, ex);
-        keep_lines(&run, first, n, &pieces, ex, lines, &mut s.fitted);
+        split_and_merge_into(&run, ex, None, &mut s.stack, &mut s.pieces);
+        keep_lines(&run, first, n, &s.pieces, ex, lines, &mut s.fitted);
         s.sums = run.into_sums();
     }
     extend_ends(scan, &s.linked, lines, &s.fitted, ex.split_m, &mut s.owner);

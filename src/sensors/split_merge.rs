@@ -156,16 +156,30 @@ pub(super) fn split_and_merge(run: &Run, ex: &Extractor) -> Pieces {
 /// given: a run that goes all the way round has its ends next to each other, and their chord says
 /// nothing about where it bends.
 pub(super) fn split_and_merge_cut(run: &Run, ex: &Extractor, cut: Option<usize>) -> Pieces {
+    // Room for a scan's usual dozen pieces, so that neither vector grows while splitting.
+    let (mut pieces, mut stack) = (Vec::with_capacity(16), Vec::with_capacity(16));
+    split_and_merge_into(run, ex, cut, &mut stack, &mut pieces);
+    pieces
+}
+
+/// [`split_and_merge_cut`] into `pieces` (cleared first), with `stack` for the pieces still to
+/// be split: extraction runs at every basic action, and these two vectors, allocated afresh for
+/// every run of points, were a third of its allocations.
+pub(super) fn split_and_merge_into(
+    run: &Run,
+    ex: &Extractor,
+    cut: Option<usize>,
+    stack: &mut Vec<(usize, usize)>,
+    pieces: &mut Pieces,
+) {
+    pieces.clear();
+    stack.clear();
     if run.pts.is_empty() {
-        return Vec::new();
+        return;
     }
-    // Room for a scan's usual dozen pieces, so that neither vector grows while splitting (they
-    // were a tenth of the extraction's allocations).
-    let mut pieces = Vec::with_capacity(16);
     // Depth first, left before right, so the pieces come out in order; a stack, not recursion,
     // so a long run cannot overflow it.
     let last = run.pts.len() - 1;
-    let mut stack = Vec::with_capacity(16);
     match cut.filter(|&c| c > 0 && c <= last) {
         Some(c) => stack.extend([(c, last), (0, c - 1)]),
         None => stack.push((0, last)),
@@ -180,15 +194,13 @@ pub(super) fn split_and_merge_cut(run: &Run, ex: &Extractor, cut: Option<usize>)
         }
     }
     let before = pieces.len();
-    let mut pieces = merge(run, pieces, ex);
+    merge_in_place(run, pieces, ex);
     let merged = pieces.len() < before;
-    let moved = refine(run, &mut pieces, ex.split_m);
+    let moved = refine(run, pieces, ex.split_m);
     // A piece that lost its boundary points to a neighbour may now be one line with the other.
     // Pieces that neither merged nor moved would be compared as before, and merge no more.
     if merged || moved {
-        merge(run, pieces, ex)
-    } else {
-        pieces
+        merge_in_place(run, pieces, ex);
     }
 }
 
@@ -289,7 +301,12 @@ fn farthest_from_chord(pts: &[P2], lo: usize, hi: usize) -> (usize, f64) {
 
 /// Merges neighbouring pieces that are one wall (see [`collinear`]).
 pub(super) fn merge(run: &Run, mut pieces: Pieces, ex: &Extractor) -> Pieces {
-    // In place: the merged pieces never outnumber those read so far.
+    merge_in_place(run, &mut pieces, ex);
+    pieces
+}
+
+/// [`merge`] in place: the merged pieces never outnumber those read so far.
+fn merge_in_place(run: &Run, pieces: &mut Pieces, ex: &Extractor) {
     let mut kept = 0;
     for r in 0..pieces.len() {
         let (lo, hi) = pieces[r];
@@ -301,7 +318,6 @@ pub(super) fn merge(run: &Run, mut pieces: Pieces, ex: &Extractor) -> Pieces {
         }
     }
     pieces.truncate(kept);
-    pieces
 }
 
 /// Whether the neighbouring pieces `a` and `b` of a run are one wall: one line holds all their
