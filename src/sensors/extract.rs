@@ -189,23 +189,27 @@ fn keep_lines(
 /// `range`, cleared first.
 fn fill_points(scan: &LidarScan, limit_m: f64, xy: &mut Vec<P2>, range: &mut Vec<f64>) {
     let n = scan.hits.len();
-    range.clear();
-    range.extend(scan.hits.iter().map(|h| match h {
+    let reading = |h: &Option<super::LidarHit>| match h {
         Some(h) if h.distance_m > 0.0 && h.distance_m < limit_m => h.distance_m,
         _ => f64::NAN,
-    }));
+    };
+    range.clear();
     xy.clear();
     if scan.dirs_in_robot.len() == n {
-        // The arithmetic of `point_in_robot`, in one pass.
+        // The arithmetic of `point_in_robot`, in one pass over the rays.
         let [ox, oy] = scan.origin_in_robot;
-        xy.extend(range.iter().zip(scan.dirs_in_robot.iter()).map(|(&d, u)| {
+        range.resize(n, f64::NAN);
+        xy.resize(n, P2::origin());
+        let out = range.iter_mut().zip(xy.iter_mut());
+        for ((r, p), (h, u)) in out.zip(scan.hits.iter().zip(scan.dirs_in_robot.iter())) {
+            let d = reading(h);
+            *r = d;
             if d > 0.0 {
-                P2::new(ox + d * u.x, oy + d * u.y)
-            } else {
-                P2::origin()
+                *p = P2::new(ox + d * u.x, oy + d * u.y);
             }
-        }));
+        }
     } else {
+        range.extend(scan.hits.iter().map(reading));
         xy.extend((0..n).map(|i| {
             let p = (range[i] > 0.0).then(|| scan.point_in_robot(i)).flatten();
             p.unwrap_or_else(P2::origin)
@@ -223,11 +227,10 @@ fn runs(range: &[f64], linked: &[bool], out: &mut Vec<(usize, usize, bool)>) {
         out.push((0, n, true));
         return;
     };
-    // Starting just after a break, no run is cut by the scan's seam.
+    // Starting just after a break, no run is cut by the scan's seam; the rays after it, then
+    // those up to it.
     let (mut first, mut count) = (0, 0);
-    let mut i = brk;
-    for _ in 0..n {
-        i = if i + 1 == n { 0 } else { i + 1 };
+    let mut step = |i: usize| {
         if range[i] > 0.0 {
             if count == 0 {
                 first = i;
@@ -238,6 +241,12 @@ fn runs(range: &[f64], linked: &[bool], out: &mut Vec<(usize, usize, bool)>) {
             out.push((first, count, false));
             count = 0;
         }
+    };
+    for i in brk + 1..n {
+        step(i);
+    }
+    for i in 0..=brk {
+        step(i);
     }
 }
 
