@@ -364,6 +364,14 @@ fn fan_casts_equal_ray_by_ray_casts_bit_for_bit() {
             origins.push(a + (b - a) * 0.5);
             // On the wall's line, beyond its end.
             origins.push(b + (b - a) * 0.25);
+            // Just off the wall and just off its line beyond the end, either side of the
+            // millimetre where the fan stops widening its runs by a whole ray: grazing rays.
+            let normal = qnav::geom::V2::new(a.y - b.y, b.x - a.x).normalize();
+            for off_m in [0.9e-3, 1.05e-3, 3e-3, -2e-3] {
+                origins.push(a + (b - a) * 0.5 + normal * off_m);
+                origins.push(b + normal * off_m);
+                origins.push(b + (b - a) * 0.25 + normal * off_m);
+            }
         }
         for (k, origin) in origins.into_iter().enumerate() {
             let first = rng.random_range(-4.0..4.0);

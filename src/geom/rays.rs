@@ -4,12 +4,13 @@
 //! Casting ray by ray tests every segment against every ray (72 rays x 22 walls in the office). A
 //! segment can only be hit by the rays inside the angle it subtends from the origin, and for
 //! evenly spaced rays those are a run of indices computed from two `atan2`s. Each segment is
-//! tested against that run, widened by one ray on each side so that rounding in the angles can
-//! never drop a ray, with the same exact test and the same tie rule as
+//! tested against that run, widened by a bound on the rounding of the angles and on the hit
+//! test's tolerance (or by a whole ray where that bound is not small), so that no ray it can hit
+//! is dropped, with the same exact test and the same tie rule as
 //! [`SegmentCaster::cast_ray`]: the answers are bit for bit those of casting each ray alone (a test
 //! checks it over random poses).
 
-use super::{P2, RaysToSegment, Segment2, V2, ray_segment};
+use super::{EPS_M, P2, RaysToSegment, Segment2, V2, ray_segment};
 use std::f64::consts::TAU;
 
 /// The first segment a ray meets.
@@ -193,9 +194,34 @@ fn index_run(origin: &P2, a: P2, b: P2, angles: &RunAngles, near_m: f64) -> Opti
     while rel < 0.0 {
         rel += TAU;
     }
-    let lo = (rel / angles.step_rad).floor() as i64 - 1;
-    let hi = ((rel + span) / angles.step_rad).ceil() as i64 + 1;
+    let margin = tight_margin_rad(a, b, angles, near_m);
+    let (lo, hi) = match margin {
+        Some(m) => (
+            ((rel - m) / angles.step_rad).ceil() as i64,
+            ((rel + span + m) / angles.step_rad).floor() as i64,
+        ),
+        None => (
+            (rel / angles.step_rad).floor() as i64 - 1,
+            ((rel + span) / angles.step_rad).ceil() as i64 + 1,
+        ),
+    };
     Some((lo, hi))
+}
+
+/// How far beyond the angle a segment subtends a ray may still be reported to hit it, when that
+/// is far below the ray spacing: the run then holds only the rays inside the angle widened by it,
+/// about one ray fewer at each end than widening by a whole ray (half the fan's ray tests in an
+/// office). The hit test lets a ray touch the segment up to EPS_M of its length beyond each end,
+/// which from `near_m` away is at most `2 EPS_M |e| / near_m` radians; [`fast_atan2`] is off by at
+/// most [`FAST_ATAN2_MAX_ERR_RAD`] per end; and from at least a millimetre away, a ray that can
+/// reach the segment within range crosses its line at an angle whose rounding is far below 1e-9.
+/// Nearer, or with a margin not far below the spacing, `None`: widen by a whole ray.
+fn tight_margin_rad(a: P2, b: P2, angles: &RunAngles, near_m: f64) -> Option<f64> {
+    if !angles.fast || near_m < 1e-3 {
+        return None;
+    }
+    let m = 1e-5 + 2.0 * EPS_M * (b - a).norm() / near_m;
+    (m < 0.25 * angles.step_rad).then_some(m)
 }
 
 /// The most [`fast_atan2`] is off, radians (measured over a fine grid by a test: 1.7e-6).
