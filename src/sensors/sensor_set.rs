@@ -257,6 +257,16 @@ impl Sensors {
         scan: &mut LidarScan,
     ) {
         self.reset_scan(scan);
+        // Without lidar noise no draw is made, and each hit is read as it is.
+        if self.noise.dropout_prob <= 0.0 && self.noise.range_sigma_m <= 0.0 {
+            scan.hits.extend(raw.iter().map(|hit| {
+                hit.map(|h| LidarHit {
+                    distance_m: h.distance_m,
+                    wall: h.wall,
+                })
+            }));
+            return;
+        }
         scan.hits.extend(raw.iter().map(|hit| {
             let hit = (*hit)?;
             if self.noise.dropout_prob > 0.0 && rng.random_bool(self.noise.dropout_prob) {
