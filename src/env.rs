@@ -8,7 +8,7 @@
 
 use crate::error::Result;
 use crate::geom::Pose2;
-use crate::repr::{Encoder, Encoding};
+use crate::repr::{Encoded, Encoder, Encoding};
 use crate::rng::{Rng, Stream};
 use crate::sensors::{Observation, Sensors};
 use crate::sim::{ActionOutcome, BasicAction, Simulator};
@@ -139,6 +139,8 @@ pub struct NavEnv {
     basic_actions: usize,
     observation: Observation,
     encoding: Encoding,
+    /// The encoding before the current step's basic actions, kept to reuse its buffer.
+    before: Encoded,
     trajectory: Option<Vec<Pose2>>,
     /// The representation reads no lidar and the lidar draws no noise: steps without an
     /// observer leave the scan out (see [`Sensors::observe_landmarks`]).
@@ -170,6 +172,7 @@ impl NavEnv {
             rng_sensors,
             basic_actions: 0,
             observation,
+            before: encoding.encoded.clone(),
             encoding,
             trajectory: None,
         }
@@ -276,7 +279,7 @@ impl NavEnv {
             BasicAction::ALL.len()
         );
         let basic = BasicAction::ALL[action];
-        let before = self.encoding.encoded.clone();
+        self.before.copy_from(&self.encoding.encoded);
         let mut taken = 0;
         let outcome = loop {
             let out = self.sim.act(basic, &mut self.rng_dynamics);
@@ -311,7 +314,7 @@ impl NavEnv {
             if let Some(end) = ended {
                 break end;
             }
-            if self.encoding.encoded != before || taken >= self.config.max_repeats {
+            if self.encoding.encoded != self.before || taken >= self.config.max_repeats {
                 break Outcome::Running;
             }
         };

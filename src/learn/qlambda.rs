@@ -112,7 +112,7 @@ impl QLambda {
 
     /// The greedy action in `s`, ties broken by the learner's rule (a test run's choice).
     pub fn greedy<R: Rng + ?Sized>(&self, v: &ValueFunction, s: &Features, rng: &mut R) -> usize {
-        super::policy::greedy_by(&v.q_all(s), self.params.ties, rng)
+        super::policy::greedy_by(&v.q_values(s), self.params.ties, rng)
     }
 
     /// Chooses an action epsilon-greedily; returns it and whether it is greedy (ties count).
@@ -122,7 +122,7 @@ impl QLambda {
         s: &Features,
         rng: &mut R,
     ) -> (usize, bool) {
-        let q = v.q_all(s);
+        let q = v.q_values(s);
         let a = epsilon_greedy(&q, self.params.epsilon, self.params.ties, rng);
         (a, q[a] == q[greedy(&q)])
     }
@@ -146,7 +146,7 @@ impl QLambda {
         }
         // delta <- delta + gamma max_a Q(S', a), unless S' is terminal.
         if let Some(next) = next {
-            let q = v.q_all(next);
+            let q = v.q_values(next);
             delta += self.params.gamma * q[greedy(&q)];
         }
         // w <- w + (alpha / n) delta z

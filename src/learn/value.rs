@@ -18,6 +18,30 @@ type TileIndex = TileMap<u32>;
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
 pub struct Features(pub Vec<u32>, pub Unseen);
 
+/// The action values of one state ([`ValueFunction::q_values`]), read as a slice.
+#[derive(Debug, Clone)]
+pub enum QValues {
+    /// Up to [`QValues::STACK`] values, the first `.1` of the array.
+    Stack([f64; QValues::STACK], usize),
+    /// More actions than that.
+    Heap(Vec<f64>),
+}
+
+impl QValues {
+    /// The most actions held without a heap allocation.
+    pub const STACK: usize = 8;
+}
+
+impl std::ops::Deref for QValues {
+    type Target = [f64];
+    fn deref(&self) -> &[f64] {
+        match self {
+            QValues::Stack(q, n) => &q[..*n],
+            QValues::Heap(q) => q,
+        }
+    }
+}
+
 /// Active tiles a read-only lookup found no feature for, counted only where a prior values them.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash)]
 pub struct Unseen {
@@ -215,11 +239,16 @@ impl ValueFunction {
         let actions = self.actions;
         match (&mut self.kind, e) {
             (Storage::Tabular { index }, Encoded::Key(k)) => {
-                let next = index.len() as u32;
-                let i = *index.entry(k.clone()).or_insert(next);
-                if i == next {
-                    self.weights.extend(std::iter::repeat_n(0.0, actions));
-                }
+                // Looked up before it is inserted: the key is copied only for a new state.
+                let i = match index.get(k) {
+                    Some(&i) => i,
+                    None => {
+                        let i = index.len() as u32;
+                        index.insert(k.clone(), i);
+                        self.weights.extend(std::iter::repeat_n(0.0, actions));
+                        i
+                    }
+                };
                 Features(vec![i], Unseen::default())
             }
             (
@@ -342,6 +371,19 @@ impl ValueFunction {
     /// Q(s, .) for every action.
     pub fn q_all(&self, f: &Features) -> Vec<f64> {
         (0..self.actions).map(|a| self.q(f, a)).collect()
+    }
+
+    /// [`ValueFunction::q_all`] without a heap allocation for up to [`QValues::STACK`] actions:
+    /// the learner asks for them two or three times per step.
+    pub fn q_values(&self, f: &Features) -> QValues {
+        if self.actions > QValues::STACK {
+            return QValues::Heap(self.q_all(f));
+        }
+        let mut q = [0.0; QValues::STACK];
+        for (a, v) in q.iter_mut().enumerate().take(self.actions) {
+            *v = self.q(f, a);
+        }
+        QValues::Stack(q, self.actions)
     }
 
     /// Adds `delta` to weight `index`.

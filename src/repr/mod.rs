@@ -318,6 +318,18 @@ pub enum Encoded {
     Tiles(Vec<Tile>),
 }
 
+impl Encoded {
+    /// Makes `self` a copy of `other`, reusing its buffer when both are of one kind (an
+    /// environment compares every basic action's encoding with the one before).
+    pub fn copy_from(&mut self, other: &Encoded) {
+        match (self, other) {
+            (Encoded::Key(a), Encoded::Key(b)) => a.0.clone_from(&b.0),
+            (Encoded::Tiles(a), Encoded::Tiles(b)) => a.clone_from(b),
+            (me, _) => *me = other.clone(),
+        }
+    }
+}
+
 /// An observation seen through a representation, with its RLPR part when it has one.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Encoding {

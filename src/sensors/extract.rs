@@ -230,23 +230,24 @@ fn runs(range: &[f64], linked: &[bool], out: &mut Vec<(usize, usize, bool)>) {
     // Starting just after a break, no run is cut by the scan's seam; the rays after it, then
     // those up to it.
     let (mut first, mut count) = (0, 0);
-    let mut step = |i: usize| {
-        if range[i] > 0.0 {
+    let mut step = |i: usize, r: f64, l: bool| {
+        if r > 0.0 {
             if count == 0 {
                 first = i;
             }
             count += 1;
         }
-        if !linked[i] && count > 0 {
+        if !l && count > 0 {
             out.push((first, count, false));
             count = 0;
         }
     };
-    for i in brk + 1..n {
-        step(i);
+    let cut = brk + 1;
+    for (j, (r, l)) in range[cut..].iter().zip(&linked[cut..]).enumerate() {
+        step(cut + j, *r, *l);
     }
-    for i in 0..=brk {
-        step(i);
+    for (i, (r, l)) in range[..cut].iter().zip(&linked[..cut]).enumerate() {
+        step(i, *r, *l);
     }
 }
 
