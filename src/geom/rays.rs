@@ -210,8 +210,8 @@ fn index_run(origin: &P2, a: P2, b: P2, angles: &RunAngles, near_m: f64) -> Opti
 
 /// How far beyond the angle a segment subtends a ray may still be reported to hit it, when that
 /// is far below the ray spacing: the run then holds only the rays inside the angle widened by it,
-/// about one ray fewer at each end than widening by a whole ray (half the fan's ray tests in an
-/// office). The hit test lets a ray touch the segment up to EPS_M of its length beyond each end,
+/// about one ray fewer at each end than widening by a whole ray (2 % of a color-RLPR training
+/// action's instructions). The hit test lets a ray touch the segment up to EPS_M of its length beyond each end,
 /// which from `near_m` away is at most `2 EPS_M |e| / near_m` radians; [`fast_atan2`] is off by at
 /// most [`FAST_ATAN2_MAX_ERR_RAD`] per end; and from at least a millimetre away, a ray that can
 /// reach the segment within range crosses its line at an angle whose rounding is far below 1e-9.
