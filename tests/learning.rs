@@ -148,6 +148,32 @@ fn tile_coded_updates_move_q_by_alpha_delta() {
     assert_eq!(v.q(&f, 0), 0.0);
 }
 
+/// The action values the learner reads without allocating are those of `q_all`, with few
+/// actions (on the stack) and with more than the stack holds; and an encoding copied over one of
+/// another kind equals what it copied.
+#[test]
+fn action_values_and_encoding_copies_agree_with_their_allocating_forms() {
+    for actions in [1, 3, 8, 9, 20] {
+        let mut v = ValueFunction::tabular(actions);
+        let f = v.features(&key(4));
+        for a in 0..actions {
+            v.add(v.weight_index(f.0[0], a), 0.5 * a as f64 - 1.0);
+        }
+        let small = v.q_values(&f);
+        assert_eq!(&small[..], &v.q_all(&f)[..], "{actions} actions");
+        assert_eq!(
+            matches!(small, qnav::learn::value::QValues::Stack(..)),
+            actions <= qnav::learn::value::QValues::STACK
+        );
+    }
+    let tiles = Encoded::Tiles(vec![3, 5, 8]);
+    let mut e = key(1);
+    for other in [key(2), tiles.clone(), tiles.clone(), key(7), key(7)] {
+        e.copy_from(&other);
+        assert_eq!(e, other);
+    }
+}
+
 #[test]
 fn value_functions_round_trip_through_json() {
     let mut v = ValueFunction::tabular(3);
