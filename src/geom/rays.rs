@@ -37,13 +37,17 @@ pub struct Fan<'a> {
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct SegmentCaster {
     segments: Vec<Segment2>,
+    /// Each segment's length, metres: the fan's margins need it for every wall of every scan.
+    lengths_m: Vec<f64>,
 }
 
 impl SegmentCaster {
     /// A caster over `segments`; hits name them by their position in this order.
     pub fn new(segments: impl IntoIterator<Item = Segment2>) -> Self {
+        let segments: Vec<Segment2> = segments.into_iter().collect();
         Self {
-            segments: segments.into_iter().collect(),
+            lengths_m: segments.iter().map(|s| (s.b - s.a).norm()).collect(),
+            segments,
         }
     }
 
@@ -104,7 +108,7 @@ impl SegmentCaster {
                     });
                 }
             };
-            match index_run(origin, seg.a, seg.b, &angles, near) {
+            match index_run(origin, seg, self.lengths_m[wall], &angles, near) {
                 // Each ray at most once, even when the widened run covers the whole circle:
                 // lo >= -1 and hi < lo + n, so the run is at most two ranges of indices.
                 Some((lo, hi)) if hi - lo + 1 < n as i64 => {
@@ -168,10 +172,17 @@ impl RunAngles {
 }
 
 /// The run of ray indices (unwrapped: taken modulo the ray count) whose angles lie in the angle
-/// the segment subtends from `origin`, widened by one ray each side; `None` when the origin is
+/// the segment subtends from `origin` (of length `len_m`), widened by [`tight_margin_rad`] or else
+/// by one ray each side; `None` when the origin is
 /// (nearly) on the segment or on its line, where the angles are ill-conditioned: test every ray.
-fn index_run(origin: &P2, a: P2, b: P2, angles: &RunAngles, near_m: f64) -> Option<(i64, i64)> {
-    let (va, vb) = (a - origin, b - origin);
+fn index_run(
+    origin: &P2,
+    seg: &Segment2,
+    len_m: f64,
+    angles: &RunAngles,
+    near_m: f64,
+) -> Option<(i64, i64)> {
+    let (va, vb) = (seg.a - origin, seg.b - origin);
     if near_m < 1e-9 {
         return None;
     }
@@ -194,7 +205,7 @@ fn index_run(origin: &P2, a: P2, b: P2, angles: &RunAngles, near_m: f64) -> Opti
     while rel < 0.0 {
         rel += TAU;
     }
-    let margin = tight_margin_rad(a, b, angles, near_m);
+    let margin = tight_margin_rad(len_m, angles, near_m);
     let (lo, hi) = match margin {
         Some(m) => (
             ((rel - m) / angles.step_rad).ceil() as i64,
@@ -212,15 +223,15 @@ fn index_run(origin: &P2, a: P2, b: P2, angles: &RunAngles, near_m: f64) -> Opti
 /// is far below the ray spacing: the run then holds only the rays inside the angle widened by it,
 /// about one ray fewer at each end than widening by a whole ray (2 % of a color-RLPR training
 /// action's instructions). The hit test lets a ray touch the segment up to EPS_M of its length beyond each end,
-/// which from `near_m` away is at most `2 EPS_M |e| / near_m` radians; [`fast_atan2`] is off by at
+/// which from `near_m` away is at most `2 EPS_M len_m / near_m` radians; [`fast_atan2`] is off by at
 /// most [`FAST_ATAN2_MAX_ERR_RAD`] per end; and from at least a millimetre away, a ray that can
 /// reach the segment within range crosses its line at an angle whose rounding is far below 1e-9.
 /// Nearer, or with a margin not far below the spacing, `None`: widen by a whole ray.
-fn tight_margin_rad(a: P2, b: P2, angles: &RunAngles, near_m: f64) -> Option<f64> {
+fn tight_margin_rad(len_m: f64, angles: &RunAngles, near_m: f64) -> Option<f64> {
     if !angles.fast || near_m < 1e-3 {
         return None;
     }
-    let m = 1e-5 + 2.0 * EPS_M * (b - a).norm() / near_m;
+    let m = 1e-5 + 2.0 * EPS_M * len_m / near_m;
     (m < 0.25 * angles.step_rad).then_some(m)
 }
 

@@ -257,8 +257,9 @@ impl Sensors {
         scan: &mut LidarScan,
     ) {
         self.reset_scan(scan);
-        // Without lidar noise no draw is made, and each hit is read as it is.
-        if self.noise.dropout_prob <= 0.0 && self.noise.range_sigma_m <= 0.0 {
+        // Without lidar noise no draw is made, and each hit is read as it is: a loop without the
+        // two noise tests per ray.
+        if self.lidar_draws_nothing() {
             scan.hits.extend(raw.iter().map(|hit| {
                 hit.map(|h| LidarHit {
                     distance_m: h.distance_m,
