@@ -582,6 +582,52 @@ fn a_value_changed_in_the_protocol_or_by_set_changes_the_plan() {
 }
 
 #[test]
+fn n_set_by_a_block_moves_only_the_grlpr_runs_and_world_means_the_training_worlds_count() {
+    let plan = |set: &str| {
+        ReproduceConfig {
+            overrides: vec![Override::parse(set).unwrap()],
+            ..ReproduceConfig::paper()
+        }
+        .plan()
+        .unwrap()
+    };
+    let n = |p: &qnav::studies::reproduce::plan::Plan, key: &str| {
+        p.training(key).unwrap().config.spec.repr.grlpr_colors
+    };
+    let world = plan("spec.repr.grlpr_colors=world");
+    let office = qnav::load_world("office").unwrap();
+    let corridors = qnav::load_world("corridors").unwrap();
+    assert_eq!(
+        n(&world, "table1/color-grlpr/seed-1000"),
+        qnav::repr::colors_expected(&office)
+    );
+    assert_eq!(
+        n(&world, "corridors/near-grlpr/seed-1000"),
+        qnav::repr::colors_expected(&corridors)
+    );
+    assert_ne!(n(&world, "corridors/color-grlpr/seed-1000"), 25);
+    let fourteen = plan("spec.repr.grlpr_colors=14");
+    assert_eq!(n(&fourteen, "table1/color-grlpr/seed-1000"), 14);
+    // Representations that never read N keep the paper's 25: their runs are the default's cells.
+    let paper = ReproduceConfig::paper().plan().unwrap();
+    for block in [&world, &fourteen] {
+        for t in block
+            .trainings
+            .iter()
+            .filter(|t| t.config.spec.repr.kind.grlpr_patterns().is_none())
+        {
+            assert_eq!(t.config.spec.repr.grlpr_colors, 25, "{}", t.key);
+            assert_eq!(
+                paper.training(&t.key).unwrap().config,
+                t.config,
+                "{}",
+                t.key
+            );
+        }
+    }
+}
+
+#[test]
 fn bad_protocols_are_refused_naming_the_file_the_entry_and_the_field() {
     let (_, text) = qnav::studies::reproduce::protocol::BUNDLED[0];
     let path = std::path::Path::new("bad.toml");

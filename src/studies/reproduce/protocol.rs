@@ -653,6 +653,14 @@ impl Protocol {
                     "no entry for this field of a run's configuration; every field needs one",
                 ));
             };
+            if path == "spec.repr.grlpr_colors" && config.spec.repr.kind.grlpr_patterns().is_none()
+            {
+                // Only GRLPR's tiles read N: every other representation keeps the paper's 25, so
+                // that its runs are the same cells (and trained once) under every N a block sets.
+                let paper = crate::repr::ReprConfig::new(config.spec.repr.kind).grlpr_colors;
+                set_leaf(&mut v, &path, Value::from(paper));
+                continue;
+            }
             if path == "spec.repr.grlpr_colors" && e.value == "world" {
                 // N from the run's training world (ReprConfig::for_world), not the paper's 25.
                 let world = crate::bundled::world(&config.world)?;
