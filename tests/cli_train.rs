@@ -45,7 +45,6 @@ fn a_run_writes_curve_summary_and_policy_and_is_deterministic() {
         "test_starts",
         "train_collisions",
         "test_collisions",
-        "wall_time_s",
         "basic_actions",
         "state_action_pairs_this_session",
     ] {
@@ -68,18 +67,32 @@ fn a_run_writes_curve_summary_and_policy_and_is_deterministic() {
         std::fs::read_to_string(d.join("b/trajectories.svg")).unwrap(),
         "same seed, same figure"
     );
-    let policy = |run: &str| -> serde_json::Value {
-        let mut p: serde_json::Value = serde_json::from_str(
-            &std::fs::read_to_string(d.join(run).join("policy.qnav")).unwrap(),
-        )
-        .unwrap();
-        p["counters"]["wall_time_s"] = 0.into();
-        // The checksum covers the wall time too.
-        p.as_object_mut().unwrap().remove("checksum");
-        p
-    };
-    assert_eq!(policy("a")["format"], "qnav-policy");
-    assert_eq!(policy("a"), policy("b"), "same seed, same policy");
+    // Every file but the clock's is the same byte for byte: the time is kept in timing.json.
+    for file in [
+        "policy.qnav",
+        "best-policy.qnav",
+        "summary.json",
+        "config.json",
+    ] {
+        assert!(
+            std::fs::read(d.join("a").join(file)).unwrap()
+                == std::fs::read(d.join("b").join(file)).unwrap(),
+            "same seed, same {file}"
+        );
+    }
+    assert!(
+        s.get("wall_time_s").is_none(),
+        "the clock in summary.json: {s}"
+    );
+    let timing: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("a/timing.json")).unwrap()).unwrap();
+    assert_eq!(timing["episodes"], 150);
+    assert!(timing["wall_time_s"].as_f64().unwrap() > 0.0, "{timing}");
+    assert!(timing["episodes_per_s"].as_f64().unwrap() > 0.0, "{timing}");
+    let policy: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("a/policy.qnav")).unwrap()).unwrap();
+    assert_eq!(policy["format"], "qnav-policy");
+    assert!(policy["counters"].get("wall_time_s").is_none(), "{policy}");
     // Training again into a finished run without --resume is refused.
     let out = qnav(d, &common::tiny_train_as("color-grlpr", "a", "10", &[]));
     assert_eq!(out.status.code(), Some(2));
@@ -92,6 +105,13 @@ fn resume_continues_exactly_where_the_run_stopped() {
     let d = dir.path();
     train(d, "whole", "200", &[]);
     train(d, "parts", "100", &[]);
+    let seconds = |run: &str| -> f64 {
+        let t: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(d.join(run).join("timing.json")).unwrap())
+                .unwrap();
+        t["wall_time_s"].as_f64().unwrap()
+    };
+    let first_s = seconds("parts");
     // A killed run may have appended a row past its last policy; resume must drop it.
     let curve = d.join("parts/curve.csv");
     let mut text = std::fs::read_to_string(&curve).unwrap();
@@ -102,6 +122,19 @@ fn resume_continues_exactly_where_the_run_stopped() {
         std::fs::read_to_string(d.join("whole/curve.csv")).unwrap(),
         std::fs::read_to_string(&curve).unwrap(),
         "100 + 100 resumed episodes must equal 200 in one go"
+    );
+    for file in ["policy.qnav", "best-policy.qnav"] {
+        assert!(
+            std::fs::read(d.join("whole").join(file)).unwrap()
+                == std::fs::read(d.join("parts").join(file)).unwrap(),
+            "resumed, the same {file} byte for byte"
+        );
+    }
+    // The clock goes on from where the first process left it.
+    assert!(
+        seconds("parts") > first_s,
+        "{} after {first_s}",
+        seconds("parts")
     );
     // Resuming with another configuration is refused.
     let out = qnav(

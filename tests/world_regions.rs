@@ -194,19 +194,14 @@ fn a_world_trains_to_the_same_policy_bit_for_bit_with_and_without_its_regions() 
             ],
         );
         let run = dir.path().join("run");
-        // The policy names its world by absolute path, which differs between the directories,
-        // and records the wall time; its checksum covers both. Everything learnt is compared.
+        // The policy names its world by absolute path, which differs between the directories;
+        // its checksum covers it. Everything learnt is compared.
         let mut policy: serde_json::Value =
             serde_json::from_slice(&std::fs::read(run.join("policy.qnav")).unwrap()).unwrap();
         let p = policy.as_object_mut().unwrap();
         let world = p.remove("world").unwrap();
         assert!(world.as_str().unwrap().ends_with("w.toml"), "{world}");
         p.remove("checksum").unwrap();
-        p["counters"]
-            .as_object_mut()
-            .unwrap()
-            .remove("wall_time_s")
-            .unwrap();
         policies.push((policy, std::fs::read(run.join("curve.csv")).unwrap()));
     }
     assert!(

@@ -17,4 +17,5 @@ pub mod record_every;
 pub mod run_dir;
 pub mod stop;
 pub mod summary;
+pub mod timing;
 pub mod train;

@@ -32,7 +32,10 @@ pub struct TrainCounters {
     pub basic_actions: u64,
     /// Qualitative actions in training.
     pub qualitative_actions: u64,
-    /// Wall-clock seconds spent so far (over all sessions of the run).
+    /// Wall-clock seconds spent so far (over all sessions of the run). Never written (the clock
+    /// lives in `timing.json`, so that identical runs write identical policies); read from the
+    /// policies of older versions, which carried it.
+    #[serde(default, skip_serializing)]
     pub wall_time_s: f64,
     /// Episode of the first test with every start successful.
     pub first_full_success: Option<u64>,

@@ -7,6 +7,7 @@ use super::config::{CONFIG_FILE, POLICY_FILE, SUMMARY_FILE, TrainConfig};
 use super::curve::{self, CURVE_FILE};
 use super::lock::{RunLock, remove_stale_temporaries};
 use super::policy_file::{PolicyFile, TrainCounters};
+use super::timing::Timing;
 use crate::agent::episode::Agent;
 use crate::env::NavEnv;
 use crate::error::{Error, Result, write_json};
@@ -76,9 +77,14 @@ impl RunDir {
             {
                 curve::append(&curve_path, row)?;
             }
+            let mut counters = p.counters;
+            // The time every process has spent on the run (older policies carried it instead).
+            if let Some(t) = Timing::read(dir)? {
+                counters.wall_time_s = t.wall_time_s;
+            }
             (
                 Agent::from_parts(p.value, crate::learn::QLambda::new(config.params.clone())),
-                p.counters,
+                counters,
             )
         } else {
             if resume {
@@ -114,8 +120,9 @@ impl RunDir {
         self.dir.join(name)
     }
 
-    /// Writes `summary.json`.
+    /// Writes `summary.json`, and the run's time so far into `timing.json`.
     pub fn write_summary(&self, summary: &super::summary::Summary) -> Result<()> {
-        write_json(&self.file(SUMMARY_FILE), summary)
+        write_json(&self.file(SUMMARY_FILE), summary)?;
+        Timing::new(summary.episodes, summary.basic_actions, summary.wall_time_s).write(&self.dir)
     }
 }

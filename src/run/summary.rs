@@ -27,13 +27,18 @@ pub struct Summary {
     pub train_successes: u64,
     /// Collisions over all test runs.
     pub test_collisions: u64,
-    /// Wall-clock seconds.
+    /// Wall-clock seconds. This and the two rates are the caller's, never written into
+    /// `summary.json` (they are in `timing.json`, so that identical runs write identical
+    /// summaries); read from the summaries of older versions, which carried them.
+    #[serde(default, skip_serializing)]
     pub wall_time_s: f64,
     /// Training episodes per wall-clock second.
+    #[serde(default, skip_serializing)]
     pub episodes_per_s: f64,
     /// Basic actions in training.
     pub basic_actions: u64,
     /// Basic actions per wall-clock second.
+    #[serde(default, skip_serializing)]
     pub basic_actions_per_s: f64,
     /// Qualitative actions in training.
     pub qualitative_actions: u64,

@@ -17,9 +17,9 @@
 //!   episode, to study how what is learnt changes with training time.
 
 use super::commit::Commits;
-use super::config::{POLICY_FILE, TrainConfig, run_name};
+use super::config::{TrainConfig, run_name};
 use super::curve::{self, CURVE_FILE};
-use super::policy_file::{PolicyFile, TrainCounters};
+use super::policy_file::TrainCounters;
 use super::run_dir::RunDir;
 use super::stop::StopToken;
 use super::summary::{Summary, make_summary};
@@ -161,10 +161,9 @@ pub fn train(config: &TrainConfig, dir: &Path, options: &TrainOptions<'_>) -> Re
         Some(s) => Ok(s),
         // Nothing left to do (resumed a finished run): report what is on disk.
         None => {
-            let p = PolicyFile::load(&run.file(POLICY_FILE))?;
             let last = curve::read_rows(&run.file(CURVE_FILE))?.pop();
             let last = last.map_or((0, 0), |r| (r.test_successes, r.test_starts));
-            Ok(make_summary(config, &p.counters, &run.agent, last, 0))
+            Ok(make_summary(config, &run.counters, &run.agent, last, 0))
         }
     }
 }

@@ -137,13 +137,17 @@ pub fn write(
         mine: &r.claims,
         calibration: calibration.map(|cal| cal.results.claims.as_slice()),
     };
-    // Wall-clock seconds each run took, however many invocations it spanned (its summary's).
+    // Wall-clock seconds each run took, however many invocations it spanned: its timing's, or
+    // the summary's in runs of versions that kept the time there.
     let trained_s: f64 = plan
         .trainings
         .iter()
         .filter_map(|t| {
-            let text =
-                std::fs::read_to_string(t.dir(out).join(crate::run::config::SUMMARY_FILE)).ok()?;
+            let dir = t.dir(out);
+            if let Ok(Some(timing)) = crate::run::timing::Timing::read(&dir) {
+                return Some(timing.wall_time_s);
+            }
+            let text = std::fs::read_to_string(dir.join(crate::run::config::SUMMARY_FILE)).ok()?;
             serde_json::from_str::<serde_json::Value>(&text).ok()?["wall_time_s"].as_f64()
         })
         .sum();
