@@ -225,18 +225,31 @@ fn draw_worlds(out: &Path, c: &TransferConfig, summary: &Summary, trained: usize
         )
     };
     let explored: Measure = |g| g.explored_over_policies.map(|m| m.mean);
-    let mut measures: Vec<(&str, &str, Measure)> = Vec::new();
+    // (file name, axis label, title's opening, measure)
+    let mut measures: Vec<(&str, &str, &str, Measure)> = Vec::new();
     if c.goal {
-        measures.push(("success", "runs reaching the goal, %", success));
+        let title = "Runs reaching the goal";
+        measures.push(("success", "runs reaching the goal, %", title, success));
     }
-    measures.push(("collide", "runs that collide, %", collide));
+    measures.push((
+        "collide",
+        "runs that collide, %",
+        "Runs that collide",
+        collide,
+    ));
     if !c.goal {
-        measures.push(("explored", "free cells explored per run, %", explored));
+        let title = "Free cells explored per run";
+        measures.push((
+            "explored",
+            "free cells explored per run, %",
+            title,
+            explored,
+        ));
     }
     let groups = &summary.groups;
     let labels = distinct(groups.iter().map(|g| label(g, c, trained)));
     let families = distinct(groups.iter().map(|g| family(&g.setting.world).to_owned()));
-    for (name, y, measure) in measures {
+    for (name, y, what, measure) in measures {
         let mut curves = Vec::new();
         for l in &labels {
             for f in &families {
@@ -265,7 +278,7 @@ fn draw_worlds(out: &Path, c: &TransferConfig, summary: &Summary, trained: usize
             }
         }
         let title = format!(
-            "{y} in each of {} worlds (mean over policies), sorted",
+            "{what} in each of {} worlds (%, mean over policies), sorted",
             c.worlds.len()
         );
         let axes = Axes {
