@@ -341,6 +341,63 @@ fn cli_imports_checks_and_renders_over_the_map() {
     );
 }
 
+/// A trained robot's trajectories in an imported world are drawn over its map (`qnav eval --svg`,
+/// a PNG beside), and without it when the map the world records is gone.
+#[test]
+fn eval_draws_the_trajectories_over_the_imported_map() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let yaml = common::repo_path("worlds/maps/qnav-room/qnav-room.yaml");
+    std::fs::copy(&yaml, d.join("room.yaml")).unwrap();
+    std::fs::copy(yaml.with_extension("pgm"), d.join("qnav-room.pgm")).unwrap();
+    ok(d, &["world", "import", "room.yaml", "-o", "room.toml"]);
+    ok(
+        d,
+        &common::train_in(
+            "room.toml",
+            "color-grlpr",
+            "run",
+            "20",
+            &["--test-every", "10"],
+        ),
+    );
+    let eval = |svg: &str| {
+        let policy = "run/policy.qnav";
+        ok(
+            d,
+            &[
+                "eval",
+                "--policy",
+                policy,
+                "--world",
+                "room.toml",
+                "--svg",
+                svg,
+            ],
+        )
+    };
+    eval("runs.svg");
+    let svg = std::fs::read_to_string(d.join("runs.svg")).unwrap();
+    assert!(
+        svg.contains("data:image/png;base64,"),
+        "the map is embedded"
+    );
+    assert!(svg.contains("polyline"), "the trajectories are drawn");
+    assert!(
+        std::fs::read(d.join("runs.png"))
+            .unwrap()
+            .starts_with(b"\x89PNG")
+    );
+    std::fs::remove_file(d.join("qnav-room.pgm")).unwrap();
+    std::fs::remove_file(d.join("room.yaml")).unwrap();
+    eval("bare.svg");
+    let bare = std::fs::read_to_string(d.join("bare.svg")).unwrap();
+    assert!(
+        !bare.contains("<image") && bare.contains("polyline"),
+        "{bare}"
+    );
+}
+
 /// A bad map: what is wrong, its YAML, an image to write beside it, and what the error says.
 type BadMap = (
     &'static str,

@@ -1,6 +1,5 @@
 //! `qnav eval`: greedy runs of a saved policy from every start of a world.
 
-use super::write_output;
 use crate::env::NullObserver;
 use crate::error::Result;
 use crate::record::{RecordingSetup, RunKind};
@@ -97,7 +96,8 @@ pub struct EvalArgs {
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
-    /// Draw the trajectories on the world as SVG.
+    /// Draw the trajectories on the world as SVG (over the occupancy-grid map an imported world
+    /// came from; a PNG beside an .svg).
     #[arg(long)]
     pub svg: Option<PathBuf>,
     /// Recording (every run from every start, one after another) and live view.
@@ -107,7 +107,7 @@ pub struct EvalArgs {
 
 /// Runs `qnav eval`.
 pub fn run(a: EvalArgs) -> Result<()> {
-    let (policy, _, config) = a.run.load()?;
+    let (policy, world_name, config) = a.run.load()?;
     let world = config.world.clone();
     let evaluation = Evaluation::new(&policy, &config)?;
     let mut recorder = a.record.recorder(|| {
@@ -209,10 +209,15 @@ pub fn run(a: EvalArgs) -> Result<()> {
             t.collisions,
             t.truncations
         );
-        write_output(
-            path,
-            crate::plot::trajectories::render_trajectories(&world, &runs, &caption).as_bytes(),
-        )?;
+        // Over the occupancy-grid map an imported world came from, as `qnav world render` draws
+        // it; a map that is gone leaves the trajectories on the walls alone, not the runs unsaved.
+        let choice = super::world::MapChoice::Recorded;
+        let under = super::world::backdrop(&world_name, &world, &choice).unwrap_or_else(|e| {
+            crate::error::note!("note: {e}; the trajectories are drawn without it");
+            None
+        });
+        let shapes = crate::plot::trajectories::trajectory_shapes(&runs);
+        super::world::write_picture(path, &world, under.as_ref(), &shapes, caption)?;
     }
     Ok(())
 }

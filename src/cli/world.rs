@@ -619,7 +619,7 @@ fn transform(a: TransformArgs) -> Result<()> {
 }
 
 /// Which map `world render` draws underneath.
-enum MapChoice {
+pub(super) enum MapChoice {
     /// The one the world file records, if any.
     Recorded,
     /// This YAML file's.
@@ -629,7 +629,7 @@ enum MapChoice {
 }
 
 /// The map to draw under `world` (read from `name`), cropped to what the picture shows.
-fn backdrop(
+pub(super) fn backdrop(
     name: &str,
     world: &World,
     choice: &MapChoice,
@@ -728,14 +728,25 @@ fn render(
             ),
         );
     }
-    // The PNG beside the SVG, as the figures have it (not for a device like /dev/stdout).
+    write_picture(output, &w, under.as_ref(), &shapes, caption)
+}
+
+/// Writes `shapes` on `w` as an SVG at `output`, over `under` if given, and a PNG beside an
+/// `.svg`, as the figures have it (not for a device like /dev/stdout).
+pub(super) fn write_picture(
+    output: &std::path::Path,
+    w: &crate::world::World,
+    under: Option<&crate::plot::map::Backdrop>,
+    shapes: &[crate::plot::world::Shape],
+    mut caption: String,
+) -> Result<()> {
     let png_path = output
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("svg"))
         .then(|| output.with_extension("png"));
-    let (svg, png) = match &under {
+    let (svg, png) = match under {
         None => {
-            let svg = crate::plot::render_svg(&w, &shapes, &caption);
+            let svg = crate::plot::render_svg(w, shapes, &caption);
             let png = png_path.is_some().then(|| crate::plot::png::render(&svg));
             (svg, png)
         }
@@ -743,9 +754,9 @@ fn render(
             caption.push_str("; over its map");
             let png = png_path
                 .is_some()
-                .then(|| crate::plot::world::render_png_over_map(&w, map, &shapes, &caption));
+                .then(|| crate::plot::world::render_png_over_map(w, map, shapes, &caption));
             (
-                crate::plot::render_svg_over_map(&w, map, &shapes, &caption),
+                crate::plot::render_svg_over_map(w, map, shapes, &caption),
                 png,
             )
         }

@@ -7,6 +7,11 @@ use crate::world::World;
 
 /// Draws each run's path: green reached the goal, red collided, grey was cut by the action cap.
 pub fn render_trajectories(world: &World, runs: &[(Vec<Pose2>, Outcome)], caption: &str) -> String {
+    render_svg(world, &trajectory_shapes(runs), caption)
+}
+
+/// The shapes of [`render_trajectories`], to draw over another picture of the world.
+pub fn trajectory_shapes(runs: &[(Vec<Pose2>, Outcome)]) -> Vec<Shape> {
     let mut shapes = Vec::new();
     for (poses, outcome) in runs {
         let color = match outcome {
@@ -28,7 +33,7 @@ pub fn render_trajectories(world: &World, runs: &[(Vec<Pose2>, Outcome)], captio
             });
         }
     }
-    render_svg(world, &shapes, caption)
+    shapes
 }
 
 /// The shapes of an open-loop drive: each episode's path in blue, each contact as a red dot.
