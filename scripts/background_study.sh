@@ -29,9 +29,10 @@ q train --world corridors --episodes 1000 --test-every 50 --seed 0 --landmarks o
     --out "$OUT/source-free" --quiet --resume
 
 # world:episodes: budgets measured (one seed each, docs/worlds.md) to let most seeds reach 20 of 20
-# without background knowledge; tests every 25 episodes. First every world with and without the
+# without background knowledge (tb3_world's raised from 400 to 1,000 so that a sustained 20 of 20
+# is reached at all); tests every 25 episodes. First every world with and without the
 # source trained with landmarks, then with the landmark-free source.
-TARGETS="corridors-1:500 tb3_world:400 qnav-room:300"
+TARGETS="corridors-1:500 tb3_world:1000 qnav-room:300"
 train_cond() {
     world=${1%%:*}
     episodes=${1##*:}
