@@ -80,8 +80,8 @@ pub fn whole_run(settings: &BenchSettings, kind: BackendKind) -> Result<WholeRun
         backend: kind.name().to_owned(),
         episodes: s.episodes,
         seconds: s.wall_time_s,
-        episodes_per_s: s.episodes as f64 / s.wall_time_s.max(1e-9),
-        basic_actions_per_s: s.basic_actions as f64 / s.wall_time_s.max(1e-9),
+        episodes_per_s: s.episodes_per_s,
+        basic_actions_per_s: s.basic_actions_per_s,
         final_test: (s.final_test_successes, s.test_starts),
     })
 }

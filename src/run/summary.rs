@@ -3,6 +3,7 @@
 
 use super::config::{TrainConfig, run_name};
 use super::policy_file::{BestTest, TrainCounters};
+use super::timing::Timing;
 use crate::agent::episode::Agent;
 use crate::env::Outcome;
 use crate::geom::Pose2;
@@ -72,8 +73,7 @@ pub(super) fn make_summary(
     (successes, starts): (usize, usize),
     pairs: usize,
 ) -> Summary {
-    let wall = c.wall_time_s.max(1e-9);
-    Summary {
+    let mut s = Summary {
         config: config.clone(),
         name: run_name(config),
         episodes: c.episodes,
@@ -82,10 +82,10 @@ pub(super) fn make_summary(
         train_collisions: c.train_collisions,
         train_successes: c.train_successes,
         test_collisions: c.test_collisions,
-        wall_time_s: c.wall_time_s,
-        episodes_per_s: c.episodes as f64 / wall,
+        wall_time_s: 0.0,
+        episodes_per_s: 0.0,
         basic_actions: c.basic_actions,
-        basic_actions_per_s: c.basic_actions as f64 / wall,
+        basic_actions_per_s: 0.0,
         qualitative_actions: c.qualitative_actions,
         states: agent.value.states(),
         state_action_pairs_this_session: pairs,
@@ -94,5 +94,16 @@ pub(super) fn make_summary(
         best_test: c.best,
         interrupted: false,
         final_test_runs: None,
+    };
+    s.set_timing(&Timing::new(c.episodes, c.basic_actions, c.wall_time_s));
+    s
+}
+
+impl Summary {
+    /// Takes the run's time and rates from `t` (they are never in `summary.json`).
+    pub fn set_timing(&mut self, t: &Timing) {
+        self.wall_time_s = t.wall_time_s;
+        self.episodes_per_s = t.episodes_per_s;
+        self.basic_actions_per_s = t.basic_actions_per_s;
     }
 }

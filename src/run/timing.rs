@@ -9,7 +9,8 @@ use std::path::Path;
 /// The file name of a run's timing.
 pub const TIMING_FILE: &str = "timing.json";
 
-/// A run's wall-clock time at its last commit, over every process that trained it.
+/// A run's wall-clock time at its last commit, over every process that trained it, and the rates
+/// from it (the one place they are computed).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Timing {

@@ -34,8 +34,7 @@ pub fn finished(dir: &Path, config: &TrainConfig) -> Result<Option<Summary>> {
     }
     let mut s: Summary = read_json(&summary_path, "a training run's summary")?;
     if let Some(t) = crate::run::timing::Timing::read(dir)? {
-        (s.wall_time_s, s.episodes_per_s) = (t.wall_time_s, t.episodes_per_s);
-        s.basic_actions_per_s = t.basic_actions_per_s;
+        s.set_timing(&t);
     }
     check_summary(&summary_path, &s, config)?;
     Ok((s.episodes >= config.episodes && !s.interrupted).then_some(s))

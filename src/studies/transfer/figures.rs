@@ -225,31 +225,20 @@ fn draw_worlds(out: &Path, c: &TransferConfig, summary: &Summary, trained: usize
         )
     };
     let explored: Measure = |g| g.explored_over_policies.map(|m| m.mean);
-    // (file name, axis label, title's opening, measure)
-    let mut measures: Vec<(&str, &str, &str, Measure)> = Vec::new();
+    // (file name, what it counts: the title's opening; the axis label is it in lower case, in %)
+    let mut measures: Vec<(&str, &str, Measure)> = Vec::new();
     if c.goal {
-        let title = "Runs reaching the goal";
-        measures.push(("success", "runs reaching the goal, %", title, success));
+        measures.push(("success", "Runs reaching the goal", success));
     }
-    measures.push((
-        "collide",
-        "runs that collide, %",
-        "Runs that collide",
-        collide,
-    ));
+    measures.push(("collide", "Runs that collide", collide));
     if !c.goal {
-        let title = "Free cells explored per run";
-        measures.push((
-            "explored",
-            "free cells explored per run, %",
-            title,
-            explored,
-        ));
+        measures.push(("explored", "Free cells explored per run", explored));
     }
     let groups = &summary.groups;
     let labels = distinct(groups.iter().map(|g| label(g, c, trained)));
     let families = distinct(groups.iter().map(|g| family(&g.setting.world).to_owned()));
-    for (name, y, what, measure) in measures {
+    for (name, what, measure) in measures {
+        let y = format!("{}, %", what.to_lowercase());
         let mut curves = Vec::new();
         for l in &labels {
             for f in &families {
@@ -283,7 +272,7 @@ fn draw_worlds(out: &Path, c: &TransferConfig, summary: &Summary, trained: usize
         );
         let axes = Axes {
             x: "share of the family's worlds, %",
-            y,
+            y: &y,
             whole_numbers: false,
             log_x: false,
         };
