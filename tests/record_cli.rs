@@ -339,7 +339,12 @@ fn a_killed_run_leaves_a_file_readable_up_to_its_last_chunk() {
         out.contains(&format!("kept: {} messages", messages.len())),
         "{out}"
     );
-    assert!(out.contains("dropped: the torn tail"), "{out}");
+    // The kill mostly lands inside a chunk being written, which is dropped; when it lands just
+    // after a complete one there is no torn tail, and nothing may then be dropped.
+    assert!(
+        out.contains("dropped: the torn tail") || out.contains("dropped: nothing"),
+        "{out}"
+    );
     check_repaired(&d.join("fixed.mcap"), &messages, messages.len());
 }
 
