@@ -6,7 +6,7 @@
 use crate::common;
 
 use qnav::geom::{Pose2, wrap_angle};
-use qnav::sim::full::FullBackend;
+use qnav::sim::full::{FullBackend, PHYSICS_DT_S};
 use qnav::sim::{ActionSpec, Backend, BackendKind, DynamicsProfile, Simulator, WheelCommand};
 
 fn sim(kind: BackendKind, world: &qnav::world::World, robot: &qnav::robot::DiffDrive) -> Simulator {
@@ -90,7 +90,7 @@ fn the_robot_stays_upright_and_does_not_creep_at_zero_command() {
     let start = Pose2::new(3.0, 3.0, 1.0);
     b.reset(start);
     for _ in 0..1000 {
-        b.step(&WheelCommand::default(), 0.005);
+        b.step(&WheelCommand::default(), PHYSICS_DT_S);
     }
     let p = b.pose();
     let (_, tilt) = b.chassis_height_and_tilt();

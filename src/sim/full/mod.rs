@@ -7,8 +7,13 @@
 //! in `scene.rs`; each file lists the deliberate choices its code makes.
 //!
 //! Deliberate choice, for a trap measured on rapier 0.36:
-//! - Physics runs at its own 5 ms step whatever substep the caller asks for: wheel-ground contact
-//!   needs it, and the kinematic backends' 250 ms would be far too coarse.
+//! - Physics runs at its own 6.25 ms step whatever substep the caller asks for: wheel-ground
+//!   contact needs a short step, and the kinematic backends' 250 ms would be far too coarse.
+//!   6.25 ms (40 steps to a 250 ms basic action) costs a fifth fewer instructions per training
+//!   action than 5 ms, while the straight drive, the arc and the in-place turn stay within 1 cm
+//!   and half a degree of the kinematic backends (tests/full_backend.rs); at 10 ms, or with 3
+//!   solver iterations at 6.25 ms, the in-place turn and the wheels' recorded turn no longer hold
+//!   (measured, issue 34).
 
 mod fixed_links;
 mod robot;
@@ -26,7 +31,7 @@ use rapier3d::prelude::*;
 use robot::RobotBodies;
 
 /// The physics step, seconds.
-pub const PHYSICS_DT_S: f64 = 0.005;
+pub const PHYSICS_DT_S: f64 = 0.00625;
 
 /// A contact point within this distance of a wall counts as touching, metres (as in `planar`).
 pub const CONTACT_DISTANCE_M: f64 = 1e-3;

@@ -12,7 +12,7 @@
 //!   acceleration-based model scales its gain by the light wheel's inertia and cannot turn the
 //!   robot.
 //! - Impulse joints, not multibody joints: multibody steps cost about 2.6 times as much, and a
-//!   robot of a few rigid links does not drift apart at 5 ms steps. Links hung by fixed joints
+//!   robot of a few rigid links does not drift apart at 6.25 ms steps. Links hung by fixed joints
 //!   (the caster) are folded into their parent body ([`super::fixed_links`]).
 
 use super::fixed_links::insert_merging_fixed_links;
