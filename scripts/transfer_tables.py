@@ -10,8 +10,12 @@ policies of a representation.
   families STUDY/transfer.csv...  a goal-free study over many worlds, by world family (each
                                   generated kind, every other world "imported maps"): colliding
                                   and explored shares, the median world, worlds under 5 %
+  compare OLD.csv NEW.csv...      the same study measured twice (pairs of files: before and after
+                                  a change that moves results): per cell, whether the two 95 % t
+                                  intervals over policies overlap; the cells unchanged, the mean
+                                  change over all cells and the largest
 
-usage: python3 scripts/transfer_tables.py sweep|families CSV..."""
+usage: python3 scripts/transfer_tables.py sweep|families|compare CSV..."""
 import collections, csv, math, re, sys
 
 T = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306, 9: 2.262}
@@ -108,8 +112,43 @@ def families(path):
         print(f'| {f} | {len(shares)} | {pct(coll)} | {pct(expl)} | {100*shares[len(shares)//2]:.1f} % | {below} of {len(shares)} |')
 
 
+def cells(path):
+    """{(repr, backend, profile, swept values...): (mean, low, high)} of success over policies,
+    the policy named by its path from `runs/` on (so that two checkouts' studies compare)."""
+    rows = list(csv.DictReader(open(path)))
+    cols = list(rows[0].keys())
+    keys = ['repr', 'backend', BEFORE_SWEEP] + cols[cols.index(BEFORE_SWEEP) + 1:cols.index(AFTER_SWEEP)]
+    for r in rows:
+        r['policy'] = re.sub(r'^.*?(?=runs/)', '', r['policy'])
+    d = per_policy(rows, lambda r: tuple(r[c] for c in keys))
+    return {k: mean_ci([s / n for s, _, n in v.values()]) for k, v in d.items()}
+
+
+def compare(pairs):
+    changes, overlaps = [], 0
+    for old, new in pairs:
+        a, b = cells(old), cells(new)
+        if a.keys() != b.keys():
+            sys.exit(f'{old} and {new} do not hold the same cells')
+        moved = [(b[k][0] - a[k][0], k) for k in a]
+        overlap = sum(1 for k in a if b[k][1] <= a[k][2] + 1e-12 and a[k][1] <= b[k][2] + 1e-12)
+        same = sum(1 for k in a if a[k] == b[k])
+        changes += [d for d, _ in moved]
+        overlaps += overlap
+        d, k = max(moved, key=lambda x: abs(x[0]))
+        (m0, l0, h0), (m1, l1, h1) = a[k], b[k]
+        print(f'{new}: {len(a)} cells, {same} unchanged, intervals overlapping in {overlap}; mean change '
+              f'{100 * sum(x for x, _ in moved) / len(moved):+.2f} points, largest {100 * d:+.1f} at {" ".join(k)}: '
+              f'{100*m0:.1f} [{100*l0:.1f}, {100*h0:.1f}] -> {100*m1:.1f} [{100*l1:.1f}, {100*h1:.1f}]')
+    print(f'all: {len(changes)} cells, intervals overlapping in {overlaps}, mean change {100 * sum(changes) / len(changes):+.2f} points')
+
+
 if __name__ == '__main__':
-    if len(sys.argv) < 3 or sys.argv[1] not in ('sweep', 'families'):
+    if len(sys.argv) < 3 or sys.argv[1] not in ('sweep', 'families', 'compare'):
         sys.exit(__doc__)
-    for p in sys.argv[2:]:
+    if sys.argv[1] == 'compare':
+        if len(sys.argv) % 2:
+            sys.exit('compare takes pairs of files: OLD.csv NEW.csv ...')
+        compare(list(zip(sys.argv[2::2], sys.argv[3::2])))
+    for p in sys.argv[2:] if sys.argv[1] != 'compare' else []:
         (sweep if sys.argv[1] == 'sweep' else families)(p)
