@@ -150,5 +150,6 @@ if __name__ == '__main__':
         if len(sys.argv) % 2:
             sys.exit('compare takes pairs of files: OLD.csv NEW.csv ...')
         compare(list(zip(sys.argv[2::2], sys.argv[3::2])))
-    for p in sys.argv[2:] if sys.argv[1] != 'compare' else []:
-        (sweep if sys.argv[1] == 'sweep' else families)(p)
+    else:
+        for p in sys.argv[2:]:
+            (sweep if sys.argv[1] == 'sweep' else families)(p)
