@@ -313,6 +313,63 @@ fn an_action_spec_file_sets_the_basic_actions() {
 }
 
 #[test]
+fn a_sensor_file_sets_the_scan_and_the_policy_keeps_it() {
+    let dir = common::tiny_dir();
+    let d = dir.path();
+    std::fs::write(
+        d.join("s.toml"),
+        "lidar_rays = 36\n[line_extraction]\nmax_gap_d = 8.0\n",
+    )
+    .unwrap();
+    train(d, "s", "50", &["--sensors", "s.toml"]);
+    train(d, "plain", "50", &[]);
+    let config = |run: &str| -> serde_json::Value {
+        let text = std::fs::read_to_string(d.join(run).join("config.json")).unwrap();
+        serde_json::from_str(&text).unwrap()
+    };
+    let (s, plain) = (config("s"), config("plain"));
+    assert_eq!(s["spec"]["sensors"]["lidar_rays"], 36);
+    assert_eq!(s["spec"]["sensors"]["line_extraction"]["max_gap_d"], 8.0);
+    // Fields the file leaves out keep their defaults.
+    assert_eq!(plain["spec"]["sensors"]["lidar_rays"], 72);
+    assert_eq!(
+        s["spec"]["sensors"]["landmark_angles_deg"],
+        plain["spec"]["sensors"]["landmark_angles_deg"]
+    );
+    // Another scan, another run: the sensors reach the learner, not only the file.
+    let curve = |run: &str| std::fs::read_to_string(d.join(run).join("curve.csv")).unwrap();
+    assert_ne!(curve("s"), curve("plain"));
+    // The policy carries its sensors: eval reads the way training did.
+    ok(d, &["eval", "--policy", "s/policy.qnav"]);
+
+    for (file, text, field) in [
+        ("zero.toml", "lidar_rays = 0\n", "lidar_rays"),
+        ("typo.toml", "lidar_ray = 36\n", "lidar_ray"),
+        (
+            "gap.toml",
+            "[line_extraction]\nmax_gap_d = -1.0\n",
+            "max_gap_d",
+        ),
+    ] {
+        std::fs::write(d.join(file), text).unwrap();
+        let out = qnav(
+            d,
+            &common::tiny_train_as("color-rlpr", "bad", "5", &["--sensors", file]),
+        );
+        assert_eq!(out.status.code(), Some(1), "{file}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(file) && err.contains(field), "{file}: {err}");
+        assert!(!d.join("bad").exists(), "{file}: nothing written");
+    }
+    let err = fails(
+        d,
+        &common::tiny_train_as("color-rlpr", "bad", "5", &["--sensors", "missing.toml"]),
+        1,
+    );
+    assert!(err.contains("missing.toml"), "{err}");
+}
+
+#[test]
 fn action_specs_that_no_backend_can_run_are_refused_naming_the_field() {
     use qnav::sim::ActionSpec;
     let spec = |toml: &str| -> ActionSpec { toml::from_str(toml).unwrap() };

@@ -8,7 +8,8 @@
 //! ```
 //!
 //! `QNAV_LINE_EXTRACTION` takes the `line_extraction` settings to try as TOML, for example
-//! `QNAV_LINE_EXTRACTION='split_distance_d = 0.5'`; `QNAV_AGREEMENT_POSES` the poses per world.
+//! `QNAV_LINE_EXTRACTION='split_distance_d = 0.5'`; `QNAV_AGREEMENT_POSES` the poses per world;
+//! `QNAV_AGREEMENT_RAYS` the lidar ray counts, comma-separated (default `72,360`).
 
 use qnav::geom::{P2, Pose2};
 use qnav::repr::{Encoder, ReprConfig, ReprKind, SegmentSource};
@@ -121,13 +122,24 @@ fn table() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(400);
+    let ray_counts: Vec<usize> = match std::env::var("QNAV_AGREEMENT_RAYS") {
+        Ok(s) => s
+            .split(',')
+            .map(|r| {
+                r.trim()
+                    .parse()
+                    .expect("QNAV_AGREEMENT_RAYS: ray counts like 48,72")
+            })
+            .collect(),
+        Err(_) => vec![72, 360],
+    };
     println!("line_extraction: {settings:?}; {n} random free poses per world");
     println!("| world | rays | sigma m | extracted | lidar | lidar-hits |");
     println!("|---|---|---|---|---|---|");
     for name in ["office", "corridors", "unknown"] {
         let w = qnav::bundled::world(name).unwrap();
         let ps = poses(&w, n, 3);
-        for rays in [72, 360] {
+        for &rays in &ray_counts {
             for sigma in [0.0, 0.01, 0.02, 0.05] {
                 let d = disagreement(&w, &ps, rays, sigma, &settings);
                 println!(

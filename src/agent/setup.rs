@@ -159,9 +159,25 @@ pub fn load_actions(path: Option<&std::path::Path>) -> Result<ActionSpec> {
     let Some(path) = path else {
         return Ok(ActionSpec::default());
     };
-    let text = crate::error::read_to_string(path)?;
-    let spec: ActionSpec = toml::from_str(&text)
-        .map_err(|e| crate::Error::invalid(path, "-", e.message().trim().to_owned()))?;
+    let spec: ActionSpec = load_toml(path)?;
     spec.validate(&path.display().to_string())?;
     Ok(spec)
+}
+
+/// The sensor config in the TOML file at `path` (every field optional, as in a protocol's
+/// `spec.sensors`), or the default sensors without one.
+pub fn load_sensors(path: Option<&std::path::Path>) -> Result<SensorConfig> {
+    let Some(path) = path else {
+        return Ok(SensorConfig::default());
+    };
+    let sensors: SensorConfig = load_toml(path)?;
+    sensors.validate(&path.display().to_string())?;
+    Ok(sensors)
+}
+
+/// A TOML file's table as `T`; a parse error names the file and says what was expected.
+fn load_toml<T: serde::de::DeserializeOwned>(path: &std::path::Path) -> Result<T> {
+    let text = crate::error::read_to_string(path)?;
+    toml::from_str(&text)
+        .map_err(|e| crate::Error::invalid(path, "-", e.message().trim().to_owned()))
 }

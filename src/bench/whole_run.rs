@@ -10,6 +10,7 @@ use crate::error::Result;
 use crate::repr::ReprKind;
 use crate::run::config::TrainConfig;
 use crate::run::train::{TrainOptions, train};
+use crate::sensors::SensorConfig;
 use crate::sim::BackendKind;
 use serde::Serialize;
 use std::path::PathBuf;
@@ -44,11 +45,23 @@ pub struct InstructionCount {
     pub per_basic_action: f64,
 }
 
-/// The run's configuration: `qnav train`'s defaults for color-RLPR in the benchmark's world.
+/// The sensors of the benchmark's training runs: its own (`--landmark-rays`, `--lidar-rays`,
+/// `--range`), so that a whole run and an instruction count measure the scan the other
+/// workloads do; with the bench's defaults and the default robot, `qnav train`'s own.
+pub fn train_sensors(settings: &BenchSettings) -> Result<SensorConfig> {
+    let robot = crate::bundled::robot_with_args(&settings.robot, &settings.xacro_args)?;
+    let sensors = super::workloads::sensor_config(settings, &robot);
+    sensors.validate("bench sensors")?;
+    Ok(sensors)
+}
+
+/// The run's configuration: `qnav train`'s defaults for color-RLPR in the benchmark's world,
+/// with the benchmark's sensors.
 fn config(settings: &BenchSettings, kind: BackendKind, episodes: u64) -> Result<TrainConfig> {
     let mut c = TrainConfig::paper(&settings.world, ReprKind::ColorRlpr)?;
     c.robot.clone_from(&settings.robot);
     c.xacro_args = settings.xacro_args.clone();
+    c.spec.sensors = train_sensors(settings)?;
     c.backend = kind;
     c.episodes = episodes;
     c.seed = settings.seed;
@@ -84,4 +97,26 @@ pub fn whole_run(settings: &BenchSettings, kind: BackendKind) -> Result<WholeRun
         basic_actions_per_s: s.basic_actions_per_s,
         final_test: (s.final_test_successes, s.test_starts),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_bench_sensors_reach_its_training_runs_and_default_to_train_s() {
+        let defaults = BenchSettings::default();
+        let c = config(&defaults, BackendKind::Planar, 5).unwrap();
+        assert_eq!(c.spec.sensors, SensorConfig::default());
+        let fewer = BenchSettings {
+            lidar_rays: 36,
+            landmark_rays: 5,
+            range_m: 2.0,
+            ..BenchSettings::default()
+        };
+        let s = config(&fewer, BackendKind::Planar, 5).unwrap().spec.sensors;
+        assert_eq!(s.lidar_rays, 36);
+        assert_eq!(s.landmark_angles_deg, [-90.0, -45.0, 0.0, 45.0, 90.0]);
+        assert_eq!(s.lidar_range_d, 10.0);
+    }
 }

@@ -1,6 +1,6 @@
 //! `qnav bench`: simulation steps per second per backend, side by side.
 
-use crate::bench::whole_run::{InstructionCount, Scratch};
+use crate::bench::whole_run::{InstructionCount, Scratch, train_sensors};
 use crate::bench::{self, BenchSettings};
 use crate::error::{Error, Result};
 use crate::sim::BackendKind;
@@ -55,10 +55,13 @@ pub struct BenchArgs {
     train_episodes: usize,
     /// Also time a complete color-RLPR training run of N episodes (tests and files included) on
     /// the planar and reference backends, e.g. 15000 as in the paper's Table 1 (0 skips it).
+    /// It is `qnav train`'s own run with the bench's world, robot, seed and sensors (the ray
+    /// counts and --range); its physics step and actions are training's, not --dt/--substeps.
     #[arg(long = "whole-run", value_name = "N", default_value_t = 0)]
     whole_run_episodes: u64,
     /// Also count the instructions of an N-episode color-RLPR training run under callgrind
-    /// (valgrind must be installed; 300 takes about half a minute).
+    /// (valgrind must be installed; 300 takes about half a minute): the run of --whole-run, as
+    /// its own `qnav train` process.
     #[arg(long = "instructions", value_name = "N", default_value_t = 0)]
     instruction_episodes: u64,
     /// Seed of the sampled poses, sensor noise stream and training run.
@@ -163,6 +166,10 @@ fn count_instructions(settings: &BenchSettings) -> Result<Option<InstructionCoun
     let dir = Scratch::new("callgrind");
     let exe = std::env::current_exe().map_err(|e| Error::io("current executable", e))?;
     let run_dir = dir.0.join("run");
+    // The bench's sensors reach the counted run through a file of its own.
+    let sensors_file = dir.0.join("sensors.toml");
+    let sensors = toml::to_string(&train_sensors(settings)?)
+        .map_err(|e| Error::config("bench sensors", e.to_string()))?;
     let mut cmd = Command::new("valgrind");
     cmd.arg("--tool=callgrind")
         .arg(format!(
@@ -173,12 +180,15 @@ fn count_instructions(settings: &BenchSettings) -> Result<Option<InstructionCoun
         .args(["train", "--repr", "color-rlpr", "--backend", "planar"])
         .args(["--world", &settings.world, "--robot", &settings.robot])
         .args(["--episodes", &settings.instruction_episodes.to_string()])
+        .arg("--sensors")
+        .arg(&sensors_file)
         .args(["--seed", &settings.seed.to_string(), "--quiet", "--out"])
         .arg(&run_dir);
     for (k, v) in settings.xacro_args.iter() {
         cmd.arg("--xacro-arg").arg(format!("{k}={v}"));
     }
     std::fs::create_dir_all(&dir.0).map_err(|e| Error::io(&dir.0, e))?;
+    std::fs::write(&sensors_file, sensors).map_err(|e| Error::io(&sensors_file, e))?;
     let out = cmd.output().map_err(|e| Error::io("valgrind", e))?;
     let stderr = String::from_utf8_lossy(&out.stderr);
     let collected = stderr

@@ -11,7 +11,6 @@ use crate::run::figures::draw_run;
 use crate::run::policy_file::PolicyFile;
 use crate::run::record_every::RecordEvery;
 use crate::run::train::{EpisodeRecorder, Progress};
-use crate::sensors::SensorConfig;
 use crate::studies::seeds::{
     SeedRun, SeedsOptions, SeedsStudy, TrainSeeds, guard_fresh, seed_runs, train_seeds,
 };
@@ -122,6 +121,12 @@ pub struct TrainArgs {
     /// robot sizes forward, 0.25 forward), listed in protocols/paper.toml.
     #[arg(long)]
     pub actions: Option<PathBuf>,
+    /// Sensor config file (TOML, every field optional: landmark_angles_deg, landmark_range_d,
+    /// lidar_rays, lidar_range_d and a [line_extraction] table, lengths in robot sizes d);
+    /// default: the paper's 7 landmark rays from -90 to 90 degrees and qnav's 72-ray lidar, both
+    /// 20 d. Saved with the policy, so eval and transfer read the same way.
+    #[arg(long)]
+    pub sensors: Option<PathBuf>,
     /// Basic actions per episode before truncation.
     #[arg(long, default_value_t = EnvConfig::default().max_basic_actions)]
     pub max_actions: usize,
@@ -267,7 +272,7 @@ impl TrainArgs {
             dynamics: self.physics.profile()?,
             spec: AgentSpec {
                 repr,
-                sensors: SensorConfig::default(),
+                sensors: crate::agent::setup::load_sensors(self.sensors.as_deref())?,
                 actions: crate::agent::setup::load_actions(self.actions.as_deref())?,
                 env: EnvConfig {
                     max_basic_actions: self.max_actions,
