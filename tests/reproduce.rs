@@ -890,6 +890,23 @@ fn a_calibration_directory_must_be_the_calibration_block_with_the_same_settings(
         .find(|l| l.starts_with("| `fig8.collision-free` |") && l.matches('|').count() == 5)
         .unwrap_or_else(|| panic!("no sensitivity row:\n{report}"));
     assert!(!row.contains("not measured"), "{row}");
+    // A block outside the report's directory is named as given; one inside it (its two files
+    // are all a block needs, as docs/results/reproduce/blocks keeps them) relative to the report,
+    // so that the two can be moved together.
+    assert!(report.contains("reproduction in `cal`"), "{report}");
+    let inside = d.join("conf/blocks/turn10");
+    std::fs::create_dir_all(&inside).unwrap();
+    for f in ["results.json", "reproduce.json"] {
+        std::fs::copy(d.join("turn10").join(f), inside.join(f)).unwrap();
+    }
+    let mut with_inside = args.to_vec();
+    with_inside.extend(["--sensitivity", "conf/blocks/turn10"]);
+    ok(d, &with_inside);
+    let report = read(&d.join("conf/REPORT.md"));
+    assert!(
+        report.contains("- `spec.actions.turn_deg=10`: `blocks/turn10`"),
+        "{report}"
+    );
 }
 
 #[test]

@@ -181,7 +181,7 @@ pub fn write(
             s,
             "The calibration block's verdicts come from the reproduction in `{}` (seeds {}, the same settings{}): \
              they are shown beside each claim and in the table below, labelled, and never counted as evidence.\n",
-            cal.dir.display(),
+            shown(&cal.dir, out),
             super::blocks::describe(&cal.results.settings.seeds),
             left_out(&c.parts, &cal.results.settings.parts)
         );
@@ -195,7 +195,7 @@ pub fn write(
             &cal.results,
         );
     }
-    sensitivity_table(&mut s, &r.claims, calibration, sensitivity);
+    sensitivity_table(&mut s, &r.claims, calibration, sensitivity, out);
     if c.quick {
         let _ = writeln!(
             s,
@@ -339,6 +339,17 @@ pub fn write(
 }
 
 /// What a calibration block left out of this run's experiments, as a clause of the report.
+/// A block's directory as the report names it: relative to the report's own directory when it
+/// lies inside it, so that the report and its blocks can be moved together (as
+/// docs/results/reproduce is, with its blocks/), else as given.
+fn shown(dir: &Path, out: &Path) -> String {
+    let abs = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+    match abs(dir).strip_prefix(abs(out)) {
+        Ok(inside) if !inside.as_os_str().is_empty() => inside.display().to_string(),
+        _ => dir.display().to_string(),
+    }
+}
+
 fn left_out(mine: &[super::Part], theirs: &[super::Part]) -> String {
     let missing: Vec<&str> = mine
         .iter()
@@ -363,6 +374,7 @@ fn sensitivity_table(
     mine: &[Claim],
     calibration: Option<&super::Calibration>,
     variants: &[super::Calibration],
+    out: &Path,
 ) {
     if variants.is_empty() {
         return;
@@ -381,7 +393,7 @@ fn sensitivity_table(
          block, never counted as evidence. Each column's directory:\n"
     );
     for v in variants {
-        let _ = writeln!(s, "- `{}`: `{}`", v.variant.join(", "), v.dir.display());
+        let _ = writeln!(s, "- `{}`: `{}`", v.variant.join(", "), shown(&v.dir, out));
     }
     let mut head = String::from("\n| claim | this run |");
     let mut rule = String::from("|---|---|");
