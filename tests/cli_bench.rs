@@ -219,7 +219,7 @@ fn whole_run_and_instruction_count_report_a_real_training_run() {
             "--seconds",
             "0.01",
             "--repeats",
-            "1",
+            "2",
             "--train-episodes",
             "0",
             "--whole-run",
@@ -242,7 +242,17 @@ fn whole_run_and_instruction_count_report_a_real_training_run() {
             r["seconds"].as_f64().unwrap(),
             r["episodes_per_s"].as_f64().unwrap(),
         );
-        assert!(secs > 0.0 && (eps * secs - 20.0).abs() < 1e-6, "{r}");
+        assert!(secs > 0.0 && eps > 0.0, "{r}");
+        // Medians over the bench's repeats, the median inside its spread.
+        assert_eq!(r["repeats"], 2, "{r}");
+        let spread = &r["episodes_per_s_spread"];
+        let (lo, mid, hi) = (
+            spread["min"].as_f64().unwrap(),
+            spread["median"].as_f64().unwrap(),
+            spread["max"].as_f64().unwrap(),
+        );
+        assert!(lo <= mid && mid <= hi && mid == eps, "{r}");
+        assert!((20.0 / hi..=20.0 / lo).contains(&secs), "{r}");
         assert_eq!(
             r["final_test"][1], 20,
             "a test from each of the office's starts: {r}"

@@ -209,7 +209,7 @@ pub fn run(
         .filter(|k| settings.whole_run_episodes > 0 && *k != BackendKind::Full)
         .collect();
     let total = per_backend * settings.backends.len()
-        + whole_runs.len()
+        + whole_runs.len() * settings.repeats
         + usize::from(settings.instruction_episodes > 0);
     let mut done = 0;
     let mut tick = |what: String| {
@@ -358,12 +358,18 @@ pub fn run(
     }
     let mut whole = Vec::new();
     for kind in whole_runs {
-        tick(format!(
-            "{}: a whole {}-episode training run",
-            kind.name(),
-            settings.whole_run_episodes
-        ));
-        whole.push(whole_run::whole_run(settings, kind)?);
+        let mut runs = Vec::new();
+        for i in 0..settings.repeats {
+            tick(format!(
+                "{}: a whole {}-episode training run {}/{}",
+                kind.name(),
+                settings.whole_run_episodes,
+                i + 1,
+                settings.repeats
+            ));
+            runs.push(whole_run::whole_run(settings, kind)?);
+        }
+        whole.extend(whole_run::WholeRun::of_repeats(&runs));
     }
     let instructions = if settings.instruction_episodes > 0 {
         tick(format!(

@@ -286,11 +286,14 @@ impl BenchReport {
         for w in &self.whole_runs {
             let _ = writeln!(
                 out,
-                "\nwhole color-RLPR run on {}: {} episodes in {:.1} s, {:.0} episodes/s, {} training basic actions/s (tests and files included; final test {}/{})",
+                "\nwhole color-RLPR run on {}: {} episodes in {:.1} s, {:.0} episodes/s ({:.0}-{:.0} over {} repeats), {} training basic actions/s (medians; tests and files included; final test {}/{})",
                 w.backend,
                 w.episodes,
                 w.seconds,
                 w.episodes_per_s,
+                w.episodes_per_s_spread.min,
+                w.episodes_per_s_spread.max,
+                w.repeats,
                 si(w.basic_actions_per_s),
                 w.final_test.0,
                 w.final_test.1

@@ -6,6 +6,7 @@
 //! executable for it): a figure that does not move with the machine's load.
 
 use super::BenchSettings;
+use super::report::Stat;
 use crate::error::Result;
 use crate::repr::ReprKind;
 use crate::run::config::TrainConfig;
@@ -15,21 +16,45 @@ use crate::sim::BackendKind;
 use serde::Serialize;
 use std::path::PathBuf;
 
-/// One complete training run.
+/// A complete training run, repeated: the same run each time (the same seed), so the repeats
+/// differ only by the machine.
 #[derive(Debug, Clone, Serialize)]
 pub struct WholeRun {
     /// Backend.
     pub backend: String,
     /// Training episodes.
     pub episodes: u64,
-    /// Wall time, seconds (tests and files included).
+    /// Times the run was made (the bench's `repeats`).
+    pub repeats: usize,
+    /// Wall time, seconds (tests and files included): the median over the repeats.
     pub seconds: f64,
-    /// Episodes per second of wall time.
+    /// Episodes per second of wall time: the median over the repeats.
     pub episodes_per_s: f64,
-    /// Training basic actions per second of wall time.
+    /// Episodes per second: median, min and max over the repeats.
+    pub episodes_per_s_spread: Stat,
+    /// Training basic actions per second of wall time: the median over the repeats.
     pub basic_actions_per_s: f64,
     /// Successes of the last greedy test, of its starts.
     pub final_test: (usize, usize),
+}
+
+impl WholeRun {
+    /// The repeats of one run as one figure; `None` without any.
+    pub fn of_repeats(runs: &[WholeRun]) -> Option<WholeRun> {
+        let first = runs.first()?;
+        let median = |f: fn(&WholeRun) -> f64| {
+            Stat::of(&runs.iter().map(f).collect::<Vec<_>>()).map_or(0.0, |s| s.median)
+        };
+        let rates: Vec<f64> = runs.iter().map(|r| r.episodes_per_s).collect();
+        Some(WholeRun {
+            repeats: runs.len(),
+            seconds: median(|r| r.seconds),
+            episodes_per_s: median(|r| r.episodes_per_s),
+            episodes_per_s_spread: Stat::of(&rates)?,
+            basic_actions_per_s: median(|r| r.basic_actions_per_s),
+            ..first.clone()
+        })
+    }
 }
 
 /// Instructions of a short training run, counted by callgrind.
@@ -84,7 +109,7 @@ impl Drop for Scratch {
     }
 }
 
-/// A complete color-RLPR training run of `settings.whole_run_episodes` on `kind`.
+/// A complete color-RLPR training run of `settings.whole_run_episodes` on `kind`, once.
 pub fn whole_run(settings: &BenchSettings, kind: BackendKind) -> Result<WholeRun> {
     let c = config(settings, kind, settings.whole_run_episodes)?;
     let dir = Scratch::new(kind.name());
@@ -92,8 +117,14 @@ pub fn whole_run(settings: &BenchSettings, kind: BackendKind) -> Result<WholeRun
     Ok(WholeRun {
         backend: kind.name().to_owned(),
         episodes: s.episodes,
+        repeats: 1,
         seconds: s.wall_time_s,
         episodes_per_s: s.episodes_per_s,
+        episodes_per_s_spread: Stat {
+            median: s.episodes_per_s,
+            min: s.episodes_per_s,
+            max: s.episodes_per_s,
+        },
         basic_actions_per_s: s.basic_actions_per_s,
         final_test: (s.final_test_successes, s.test_starts),
     })
