@@ -7,6 +7,7 @@
 //! a shared machine's absolute figures drift from run to run while ratios hold.
 
 pub mod report;
+mod stat;
 pub mod system;
 pub mod whole_run;
 pub mod workloads;

@@ -6,7 +6,7 @@
 //! executable for it): a figure that does not move with the machine's load.
 
 use super::BenchSettings;
-use super::report::Stat;
+use super::stat::Stat;
 use crate::error::Result;
 use crate::repr::ReprKind;
 use crate::run::config::TrainConfig;
