@@ -3,8 +3,8 @@
 its cell's runs (every noise seed and world pooled), then the mean and 95 % t interval over the
 policies of a representation.
 
-  sweep STUDY/transfer.csv...     representations (and backends) by the swept field's values or
-                                  the test profiles: success [95 % t] and colliding share; the
+  sweep STUDY/transfer.csv...     representations (and training profiles, backends) by the swept
+                                  field's values or the test profiles: success [95 % t] and colliding share; the
                                   first value where the best representation a field reaches is
                                   under 50 % is named
   families STUDY/transfer.csv...  a goal-free study over many worlds, by world family (each
@@ -52,7 +52,9 @@ def sweep(path):
     fields = cols[cols.index(BEFORE_SWEEP) + 1:cols.index(AFTER_SWEEP)]
     varies = lambda c: len({r[c] for r in rows}) > 1
     col_keys = ([BEFORE_SWEEP] if varies(BEFORE_SWEEP) else []) + fields
-    row_keys = ['repr'] + (['backend'] if varies('backend') else [])
+    # A study that trains its policies (the train-under/test-under matrix) has a row per
+    # representation and training profile.
+    row_keys = ['repr'] + [c for c in ('trained_under', 'backend') if c in cols and varies(c)]
     values = list(dict.fromkeys(tuple(r[c] for c in col_keys) for r in rows))
     reprs = list(dict.fromkeys(tuple(r[c] for c in row_keys) for r in rows))
     d = per_policy(rows, lambda r: (tuple(r[c] for c in row_keys), tuple(r[c] for c in col_keys)))

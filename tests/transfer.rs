@@ -475,3 +475,44 @@ fn a_field_randomised_twice_is_refused_by_the_library_too() {
     let e = t.validate().unwrap_err().to_string();
     assert!(e.contains("randomised twice"), "{e}");
 }
+
+/// The matrix figure's row labels fit left of its cells, however long: "trained
+/// noisy~randomized, planar" was cut off at the image's edge.
+#[test]
+fn heatmap_row_labels_fit_in_the_figure() {
+    use qnav::plot::heatmap::render_heatmap;
+    let rows: Vec<String> = [
+        "trained ideal, planar",
+        "trained noisy~randomized, planar on full",
+    ]
+    .map(String::from)
+    .to_vec();
+    let cols = vec!["ideal".to_owned(), "paper".to_owned()];
+    let values = vec![vec![Some(1.0), Some(0.5)], vec![Some(0.25), None]];
+    let svg = render_heatmap(
+        &rows,
+        &cols,
+        &values,
+        ("tested under", "trained under"),
+        "t",
+    );
+    for r in &rows {
+        // A label is drawn right-aligned at x; at 11 px it is at most 6.7 px a character wide.
+        let at = svg.find(&format!(">{r}</text>")).expect("label drawn");
+        let tag = &svg[svg[..at].rfind("<text").unwrap()..at];
+        let x: f64 = tag
+            .split("x=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert!(
+            x - 6.7 * r.chars().count() as f64 >= 0.0,
+            "{r} starts left of 0: {tag}"
+        );
+        assert!(tag.contains("text-anchor=\"end\""), "{tag}");
+    }
+}

@@ -30,7 +30,10 @@ pub fn render_heatmap(
     title: &str,
 ) -> String {
     let (cell_w, cell_h) = (96.0, 40.0);
-    let (left, top) = (190.0, 70.0);
+    // Row labels end at the cells: the margin holds the longest at about 6.7 px a character of
+    // 11 px DejaVu Sans ("trained noisy~randomized, planar" was cut at 190 px).
+    let longest = rows.iter().map(|r| r.chars().count()).max().unwrap_or(0);
+    let (left, top) = ((6.7 * longest as f64 + 20.0).max(190.0), 70.0);
     // Wide enough for the title at about 8 px a character.
     let w = (left + cell_w * cols.len().max(1) as f64 + 30.0).max(8.0 * title.len() as f64 + 40.0);
     let h = top + cell_h * rows.len().max(1) as f64 + 70.0;
