@@ -60,8 +60,8 @@ pub struct BenchArgs {
     #[arg(long = "whole-run", value_name = "N", default_value_t = 0)]
     whole_run_episodes: u64,
     /// Also count the instructions of an N-episode color-RLPR training run under callgrind
-    /// (valgrind must be installed; 300 takes about half a minute): the run of --whole-run, as
-    /// its own `qnav train` process.
+    /// (valgrind must be installed; 300 takes about half a minute): --whole-run's configuration,
+    /// as a `qnav train` process of its own.
     #[arg(long = "instructions", value_name = "N", default_value_t = 0)]
     instruction_episodes: u64,
     /// Seed of the sampled poses, sensor noise stream and training run.
