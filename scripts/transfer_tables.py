@@ -4,9 +4,9 @@ its cell's runs (every noise seed and world pooled), then the mean and 95 % t in
 policies of a representation.
 
   sweep STUDY/transfer.csv...     representations (and training profiles, backends) by the swept
-                                  field's values or the test profiles: success [95 % t] and colliding share; the
-                                  first value where the best representation a field reaches is
-                                  under 50 % is named
+                                  field's values or the test profiles: success [95 % t] and
+                                  colliding share; the first value where the best representation
+                                  a field reaches is under 50 % is named
   families STUDY/transfer.csv...  a goal-free study over many worlds, by world family (each
                                   generated kind, every other world "imported maps"): colliding
                                   and explored shares, the median world, worlds under 5 %
@@ -46,15 +46,21 @@ def per_policy(rows, key):
     return d
 
 
+def row_columns(rows, cols, always=()):
+    """What tells a study's policies apart beside the test: the representation, and the training
+    profile (a study that trains its policies, the train-under/test-under matrix) and the backend
+    where they vary or are named in `always`."""
+    return ['repr'] + [c for c in ('trained_under', 'backend')
+                       if c in cols and (c in always or len({r[c] for r in rows}) > 1)]
+
+
 def sweep(path):
     rows = list(csv.DictReader(open(path)))
     cols = list(rows[0].keys())
     fields = cols[cols.index(BEFORE_SWEEP) + 1:cols.index(AFTER_SWEEP)]
     varies = lambda c: len({r[c] for r in rows}) > 1
     col_keys = ([BEFORE_SWEEP] if varies(BEFORE_SWEEP) else []) + fields
-    # A study that trains its policies (the train-under/test-under matrix) has a row per
-    # representation and training profile.
-    row_keys = ['repr'] + [c for c in ('trained_under', 'backend') if c in cols and varies(c)]
+    row_keys = row_columns(rows, cols)
     values = list(dict.fromkeys(tuple(r[c] for c in col_keys) for r in rows))
     reprs = list(dict.fromkeys(tuple(r[c] for c in row_keys) for r in rows))
     d = per_policy(rows, lambda r: (tuple(r[c] for c in row_keys), tuple(r[c] for c in col_keys)))
@@ -115,11 +121,11 @@ def families(path):
 
 
 def cells(path):
-    """{(repr, backend, profile, swept values...): (mean, low, high)} of success over policies,
+    """{(repr[, trained under, backend], profile, swept values...): (mean, low, high)} of success over policies,
     the policy named by its path from `runs/` on (so that two checkouts' studies compare)."""
     rows = list(csv.DictReader(open(path)))
     cols = list(rows[0].keys())
-    keys = ['repr', 'backend', BEFORE_SWEEP] + cols[cols.index(BEFORE_SWEEP) + 1:cols.index(AFTER_SWEEP)]
+    keys = row_columns(rows, cols, always=('backend',)) + [BEFORE_SWEEP] + cols[cols.index(BEFORE_SWEEP) + 1:cols.index(AFTER_SWEEP)]
     for r in rows:
         r['policy'] = re.sub(r'^.*?(?=runs/)', '', r['policy'])
     d = per_policy(rows, lambda r: tuple(r[c] for c in keys))

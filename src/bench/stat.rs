@@ -14,6 +14,15 @@ pub struct Stat {
 }
 
 impl Stat {
+    /// The statistic of a single measurement.
+    pub fn of_one(x: f64) -> Stat {
+        Stat {
+            median: x,
+            min: x,
+            max: x,
+        }
+    }
+
     /// The statistic of `samples`; `None` when there are none.
     pub fn of(samples: &[f64]) -> Option<Stat> {
         if samples.is_empty() {

@@ -120,11 +120,7 @@ pub fn whole_run(settings: &BenchSettings, kind: BackendKind) -> Result<WholeRun
         repeats: 1,
         seconds: s.wall_time_s,
         episodes_per_s: s.episodes_per_s,
-        episodes_per_s_spread: Stat {
-            median: s.episodes_per_s,
-            min: s.episodes_per_s,
-            max: s.episodes_per_s,
-        },
+        episodes_per_s_spread: Stat::of_one(s.episodes_per_s),
         basic_actions_per_s: s.basic_actions_per_s,
         final_test: (s.final_test_successes, s.test_starts),
     })
